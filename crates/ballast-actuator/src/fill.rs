@@ -1,0 +1,188 @@
+//! The exact actual fill of both engines under a schedule: piecewise linear, with its kinks.
+//!
+//! During a stage starting at `t_s` with command `c` and rate `r`, an engine starting from fill
+//! `f_s` follows `f(t) = f_s + sign(c - f_s) r min(t - t_s, |c - f_s| / r)`. The kinks are the
+//! stage starts and the arrival times `t_s + |c - f_s| / r` that fall inside the stage.
+use crate::{ActuatorError, Schedule};
+
+/// Knot of the piecewise-linear fill: time [s], fore and aft fills [kg].
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Knot {
+    t: f64,
+    fill: [f64; 2],
+}
+
+/// Exact piecewise-linear fills of the fore and aft engines on `[0, end]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FillTrajectory {
+    knots: Vec<Knot>,
+}
+
+impl FillTrajectory {
+    /// Fills produced by `schedule` from the initial fills `(fore, aft)` over `[0, end]`.
+    pub fn new(schedule: &Schedule, initial: (f64, f64), end: f64) -> Result<Self, ActuatorError> {
+        let cap = schedule.capacity();
+        for (engine, v) in [("fore", initial.0), ("aft", initial.1)] {
+            if !(v.is_finite() && (0.0..=cap).contains(&v)) {
+                return Err(ActuatorError::InitialFill { engine, value: v, capacity: cap });
+            }
+        }
+        if !(end.is_finite() && end > 0.0) {
+            return Err(ActuatorError::Generator {
+                field: "duration",
+                value: end,
+                reason: "must be a positive time in s".into(),
+            });
+        }
+        let stages = schedule.stages();
+        let mut knots = vec![Knot { t: 0.0, fill: [initial.0, initial.1] }];
+        let mut fill = [initial.0, initial.1];
+        for (k, stage) in stages.iter().enumerate() {
+            let t_s = stage.t_start;
+            if t_s >= end {
+                break;
+            }
+            let t_e = stages.get(k + 1).map_or(end, |s| s.t_start.min(end));
+            let cmd = [stage.fore_cmd, stage.aft_cmd];
+            let r = stage.max_rate;
+            let start = fill;
+            let at = |i: usize, t: f64| {
+                let gap = cmd[i] - start[i];
+                let moved = (r * (t - t_s)).min(gap.abs());
+                if gap >= 0.0 { (start[i] + moved).min(cmd[i]) } else { (start[i] - moved).max(cmd[i]) }
+            };
+            let mut events: Vec<f64> =
+                (0..2).map(|i| t_s + (cmd[i] - start[i]).abs() / r).filter(|&ta| ta > t_s && ta < t_e).collect();
+            events.push(t_e);
+            events.sort_by(f64::total_cmp);
+            for t in events {
+                let f = [at(0, t), at(1, t)];
+                let last = knots.last_mut().expect("knots start non-empty");
+                if t - last.t <= 1e-12 * t.abs().max(1.0) {
+                    last.fill = f;
+                } else {
+                    knots.push(Knot { t, fill: f });
+                }
+            }
+            fill = [at(0, t_e), at(1, t_e)];
+        }
+        Ok(Self { knots })
+    }
+
+    /// A constant fill pair held over `[0, end]` (no schedule).
+    pub fn constant(fill: (f64, f64), end: f64) -> Self {
+        Self { knots: vec![Knot { t: 0.0, fill: [fill.0, fill.1] }, Knot { t: end, fill: [fill.0, fill.1] }] }
+    }
+
+    /// End of the trajectory [s].
+    pub fn end(&self) -> f64 {
+        self.knots.last().map_or(0.0, |k| k.t)
+    }
+
+    /// The times at which the fills have a kink (including 0 and the end), increasing.
+    pub fn breakpoints(&self) -> Vec<f64> {
+        self.knots.iter().map(|k| k.t).collect()
+    }
+
+    fn segment(&self, t: f64) -> usize {
+        let i = self.knots.partition_point(|k| k.t <= t);
+        i.clamp(1, self.knots.len() - 1) - 1
+    }
+
+    /// Fore and aft fills at time `t` [kg] (held constant outside `[0, end]`).
+    pub fn fills(&self, t: f64) -> (f64, f64) {
+        if self.knots.len() == 1 || t <= 0.0 {
+            let f = self.knots[0].fill;
+            return (f[0], f[1]);
+        }
+        let i = self.segment(t);
+        let (a, b) = (self.knots[i], self.knots[i + 1]);
+        if t >= b.t {
+            return (b.fill[0], b.fill[1]);
+        }
+        let w = (t - a.t) / (b.t - a.t);
+        let lerp = |j: usize| a.fill[j] + w * (b.fill[j] - a.fill[j]);
+        (lerp(0), lerp(1))
+    }
+
+    /// Fill rates at time `t` [kg/s] (right derivative: the rate of the segment starting at `t`).
+    pub fn rates(&self, t: f64) -> (f64, f64) {
+        if self.knots.len() == 1 || t < 0.0 || t >= self.end() {
+            return (0.0, 0.0);
+        }
+        let i = self.segment(t);
+        let (a, b) = (self.knots[i], self.knots[i + 1]);
+        let dt = b.t - a.t;
+        ((b.fill[0] - a.fill[0]) / dt, (b.fill[1] - a.fill[1]) / dt)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Stage;
+    use approx::assert_relative_eq;
+    use proptest::prelude::*;
+
+    fn schedule(rows: &[(f64, f64, f64, f64)]) -> Schedule {
+        let stages = rows
+            .iter()
+            .map(|&(t_start, fore_cmd, aft_cmd, max_rate)| Stage { t_start, fore_cmd, aft_cmd, max_rate })
+            .collect();
+        Schedule::new(stages, 1.0, "test").unwrap()
+    }
+
+    #[test]
+    fn ramps_at_the_rate_and_stops_at_the_command() {
+        let s = schedule(&[(0.0, 0.9, 0.1, 0.004), (100.0, 0.5, 0.5, 0.005)]);
+        let f = FillTrajectory::new(&s, (0.5, 0.5), 200.0).unwrap();
+        // fore: 0.5 -> 0.9 at 4 g/s arrives at t = 100 exactly; aft: 0.5 -> 0.1 also.
+        assert_relative_eq!(f.fills(50.0).0, 0.7, epsilon = 1e-12);
+        assert_relative_eq!(f.fills(50.0).1, 0.3, epsilon = 1e-12);
+        // second stage: back to 0.5 at 5 g/s, arrives at t = 180.
+        assert_relative_eq!(f.fills(140.0).0, 0.7, epsilon = 1e-12);
+        assert_relative_eq!(f.fills(190.0).0, 0.5, epsilon = 1e-12);
+        assert_relative_eq!(f.rates(150.0).0, -0.005, epsilon = 1e-12);
+        assert_eq!(f.rates(185.0), (0.0, 0.0));
+        let bp = f.breakpoints();
+        assert!(bp.iter().any(|&t| (t - 180.0).abs() < 1e-9), "{bp:?}");
+    }
+
+    #[test]
+    fn initial_fill_outside_capacity_is_an_error() {
+        let s = schedule(&[(0.0, 0.5, 0.5, 0.004)]);
+        let e = FillTrajectory::new(&s, (1.5, 0.5), 10.0).unwrap_err();
+        assert!(e.to_string().contains("fore"), "{e}");
+    }
+
+    proptest! {
+        /// The rate limiter never leaves 0..=capacity and never moves faster than the rate.
+        #[test]
+        fn never_exceeds_capacity_or_rate(
+            rows in prop::collection::vec((1.0f64..80.0, 0.0f64..=1.0, 0.0f64..=1.0, 1e-3f64..1e-2), 1..6),
+            f0 in (0.0f64..=1.0, 0.0f64..=1.0),
+            probes in prop::collection::vec(0.0f64..1.0, 50),
+        ) {
+            let mut t = 0.0;
+            let mut stages = Vec::new();
+            for (dt, fore_cmd, aft_cmd, max_rate) in rows {
+                stages.push(Stage { t_start: t, fore_cmd, aft_cmd, max_rate });
+                t += dt;
+            }
+            let s = Schedule::new(stages, 1.0, "prop").unwrap();
+            let f = FillTrajectory::new(&s, f0, t).unwrap();
+            let bp = f.breakpoints();
+            for w in bp.windows(2) {
+                let (a, b) = (f.fills(w[0]), f.fills(w[1]));
+                let rate = s.stage_at(w[0]).max_rate;
+                let dt = w[1] - w[0];
+                prop_assert!((b.0 - a.0).abs() <= rate * dt * (1.0 + 1e-9) + 1e-15);
+                prop_assert!((b.1 - a.1).abs() <= rate * dt * (1.0 + 1e-9) + 1e-15);
+            }
+            for p in probes {
+                let (fo, af) = f.fills(p * t);
+                prop_assert!((0.0..=1.0).contains(&fo) && (0.0..=1.0).contains(&af));
+            }
+        }
+    }
+}

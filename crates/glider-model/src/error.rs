@@ -1,0 +1,87 @@
+//! Errors of the model crate. Each variant names the field, the value and the valid range.
+use thiserror::Error;
+
+/// Everything the model can refuse.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum ModelError {
+    /// The vehicle file could not be read.
+    #[error("{file}: {message}")]
+    Io {
+        /// The file.
+        file: String,
+        /// The operating-system message.
+        message: String,
+    },
+    /// The vehicle file is not valid TOML for the documented format (unknown keys included).
+    #[error("{file}: {message}")]
+    Parse {
+        /// The file.
+        file: String,
+        /// The parser's message (it names the line and the key).
+        message: String,
+    },
+    /// A parameter is out of its valid range.
+    #[error("{file}: {field} = {value}: {range}")]
+    Invalid {
+        /// The file (or `<parameters>` for values built in code).
+        file: String,
+        /// The qualified key, e.g. `vehicle.pitch_inertia`.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+        /// What is allowed.
+        range: String,
+    },
+    /// The glide angle is shallower than the vehicle's best glide.
+    #[error(
+        "glide angle {xi_deg:.4} deg is infeasible: with these coefficients |xi| must be at least {min_deg:.4} deg ({direction})"
+    )]
+    GlideTooShallow {
+        /// The glide angle asked for [deg].
+        xi_deg: f64,
+        /// The shallowest feasible glide angle in that direction [deg].
+        min_deg: f64,
+        /// `descending` or `ascending`.
+        direction: &'static str,
+    },
+    /// A request that is inconsistent (wrong sign of excess mass, |xi| >= 90 deg, ...).
+    #[error("{field} = {value}: {reason}")]
+    Infeasible {
+        /// The argument.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// Why it cannot be done.
+        reason: String,
+    },
+    /// The engine fills that would hold a steady glide leave the engines' range.
+    #[error(
+        "the steady glide needs a {engine} fill of {fill:.6} kg, outside 0..={capacity} kg (ballast {ballast:.6} kg, r_P1 {rp1:.6} m): choose another glide angle or speed"
+    )]
+    FillOutOfRange {
+        /// `fore` or `aft`.
+        engine: &'static str,
+        /// The fill needed.
+        fill: f64,
+        /// The capacity.
+        capacity: f64,
+        /// The total ballast needed.
+        ballast: f64,
+        /// The movable-mass position needed.
+        rp1: f64,
+    },
+    /// The vehicle has no `[ballast]` section but the operation needs one.
+    #[error("{file}: this operation needs a [ballast] section (twin buoyancy engines)")]
+    NoBallast {
+        /// The file.
+        file: String,
+    },
+    /// The integration failed.
+    #[error("integration failed at t = {t} s: {reason}")]
+    Integration {
+        /// Time reached.
+        t: f64,
+        /// What happened.
+        reason: String,
+    },
+}

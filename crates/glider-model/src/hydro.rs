@@ -1,0 +1,94 @@
+//! Hydrodynamic models: the [`HydrodynamicModel`] trait and the quadratic model of report eq. 9,
+//!
+//! ```text
+//! L    = (K_L0 + K_L alpha) V^2
+//! D    = (K_D0 + K_D alpha^2) V^2
+//! M_DL = (K_M0 + K_M alpha) V^2 + K_Omega2 Omega2
+//! ```
+use crate::Scalar;
+use serde::{Deserialize, Serialize};
+
+/// Lift, drag and pitching moment acting on the glider [N, N, N m].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HydroForces<T> {
+    /// Lift L, perpendicular to the velocity [N].
+    pub lift: T,
+    /// Drag D, opposite to the velocity [N].
+    pub drag: T,
+    /// Pitching moment M_DL about the centre of buoyancy [N m].
+    pub moment: T,
+}
+
+/// A model of the hydrodynamic forces as functions of the angle of attack, the squared speed
+/// and the pitch rate. Implement it for a CFD table, a strip-theory model, ...
+pub trait HydrodynamicModel<T: Scalar> {
+    /// Forces at angle of attack `alpha` [rad], squared speed `speed_sq` [m^2/s^2] and pitch
+    /// rate `omega2` [rad/s].
+    fn forces(&self, alpha: T, speed_sq: T, omega2: T) -> HydroForces<T>;
+}
+
+/// The quadratic model of report eq. 9 (`[hydrodynamics]` of the vehicle file).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, bound(deserialize = "T: Deserialize<'de> + From<f64>"))]
+pub struct QuadraticHydro<T = f64> {
+    /// Lift at zero angle of attack, K_L0 [kg/m].
+    pub k_l0: T,
+    /// Lift slope, K_L [kg/m/rad].
+    pub k_l: T,
+    /// Zero-lift drag, K_D0 [kg/m].
+    pub k_d0: T,
+    /// Induced drag, K_D [kg/m/rad^2].
+    pub k_d: T,
+    /// Moment at zero angle of attack, K_M0 [kg].
+    pub k_m0: T,
+    /// Moment slope, K_M [kg/rad].
+    pub k_m: T,
+    /// Rotational damping K_Omega2 [N m s/rad] (optional in the file, default 0).
+    #[serde(default = "zero")]
+    pub k_omega2: T,
+}
+
+fn zero<T: From<f64>>() -> T {
+    T::from(0.0)
+}
+
+impl QuadraticHydro<f64> {
+    /// The report's true coefficients (MODEL.md section 5).
+    pub fn report() -> Self {
+        Self { k_l0: 0.0, k_l: 132.5, k_d0: 2.15, k_d: 25.0, k_m0: 0.0, k_m: -100.0, k_omega2: 0.0 }
+    }
+
+    /// The coefficients in another scalar type (derivative parts zero).
+    pub fn cast<T: Scalar>(&self) -> QuadraticHydro<T> {
+        QuadraticHydro {
+            k_l0: T::from(self.k_l0),
+            k_l: T::from(self.k_l),
+            k_d0: T::from(self.k_d0),
+            k_d: T::from(self.k_d),
+            k_m0: T::from(self.k_m0),
+            k_m: T::from(self.k_m),
+            k_omega2: T::from(self.k_omega2),
+        }
+    }
+
+    /// The six coefficients in the report's order `K_L0, K_L, K_D0, K_D, K_M0, K_M`.
+    pub fn six(&self) -> [f64; 6] {
+        [self.k_l0, self.k_l, self.k_d0, self.k_d, self.k_m0, self.k_m]
+    }
+
+    /// Builds the model from the six coefficients (K_Omega2 = 0).
+    pub fn from_six(k: [f64; 6]) -> Self {
+        Self { k_l0: k[0], k_l: k[1], k_d0: k[2], k_d: k[3], k_m0: k[4], k_m: k[5], k_omega2: 0.0 }
+    }
+}
+
+impl<T: Scalar> HydrodynamicModel<T> for QuadraticHydro<T> {
+    #[inline]
+    fn forces(&self, alpha: T, speed_sq: T, omega2: T) -> HydroForces<T> {
+        HydroForces {
+            lift: (self.k_l0 + self.k_l * alpha) * speed_sq,
+            drag: (self.k_d0 + self.k_d * alpha * alpha) * speed_sq,
+            moment: (self.k_m0 + self.k_m * alpha) * speed_sq + self.k_omega2 * omega2,
+        }
+    }
+}

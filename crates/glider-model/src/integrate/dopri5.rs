@@ -1,0 +1,263 @@
+//! Adaptive Dormand-Prince 5(4) with error control and its fourth-order continuous extension
+//! (Hairer, Norsett & Wanner, *Solving ODEs I*, sec. II.5 and II.6; the coefficients of
+//! `dopri5.f`). The error test covers the derivative parts of dual-number states too, so
+//! sensitivities are controlled like the states.
+use super::{Integrator, OdeSystem, Stats, check_finite, check_span, segments};
+use crate::{ModelError, Scalar};
+use nalgebra::SVector;
+
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// Adaptive Dormand-Prince 5(4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dopri5 {
+    rtol: f64,
+    atol: f64,
+    max_steps: usize,
+    h_max: f64,
+}
+
+impl Dopri5 {
+    /// Relative and absolute tolerances per component (derivative parts included).
+    pub fn new(rtol: f64, atol: f64) -> Result<Self, ModelError> {
+        for (field, v) in [("rtol", rtol), ("atol", atol)] {
+            if !(v.is_finite() && v > 0.0 && v < 1.0) {
+                return Err(ModelError::Infeasible { field, value: v, reason: "tolerance must be in (0, 1)".into() });
+            }
+        }
+        Ok(Self { rtol, atol, max_steps: 1_000_000, h_max: f64::INFINITY })
+    }
+
+    /// The largest step allowed [s].
+    pub fn with_max_step(mut self, h_max: f64) -> Result<Self, ModelError> {
+        if !(h_max > 0.0) {
+            return Err(ModelError::Infeasible { field: "h_max", value: h_max, reason: "must be positive".into() });
+        }
+        self.h_max = h_max;
+        Ok(self)
+    }
+
+    /// The maximum number of steps before giving up.
+    pub fn with_max_steps(mut self, n: usize) -> Self {
+        self.max_steps = n.max(1);
+        self
+    }
+
+    /// Weighted RMS norm of `e` with the scales of `y0` and `y1`, derivative parts included.
+    fn norm<T: Scalar, const N: usize>(&self, e: &SVector<T, N>, y0: &SVector<T, N>, y1: &SVector<T, N>) -> f64 {
+        let mut sum = 0.0;
+        let parts = T::n_parts();
+        for i in 0..N {
+            let sc = self.atol + self.rtol * y0[i].value().abs().max(y1[i].value().abs());
+            sum += (e[i].value() / sc).powi(2);
+            for j in 0..parts {
+                let sc = self.atol + self.rtol * y0[i].part(j).abs().max(y1[i].part(j).abs());
+                sum += (e[i].part(j) / sc).powi(2);
+            }
+        }
+        (sum / (N * (1 + parts)) as f64).sqrt()
+    }
+
+    /// Initial step (Hairer's `hinit`).
+    fn initial_step<T: Scalar, const N: usize, S: OdeSystem<T, N>>(
+        &self,
+        sys: &S,
+        t: f64,
+        y: &SVector<T, N>,
+        f0: &SVector<T, N>,
+        span: f64,
+    ) -> f64 {
+        let d0 = self.norm(y, y, y);
+        let d1 = self.norm(f0, y, y);
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+        let h0 = h0.min(span);
+        let y1 = y + f0 * T::from(h0);
+        let f1 = sys.rhs(t + h0, &y1);
+        let d2 = self.norm(&(f1 - f0), y, y) / h0;
+        let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
+        (100.0 * h0).min(h1).min(span).min(self.h_max)
+    }
+}
+
+impl Integrator for Dopri5 {
+    fn integrate<T: Scalar, const N: usize, S: OdeSystem<T, N>>(
+        &self,
+        sys: &S,
+        t0: f64,
+        y0: &SVector<T, N>,
+        t_end: f64,
+        breakpoints: &[f64],
+        outputs: &[f64],
+        mut observe: impl FnMut(usize, f64, &SVector<T, N>),
+    ) -> Result<(SVector<T, N>, Stats), ModelError> {
+        check_span(t0, t_end, outputs)?;
+        let mut stats = Stats::default();
+        let mut y = *y0;
+        let mut next_out = 0;
+        while next_out < outputs.len() && outputs[next_out] <= t0 {
+            observe(next_out, outputs[next_out], &y);
+            next_out += 1;
+        }
+        let mut h_prev: Option<f64> = None;
+        for (a, b) in segments(t0, t_end, breakpoints) {
+            let span = b - a;
+            if span <= 0.0 {
+                continue;
+            }
+            let mut t = a;
+            let mut k1 = sys.rhs(t, &y);
+            stats.rhs_evals += 1;
+            let mut h = match h_prev {
+                Some(h) => h.min(span).min(self.h_max),
+                None => {
+                    stats.rhs_evals += 1;
+                    self.initial_step(sys, t, &y, &k1, span)
+                }
+            };
+            let mut last_rejected = false;
+            loop {
+                if stats.steps + stats.rejected >= self.max_steps {
+                    return Err(ModelError::Integration {
+                        t,
+                        reason: format!(
+                            "more than {} steps (tolerance too tight or the motion is stiff)",
+                            self.max_steps
+                        ),
+                    });
+                }
+                let remaining = b - t;
+                let last = h >= remaining * (1.0 - 1e-12);
+                let h_step = if last { remaining } else { h };
+                let hs = T::from(h_step);
+                let k2 = sys.rhs(t + C2 * h_step, &(y + k1 * (hs * A21)));
+                let k3 = sys.rhs(t + C3 * h_step, &(y + (k1 * T::from(A31) + k2 * T::from(A32)) * hs));
+                let k4 =
+                    sys.rhs(t + C4 * h_step, &(y + (k1 * T::from(A41) + k2 * T::from(A42) + k3 * T::from(A43)) * hs));
+                let k5 = sys.rhs(
+                    t + C5 * h_step,
+                    &(y + (k1 * T::from(A51) + k2 * T::from(A52) + k3 * T::from(A53) + k4 * T::from(A54)) * hs),
+                );
+                let t1 = if last { b } else { t + h_step };
+                let k6 = sys.rhs(
+                    t1,
+                    &(y + (k1 * T::from(A61)
+                        + k2 * T::from(A62)
+                        + k3 * T::from(A63)
+                        + k4 * T::from(A64)
+                        + k5 * T::from(A65))
+                        * hs),
+                );
+                let y1 = y
+                    + (k1 * T::from(A71)
+                        + k3 * T::from(A73)
+                        + k4 * T::from(A74)
+                        + k5 * T::from(A75)
+                        + k6 * T::from(A76))
+                        * hs;
+                let k7 = sys.rhs(t1, &y1);
+                stats.rhs_evals += 6;
+                let err_vec = (k1 * T::from(E1)
+                    + k3 * T::from(E3)
+                    + k4 * T::from(E4)
+                    + k5 * T::from(E5)
+                    + k6 * T::from(E6)
+                    + k7 * T::from(E7))
+                    * hs;
+                let err = self.norm(&err_vec, &y, &y1);
+                if !err.is_finite() {
+                    check_finite(t1, &y1)?;
+                }
+                if err <= 1.0 {
+                    check_finite(t1, &y1)?;
+                    stats.steps += 1;
+                    if next_out < outputs.len() && outputs[next_out] <= t1 {
+                        let ydiff = y1 - y;
+                        let bspl = k1 * hs - ydiff;
+                        let r4 = ydiff - k7 * hs - bspl;
+                        let r5 = (k1 * T::from(D1)
+                            + k3 * T::from(D3)
+                            + k4 * T::from(D4)
+                            + k5 * T::from(D5)
+                            + k6 * T::from(D6)
+                            + k7 * T::from(D7))
+                            * hs;
+                        while next_out < outputs.len() && outputs[next_out] <= t1 {
+                            let to = outputs[next_out];
+                            if to >= t1 {
+                                observe(next_out, to, &y1);
+                            } else {
+                                let th = ((to - t) / h_step).clamp(0.0, 1.0);
+                                let th1 = 1.0 - th;
+                                let yo = y
+                                    + (ydiff + (bspl + (r4 + r5 * T::from(th1)) * T::from(th)) * T::from(th1))
+                                        * T::from(th);
+                                observe(next_out, to, &yo);
+                            }
+                            next_out += 1;
+                        }
+                    }
+                    let fac = if err == 0.0 { 10.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 10.0) };
+                    let fac = if last_rejected { fac.min(1.0) } else { fac };
+                    let h_new = (h_step * fac).min(self.h_max);
+                    y = y1;
+                    k1 = k7;
+                    t = t1;
+                    last_rejected = false;
+                    if last {
+                        // Keep the step the controller wanted, not the one cut to reach b.
+                        h_prev = Some(if h_step < h { h } else { h_new });
+                        break;
+                    }
+                    h = h_new;
+                } else {
+                    stats.rejected += 1;
+                    last_rejected = true;
+                    h = h_step * (0.9 * err.powf(-0.2)).clamp(0.2, 1.0);
+                    if h < 1e-14 * t.abs().max(1.0) {
+                        return Err(ModelError::Integration { t, reason: "step size underflow".into() });
+                    }
+                }
+            }
+        }
+        while next_out < outputs.len() {
+            observe(next_out, outputs[next_out], &y);
+            next_out += 1;
+        }
+        Ok((y, stats))
+    }
+}

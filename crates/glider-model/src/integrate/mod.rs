@@ -1,0 +1,114 @@
+//! ODE integrators behind one trait, both stopping exactly at the input's breakpoints.
+//!
+//! The ballast fills are piecewise linear, so the right-hand side has kinks; an integrator that
+//! steps across a kink loses its order there. Both integrators split the run at every
+//! breakpoint and restart, and both give outputs at arbitrary times: the adaptive method by its
+//! own continuous extension, RK4 by cubic Hermite interpolation.
+use crate::{ModelError, Scalar};
+use nalgebra::SVector;
+
+mod dopri5;
+mod rk4;
+
+pub use dopri5::Dopri5;
+pub use rk4::Rk4;
+
+/// A system `dy/dt = f(t, y)` with `N` states of scalar type `T`.
+pub trait OdeSystem<T: Scalar, const N: usize> {
+    /// The right-hand side.
+    fn rhs(&self, t: f64, y: &SVector<T, N>) -> SVector<T, N>;
+}
+
+impl<T: Scalar, const N: usize, F> OdeSystem<T, N> for F
+where
+    F: Fn(f64, &SVector<T, N>) -> SVector<T, N>,
+{
+    fn rhs(&self, t: f64, y: &SVector<T, N>) -> SVector<T, N> {
+        self(t, y)
+    }
+}
+
+/// Work counters of one integration (stable integers, good for snapshot tests).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Accepted steps.
+    pub steps: usize,
+    /// Rejected steps.
+    pub rejected: usize,
+    /// Right-hand-side evaluations.
+    pub rhs_evals: usize,
+}
+
+impl std::ops::AddAssign for Stats {
+    fn add_assign(&mut self, o: Self) {
+        self.steps += o.steps;
+        self.rejected += o.rejected;
+        self.rhs_evals += o.rhs_evals;
+    }
+}
+
+/// An integrator of [`OdeSystem`]s.
+pub trait Integrator {
+    /// Integrates from `(t0, y0)` to `t_end`, restarting at every breakpoint inside
+    /// `(t0, t_end)` and calling `observe(k, t_k, y(t_k))` for each output time `t_k` (sorted,
+    /// inside `[t0, t_end]`). Returns the final state and the work counters.
+    fn integrate<T: Scalar, const N: usize, S: OdeSystem<T, N>>(
+        &self,
+        sys: &S,
+        t0: f64,
+        y0: &SVector<T, N>,
+        t_end: f64,
+        breakpoints: &[f64],
+        outputs: &[f64],
+        observe: impl FnMut(usize, f64, &SVector<T, N>),
+    ) -> Result<(SVector<T, N>, Stats), ModelError>;
+}
+
+/// The segments `[a, b]` between `t0`, the breakpoints strictly inside, and `t_end`.
+pub(crate) fn segments(t0: f64, t_end: f64, breakpoints: &[f64]) -> Vec<(f64, f64)> {
+    let tiny = 1e-12 * t_end.abs().max(1.0);
+    let mut cuts: Vec<f64> = breakpoints.iter().copied().filter(|&b| b > t0 + tiny && b < t_end - tiny).collect();
+    cuts.sort_by(f64::total_cmp);
+    cuts.dedup_by(|a, b| (*a - *b).abs() <= tiny);
+    let mut out = Vec::with_capacity(cuts.len() + 1);
+    let mut a = t0;
+    for c in cuts.into_iter().chain(std::iter::once(t_end)) {
+        out.push((a, c));
+        a = c;
+    }
+    out
+}
+
+/// Checks the arguments common to every integrator.
+pub(crate) fn check_span(t0: f64, t_end: f64, outputs: &[f64]) -> Result<(), ModelError> {
+    if !(t0.is_finite() && t_end.is_finite() && t_end >= t0) {
+        return Err(ModelError::Infeasible {
+            field: "t_end",
+            value: t_end,
+            reason: format!("must be finite and not before the start t0 = {t0} s"),
+        });
+    }
+    let tiny = 1e-12 * t_end.abs().max(1.0);
+    for (k, &t) in outputs.iter().enumerate() {
+        if !(t >= t0 - tiny && t <= t_end + tiny) || (k > 0 && t < outputs[k - 1]) {
+            return Err(ModelError::Infeasible {
+                field: "output time",
+                value: t,
+                reason: format!("output times must be sorted and inside [{t0}, {t_end}] s"),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Fails on a non-finite state.
+pub(crate) fn check_finite<T: Scalar, const N: usize>(t: f64, y: &SVector<T, N>) -> Result<(), ModelError> {
+    if y.iter().all(|v| v.value().is_finite()) {
+        Ok(())
+    } else {
+        Err(ModelError::Integration { t, reason: "the state became non-finite (the motion diverged)".into() })
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,38 @@
+//! Vertical-plane dynamics of an underwater glider (Leonard & Graver 2001), in the general
+//! movable-mass form and in the twin-buoyancy-engine form of the 2007 input-design report.
+//!
+//! * [`params`]: vehicle and hydrodynamic parameters, read from the vehicle TOML file and
+//!   validated.
+//! * [`hydro`]: the [`HydrodynamicModel`] trait and the quadratic model of report eq. 9.
+//! * [`general`]: the 11-state Leonard-Graver model with controls `u1, u3, u4`.
+//! * [`twin`]: the report's glider, 6 states driven by the two engine fills.
+//! * [`steady`]: steady glides from `(xi, V)` or `(xi, m0)`.
+//! * [`integrate`]: fixed-step RK4 and adaptive Dormand-Prince 5(4) with dense output, both
+//!   stopping exactly at the input's breakpoints.
+//! * [`simulate`]: runs of the twin-engine glider sampled on an output grid.
+//!
+//! Every right-hand side is written once, generic over the [`Scalar`] type: `f64` for
+//! simulation and `num_dual` dual numbers for exact sensitivities of exactly the same code.
+#![deny(missing_docs)]
+
+pub mod error;
+pub mod general;
+pub mod hydro;
+pub mod integrate;
+pub mod parameter;
+pub mod params;
+mod scalar;
+pub mod simulate;
+pub mod steady;
+pub mod twin;
+
+pub use error::ModelError;
+pub use hydro::{HydroForces, HydrodynamicModel, QuadraticHydro};
+pub use parameter::Parameter;
+pub use params::{Vehicle, VehicleFile};
+pub use scalar::Scalar;
+pub use steady::{GlideSpec, SteadyGlide};
+pub use twin::TwinEngineGlider;
+
+/// Re-export of the actuator crate whose fills drive the twin-engine glider.
+pub use ballast_actuator;

@@ -1,0 +1,278 @@
+//! Vehicle parameters and the vehicle TOML file (`[vehicle]`, `[hydrodynamics]`, `[ballast]`).
+//!
+//! Unknown keys are rejected, and every value is checked against its physical range; the error
+//! names the file, the key, the value and the range.
+use crate::{ModelError, QuadraticHydro, Scalar};
+use ballast_actuator::TwinEngines;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Mass and inertia properties of a vertical-plane glider (Leonard & Graver 2001).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, bound(deserialize = "T: Deserialize<'de> + From<f64>"))]
+pub struct Vehicle<T = f64> {
+    /// Mass of displaced fluid m [kg].
+    pub displaced_mass: T,
+    /// Uniformly distributed hull mass m_h [kg].
+    pub hull_mass: T,
+    /// Movable (or equivalent movable) mass mbar [kg].
+    pub movable_mass: T,
+    /// Added mass along the hull m_f1 [kg].
+    pub added_mass_axial: T,
+    /// Added mass normal to the hull m_f3 [kg].
+    pub added_mass_normal: T,
+    /// Pitch inertia J2, body plus added [kg m^2].
+    pub pitch_inertia: T,
+    /// Vertical offset of the movable mass r_P3 [m] (positive down).
+    pub movable_mass_z: T,
+    /// Gravitational acceleration g [m/s^2] (default 9.81).
+    #[serde(default = "default_gravity")]
+    pub gravity: T,
+}
+
+fn default_gravity<T: From<f64>>() -> T {
+    T::from(9.81)
+}
+
+impl Vehicle<f64> {
+    /// The report's glider (MODEL.md section 5: the Slocum set of Graver 2005).
+    pub fn report() -> Self {
+        Self {
+            displaced_mass: 50.0,
+            hull_mass: 40.0,
+            movable_mass: 9.0,
+            added_mass_axial: 5.0,
+            added_mass_normal: 70.0,
+            pitch_inertia: 12.0,
+            movable_mass_z: 0.05,
+            gravity: 9.81,
+        }
+    }
+
+    /// The parameters in another scalar type.
+    pub fn cast<T: Scalar>(&self) -> Vehicle<T> {
+        Vehicle {
+            displaced_mass: T::from(self.displaced_mass),
+            hull_mass: T::from(self.hull_mass),
+            movable_mass: T::from(self.movable_mass),
+            added_mass_axial: T::from(self.added_mass_axial),
+            added_mass_normal: T::from(self.added_mass_normal),
+            pitch_inertia: T::from(self.pitch_inertia),
+            movable_mass_z: T::from(self.movable_mass_z),
+            gravity: T::from(self.gravity),
+        }
+    }
+
+    /// Neutral ballast m - m_h - mbar [kg]: the ballast of a neutrally buoyant glider.
+    pub fn neutral_ballast(&self) -> f64 {
+        self.displaced_mass - self.hull_mass - self.movable_mass
+    }
+
+    /// Checks every field; `file` names the source in errors.
+    pub fn validate(&self, file: &str) -> Result<(), ModelError> {
+        let positive = [
+            ("vehicle.displaced_mass", self.displaced_mass),
+            ("vehicle.hull_mass", self.hull_mass),
+            ("vehicle.movable_mass", self.movable_mass),
+            ("vehicle.pitch_inertia", self.pitch_inertia),
+            ("vehicle.gravity", self.gravity),
+        ];
+        for (field, value) in positive {
+            check(file, field, value, value > 0.0, "must be > 0")?;
+        }
+        for (field, value) in
+            [("vehicle.added_mass_axial", self.added_mass_axial), ("vehicle.added_mass_normal", self.added_mass_normal)]
+        {
+            check(file, field, value, value >= 0.0, "must be >= 0")?;
+        }
+        check(file, "vehicle.movable_mass_z", self.movable_mass_z, true, "must be finite")?;
+        let neutral = self.neutral_ballast();
+        check(
+            file,
+            "vehicle.displaced_mass",
+            self.displaced_mass,
+            neutral >= 0.0,
+            &format!(
+                "must be at least hull_mass + movable_mass = {} kg (a lighter hull could never be neutrally buoyant)",
+                self.hull_mass + self.movable_mass
+            ),
+        )
+    }
+}
+
+fn check(file: &str, field: &'static str, value: f64, ok: bool, range: &str) -> Result<(), ModelError> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(ModelError::Invalid { file: file.to_string(), field, value, range: range.to_string() })
+    }
+}
+
+/// Checks the quadratic coefficients: all finite, K_L > 0, K_D0 > 0, K_D >= 0.
+pub fn validate_hydro(h: &QuadraticHydro, file: &str) -> Result<(), ModelError> {
+    for (field, value) in [
+        ("hydrodynamics.k_l0", h.k_l0),
+        ("hydrodynamics.k_m0", h.k_m0),
+        ("hydrodynamics.k_m", h.k_m),
+        ("hydrodynamics.k_omega2", h.k_omega2),
+    ] {
+        check(file, field, value, true, "must be finite")?;
+    }
+    check(file, "hydrodynamics.k_l", h.k_l, h.k_l > 0.0, "must be > 0 (lift grows with the angle of attack)")?;
+    check(file, "hydrodynamics.k_d0", h.k_d0, h.k_d0 > 0.0, "must be > 0 (drag at zero lift)")?;
+    check(file, "hydrodynamics.k_d", h.k_d, h.k_d >= 0.0, "must be >= 0")
+}
+
+/// The `[ballast]` section: twin buoyancy engines (report Fig. 5).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BallastSection {
+    /// Fore engine position r_bf [m].
+    pub fore_position: f64,
+    /// Aft engine position r_ba [m].
+    pub aft_position: f64,
+    /// Capacity of each engine [kg].
+    pub capacity: f64,
+}
+
+/// The whole vehicle file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleFile {
+    /// `[vehicle]`.
+    pub vehicle: Vehicle,
+    /// `[hydrodynamics]`.
+    pub hydrodynamics: QuadraticHydro,
+    /// `[ballast]`, optional.
+    pub ballast: Option<BallastSection>,
+    /// Where it was read from (for messages).
+    #[serde(skip)]
+    pub source: String,
+}
+
+impl VehicleFile {
+    /// Parses and validates TOML text; `source` names the file in errors.
+    pub fn from_toml_str(text: &str, source: &str) -> Result<Self, ModelError> {
+        let mut file: VehicleFile = toml::from_str(text)
+            .map_err(|e| ModelError::Parse { file: source.to_string(), message: one_line(&e.to_string()) })?;
+        file.source = source.to_string();
+        file.vehicle.validate(source)?;
+        validate_hydro(&file.hydrodynamics, source)?;
+        file.engines()?;
+        Ok(file)
+    }
+
+    /// Reads and validates a vehicle file.
+    pub fn from_path(path: &Path) -> Result<Self, ModelError> {
+        let source = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ModelError::Io { file: source.clone(), message: e.to_string() })?;
+        Self::from_toml_str(&text, &source)
+    }
+
+    /// The report's glider with its engines at +-0.5 m (MODEL.md section 5).
+    pub fn report() -> Self {
+        Self {
+            vehicle: Vehicle::report(),
+            hydrodynamics: QuadraticHydro::report(),
+            ballast: Some(BallastSection { fore_position: 0.5, aft_position: -0.5, capacity: 1.0 }),
+            source: "<report glider>".into(),
+        }
+    }
+
+    /// The twin engines, if the file has `[ballast]` (validated).
+    pub fn engines(&self) -> Result<Option<TwinEngines>, ModelError> {
+        let Some(b) = self.ballast else { return Ok(None) };
+        let engines = TwinEngines::new(b.fore_position, b.aft_position, b.capacity).map_err(|e| match e {
+            ballast_actuator::ActuatorError::Engine { field, value, reason } => ModelError::Invalid {
+                file: self.source.clone(),
+                field: match field {
+                    "fore_position" => "ballast.fore_position",
+                    "aft_position" => "ballast.aft_position",
+                    _ => "ballast.capacity",
+                },
+                value,
+                range: reason,
+            },
+            other => ModelError::Parse { file: self.source.clone(), message: other.to_string() },
+        })?;
+        let neutral = self.vehicle.neutral_ballast();
+        if neutral > 2.0 * b.capacity {
+            return Err(ModelError::Invalid {
+                file: self.source.clone(),
+                field: "ballast.capacity",
+                value: b.capacity,
+                range: format!(
+                    "two engines must hold the neutral ballast m - m_h - mbar = {neutral} kg: capacity >= {}",
+                    neutral / 2.0
+                ),
+            });
+        }
+        Ok(Some(engines))
+    }
+
+    /// The twin engines, or an error saying the operation needs them.
+    pub fn require_engines(&self) -> Result<TwinEngines, ModelError> {
+        self.engines()?.ok_or_else(|| ModelError::NoBallast { file: self.source.clone() })
+    }
+
+    /// The file as TOML text.
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string(self).expect("a vehicle file always serialises")
+    }
+}
+
+fn one_line(s: &str) -> String {
+    s.lines().map(str::trim).filter(|l| !l.is_empty() && *l != "|").collect::<Vec<_>>().join(" ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const REPORT: &str = include_str!("../../../params/report-glider.toml");
+
+    #[test]
+    fn shipped_file_is_the_report_glider() {
+        let f = VehicleFile::from_toml_str(REPORT, "report-glider.toml").unwrap();
+        assert_eq!(f.vehicle, Vehicle::report());
+        assert_eq!(f.hydrodynamics, QuadraticHydro::report());
+        assert_eq!(f.ballast, VehicleFile::report().ballast);
+    }
+
+    fn err(text: &str) -> String {
+        VehicleFile::from_toml_str(text, "v.toml").unwrap_err().to_string()
+    }
+
+    #[test]
+    fn bad_files_name_the_field_value_and_range() {
+        let e = err(&REPORT.replace("pitch_inertia = 12.0", "pitch_inertia = -1.0"));
+        assert!(
+            e.contains("v.toml") && e.contains("vehicle.pitch_inertia") && e.contains("-1") && e.contains("> 0"),
+            "{e}"
+        );
+        let e = err(&REPORT.replace("pitch_inertia = 12.0", "pitch_inertia = 12.0\npitch_inertai = 3.0"));
+        assert!(e.contains("pitch_inertai"), "{e}");
+        let e = err(&REPORT.replace("aft_position = -0.5", "aft_position = 0.5"));
+        assert!(e.contains("ballast.aft_position"), "{e}");
+        let e = err(&REPORT.replace("k_d0 = 2.15", "k_d0 = 0.0"));
+        assert!(e.contains("hydrodynamics.k_d0"), "{e}");
+        let e = err(&REPORT.replace("hull_mass = 40.0", "hull_mass = 45.0"));
+        assert!(e.contains("vehicle.displaced_mass"), "{e}");
+        let e = err(&REPORT.replace("capacity = 1.0", "capacity = 0.4"));
+        assert!(e.contains("ballast.capacity"), "{e}");
+        let e = err(&REPORT.replace("hull_mass = 40.0", "hull_mass = \"heavy\""));
+        assert!(e.contains("hull_mass"), "{e}");
+        let e = err(&REPORT.replace("[hydrodynamics]", "[hydro]"));
+        assert!(e.contains("v.toml"), "{e}");
+    }
+
+    #[test]
+    fn ballast_is_optional_and_gravity_defaults() {
+        let text: String = REPORT.split("[ballast]").next().unwrap().replace("gravity = 9.81", "");
+        let f = VehicleFile::from_toml_str(&text, "v.toml").unwrap();
+        assert!(f.ballast.is_none());
+        assert_eq!(f.vehicle.gravity, 9.81);
+        assert!(f.require_engines().unwrap_err().to_string().contains("[ballast]"));
+    }
+}

@@ -1,0 +1,86 @@
+//! Runs of the twin-engine glider sampled on an output grid (what `glider simulate` writes).
+use crate::integrate::{Integrator, Stats};
+use crate::twin::{NS, TwinEngineGlider};
+use crate::{HydrodynamicModel, ModelError};
+use ballast_actuator::FillTrajectory;
+use nalgebra::SVector;
+
+/// One output sample of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time [s].
+    pub t: f64,
+    /// State `x, z, theta, Omega2, v1, v3` [m, m, rad, rad/s, m/s, m/s].
+    pub state: [f64; NS],
+    /// Angle of attack atan2(v3, v1) [rad].
+    pub alpha: f64,
+    /// Speed sqrt(v1^2 + v3^2) [m/s].
+    pub speed: f64,
+    /// Fore and aft fills [kg].
+    pub fills: (f64, f64),
+}
+
+/// The times `0, h, 2h, ...` up to `t_end`, with `t_end` itself always last.
+pub fn output_grid(t_end: f64, interval: f64) -> Result<Vec<f64>, ModelError> {
+    if !(interval.is_finite() && interval > 0.0) {
+        return Err(ModelError::Infeasible {
+            field: "output_interval",
+            value: interval,
+            reason: "must be a positive time in s".into(),
+        });
+    }
+    if !(t_end.is_finite() && t_end > 0.0) {
+        return Err(ModelError::Infeasible {
+            field: "duration",
+            value: t_end,
+            reason: "must be a positive time in s".into(),
+        });
+    }
+    let n = (t_end / interval + 1e-9).floor() as usize;
+    let mut grid: Vec<f64> = (0..=n).map(|k| k as f64 * interval).collect();
+    if t_end - grid[n] > 1e-9 * t_end {
+        grid.push(t_end);
+    } else {
+        grid[n] = t_end;
+    }
+    Ok(grid)
+}
+
+/// Simulates the glider from `y0` at t = 0 under `fills` until `fills.end()`, sampling at
+/// `outputs`; the integrator restarts at every kink of the fills.
+pub fn run<I: Integrator, H: HydrodynamicModel<f64>>(
+    glider: &TwinEngineGlider<f64, H>,
+    fills: &FillTrajectory,
+    y0: &SVector<f64, NS>,
+    outputs: &[f64],
+    integrator: &I,
+) -> Result<(Vec<Sample>, Stats), ModelError> {
+    let sys = glider.system(fills);
+    let mut samples = Vec::with_capacity(outputs.len());
+    let (_, stats) = integrator.integrate(&sys, 0.0, y0, fills.end(), &fills.breakpoints(), outputs, |_, t, y| {
+        samples.push(Sample {
+            t,
+            state: (*y).into(),
+            alpha: y[5].atan2(y[4]),
+            speed: y[4].hypot(y[5]),
+            fills: fills.fills(t),
+        })
+    })?;
+    Ok((samples, stats))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_ends_at_the_duration() {
+        let g = output_grid(1.0, 0.3).unwrap();
+        assert_eq!(g.len(), 5);
+        assert_eq!(*g.last().unwrap(), 1.0);
+        let g = output_grid(250.0, 0.1).unwrap();
+        assert_eq!(g.len(), 2501);
+        assert_eq!(*g.last().unwrap(), 250.0);
+        assert!(output_grid(10.0, 0.0).is_err());
+    }
+}

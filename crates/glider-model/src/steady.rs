@@ -1,0 +1,177 @@
+//! Steady wings-level glides (Leonard & Graver 2001, eqs. 39-46; MODEL.md section 3).
+//!
+//! For a glide-path angle `xi` the angle of attack is the small root of
+//! `K_D alpha^2 + K_L tan(xi) alpha + K_D0 + K_L0 tan(xi) = 0`; then the excess mass
+//! `m0 = [-sin(xi) (K_D0 + K_D alpha^2) + cos(xi) (K_L0 + K_L alpha)] V^2 / g` and the
+//! movable-mass position that trims the moment follow.
+use crate::{ModelError, QuadraticHydro, Vehicle};
+use ballast_actuator::TwinEngines;
+
+/// How the steady glide is specified besides its angle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GlideSpec {
+    /// Speed V [m/s].
+    Speed(f64),
+    /// Excess mass m0 [kg] (positive: heavy, descends).
+    ExcessMass(f64),
+}
+
+/// A steady glide and the internal-mass configuration that holds it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteadyGlide {
+    /// Glide-path angle xi [rad] (negative: descending).
+    pub xi: f64,
+    /// Angle of attack alpha [rad].
+    pub alpha: f64,
+    /// Pitch theta = xi + alpha [rad].
+    pub theta: f64,
+    /// Speed V [m/s].
+    pub speed: f64,
+    /// Body velocity v1 = V cos(alpha) [m/s].
+    pub v1: f64,
+    /// Body velocity v3 = V sin(alpha) [m/s].
+    pub v3: f64,
+    /// Excess mass m0 [kg].
+    pub excess_mass: f64,
+    /// Variable ballast m_b = (m - m_h - mbar) + m0 [kg].
+    pub ballast_mass: f64,
+    /// Movable-mass position rP1 [m] (rP3 is the vehicle's).
+    pub rp1: f64,
+    /// Movable-mass momentum PP1 = mbar v1 [kg m/s].
+    pub pp1: f64,
+    /// Movable-mass momentum PP3 = mbar v3 [kg m/s].
+    pub pp3: f64,
+}
+
+/// The shallowest feasible glide angle [rad] in the direction of `sign` (-1 descending,
+/// +1 ascending), where the discriminant of the angle-of-attack quadratic vanishes:
+/// `K_L^2 t^2 - 4 K_L0 K_D t - 4 K_D0 K_D = 0` for `t = tan(xi)`.
+pub fn min_glide_angle(h: &QuadraticHydro, sign: f64) -> f64 {
+    let (a, b, c) = (h.k_l * h.k_l, -4.0 * h.k_l0 * h.k_d, -4.0 * h.k_d0 * h.k_d);
+    let disc = (b * b - 4.0 * a * c).max(0.0).sqrt();
+    let t = if sign < 0.0 { (-b - disc) / (2.0 * a) } else { (-b + disc) / (2.0 * a) };
+    t.atan()
+}
+
+/// The angle of attack [rad] of a steady glide at `xi` [rad], or the reason there is none.
+pub fn angle_of_attack(h: &QuadraticHydro, xi: f64) -> Result<f64, ModelError> {
+    if !(xi.is_finite() && xi.abs() < std::f64::consts::FRAC_PI_2 && xi != 0.0) {
+        return Err(ModelError::Infeasible {
+            field: "glide_angle_deg",
+            value: xi.to_degrees(),
+            reason: "a steady glide needs 0 < |xi| < 90 deg (a glider cannot glide level or vertically)".into(),
+        });
+    }
+    let t = xi.tan();
+    let direction = if xi < 0.0 { "descending" } else { "ascending" };
+    let too_shallow = || ModelError::GlideTooShallow {
+        xi_deg: xi.to_degrees(),
+        min_deg: min_glide_angle(h, xi.signum()).to_degrees().abs(),
+        direction,
+    };
+    if h.k_d == 0.0 {
+        // Linear equation K_L t alpha + K_D0 + K_L0 t = 0.
+        let alpha = -(h.k_d0 + h.k_l0 * t) / (h.k_l * t);
+        return if alpha.is_finite() { Ok(alpha) } else { Err(too_shallow()) };
+    }
+    let p = h.k_l / h.k_d * t;
+    let q = (h.k_d0 + h.k_l0 * t) / h.k_d;
+    let disc = p * p - 4.0 * q;
+    if disc < 0.0 {
+        return Err(too_shallow());
+    }
+    // Small root of alpha^2 + p alpha + q = 0 in the cancellation-free form 2q / (-p -+ sqrt).
+    let big = -p - p.signum() * disc.sqrt();
+    let alpha = if big != 0.0 { 2.0 * q / big } else { -0.5 * p };
+    Ok(alpha)
+}
+
+/// The steady glide at `xi` [rad] for the movable-mass glider (no engines).
+pub fn steady_glide(v: &Vehicle, h: &QuadraticHydro, xi: f64, spec: GlideSpec) -> Result<SteadyGlide, ModelError> {
+    let alpha = angle_of_attack(h, xi)?;
+    let (sx, cx) = xi.sin_cos();
+    // m0 g = kappa V^2.
+    let kappa = -sx * (h.k_d0 + h.k_d * alpha * alpha) + cx * (h.k_l0 + h.k_l * alpha);
+    let g = v.gravity;
+    let (speed, m0) = match spec {
+        GlideSpec::Speed(speed) => {
+            if !(speed.is_finite() && speed > 0.0) {
+                return Err(ModelError::Infeasible { field: "speed", value: speed, reason: "must be positive".into() });
+            }
+            (speed, kappa * speed * speed / g)
+        }
+        GlideSpec::ExcessMass(m0) => {
+            let v_sq = m0 * g / kappa;
+            if !(m0.is_finite() && m0 != 0.0 && v_sq > 0.0 && v_sq.is_finite()) {
+                let need = if kappa > 0.0 { "positive (heavy)" } else { "negative (light)" };
+                return Err(ModelError::Infeasible {
+                    field: "excess_mass",
+                    value: m0,
+                    reason: format!("a glide at xi = {:.4} deg needs a {need} excess mass", xi.to_degrees()),
+                });
+            }
+            (v_sq.sqrt(), m0)
+        }
+    };
+    let theta = xi + alpha;
+    let (v1, v3) = (speed * alpha.cos(), speed * alpha.sin());
+    let mbar = v.movable_mass;
+    let rp1 = -v.movable_mass_z * theta.tan()
+        + ((v.added_mass_normal - v.added_mass_axial) * v1 * v3 + (h.k_m0 + h.k_m * alpha) * speed * speed)
+            / (mbar * g * theta.cos());
+    Ok(SteadyGlide {
+        xi,
+        alpha,
+        theta,
+        speed,
+        v1,
+        v3,
+        excess_mass: m0,
+        ballast_mass: v.neutral_ballast() + m0,
+        rp1,
+        pp1: mbar * v1,
+        pp3: mbar * v3,
+    })
+}
+
+/// The engine fills `(m_bf, m_ba)` that hold a steady glide, or an error naming the engine
+/// whose fill would leave `0..=capacity`.
+pub fn twin_fills(v: &Vehicle, engines: &TwinEngines, glide: &SteadyGlide) -> Result<(f64, f64), ModelError> {
+    let (fore, aft) = engines.fills_for(glide.ballast_mass, glide.rp1, v.movable_mass);
+    for (engine, fill) in [("fore", fore), ("aft", aft)] {
+        if !(-1e-12..=engines.capacity + 1e-12).contains(&fill) {
+            return Err(ModelError::FillOutOfRange {
+                engine,
+                fill,
+                capacity: engines.capacity,
+                ballast: glide.ballast_mass,
+                rp1: glide.rp1,
+            });
+        }
+    }
+    Ok((fore.clamp(0.0, engines.capacity), aft.clamp(0.0, engines.capacity)))
+}
+
+impl SteadyGlide {
+    /// The state `x, z, theta, Omega2, v1, v3` of the twin-engine model (at the origin).
+    pub fn twin_state(&self) -> nalgebra::SVector<f64, 6> {
+        nalgebra::SVector::<f64, 6>::from([0.0, 0.0, self.theta, 0.0, self.v1, self.v3])
+    }
+
+    /// The state of the general model (at the origin) for a vehicle with `rP3 = rp3`.
+    pub fn general_state(&self, rp3: f64) -> nalgebra::SVector<f64, 11> {
+        nalgebra::SVector::<f64, 11>::from([
+            0.0,
+            0.0,
+            self.theta,
+            0.0,
+            self.v1,
+            self.v3,
+            self.rp1,
+            rp3,
+            self.pp1,
+            self.pp3,
+            self.ballast_mass,
+        ])
+    }
+}

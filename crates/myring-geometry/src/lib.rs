@@ -1,0 +1,1 @@
+//! Placeholder: this crate's implementation arrives with its issue.
