@@ -1,1 +1,36 @@
-fn main() {}
+//! `glider`: steady glides, simulation and the experiment-design and identification tools
+//! for underwater gliders. Every command explains itself with `--help`.
+use clap::{Parser, Subcommand};
+
+mod cmd;
+mod common;
+
+/// Underwater-glider dynamics, input design and parameter identification.
+#[derive(Debug, Parser)]
+#[command(name = "glider", version, about, long_about = None, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Steady glide at a given glide-path angle and speed (or excess mass), with the internal
+    /// mass configuration that holds it.
+    Steady(cmd::steady::Args),
+    /// Simulate the vertical-plane twin-engine glider under a ballast schedule, from the steady
+    /// glide; writes the trajectory as CSV.
+    Simulate(cmd::simulate::Args),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Steady(a) => cmd::steady::run(a),
+        Command::Simulate(a) => cmd::simulate::run(a),
+    };
+    if let Err(e) = result {
+        eprintln!("error: {}", common::one_line(&e));
+        std::process::exit(1);
+    }
+}

@@ -65,7 +65,7 @@ impl Dopri5 {
 
     /// The largest step allowed [s].
     pub fn with_max_step(mut self, h_max: f64) -> Result<Self, ModelError> {
-        if !(h_max > 0.0) {
+        if h_max.is_nan() || h_max <= 0.0 {
             return Err(ModelError::Infeasible { field: "h_max", value: h_max, reason: "must be positive".into() });
         }
         self.h_max = h_max;

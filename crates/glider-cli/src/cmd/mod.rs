@@ -1,0 +1,3 @@
+//! One module per subcommand: each parses its flags, calls the libraries and prints.
+pub mod simulate;
+pub mod steady;

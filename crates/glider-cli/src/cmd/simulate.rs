@@ -1,0 +1,152 @@
+//! `glider simulate`: the twin-engine glider under a ballast schedule, from the steady glide,
+//! integrated adaptively (default) or by fixed-step RK4, sampled on an output grid.
+use crate::common::{InitialGlide, ParamsArg, print_json, write_atomic};
+use anyhow::{Context, Result};
+use ballast_actuator::{FillTrajectory, Schedule};
+use glider_model::integrate::{Dopri5, Integrator, Rk4, Stats};
+use glider_model::simulate::{Sample, output_grid, run as simulate};
+use glider_model::{QuadraticHydro, TwinEngineGlider};
+use serde_json::json;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// The integrator to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Method {
+    /// Adaptive Dormand-Prince 5(4) with dense output (error-controlled).
+    Adaptive,
+    /// Classic fourth-order Runge-Kutta with a fixed step --dt.
+    Rk4,
+}
+
+/// Flags of `glider simulate`.
+#[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Example:\n  glider simulate --params params/report-glider.toml --schedule examples/pulses.csv \\\n      --duration 250 --out traj.csv\n\nCSV columns: t [s], x [m], z [m, down], theta [rad], omega2 [rad/s], v1, v3 [m/s],\nalpha [rad], speed [m/s], fore_fill, aft_fill [kg]."
+)]
+pub struct Args {
+    #[command(flatten)]
+    params: ParamsArg,
+    /// Input schedule (CSV: t_start_s,fore_cmd_kg,aft_cmd_kg,max_rate_kg_per_s). Without
+    /// it the fills that hold the initial glide are kept.
+    #[arg(long, value_name = "S.csv")]
+    schedule: Option<PathBuf>,
+    /// Duration of the run [s].
+    #[arg(long, value_name = "T")]
+    duration: f64,
+    #[command(flatten)]
+    initial: InitialGlide,
+    /// Integrator.
+    #[arg(long, value_enum, default_value_t = Method::Adaptive)]
+    integrator: Method,
+    /// Step [s]: the fixed step of RK4, or the largest step of the adaptive method.
+    #[arg(long, value_name = "H")]
+    dt: Option<f64>,
+    /// Relative tolerance of the adaptive method.
+    #[arg(long, default_value_t = 1e-8)]
+    rtol: f64,
+    /// Absolute tolerance of the adaptive method.
+    #[arg(long, default_value_t = 1e-9)]
+    atol: f64,
+    /// Interval between output rows [s].
+    #[arg(long, value_name = "DT", default_value_t = 0.1)]
+    output_interval: f64,
+    /// Trajectory CSV to write (stdout if not given).
+    #[arg(long, value_name = "traj.csv")]
+    out: Option<PathBuf>,
+    /// Print a JSON summary (final state, extremes, integrator work) on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The CSV header of a trajectory.
+pub const HEADER: &str = "t,x,z,theta,omega2,v1,v3,alpha,speed,fore_fill,aft_fill";
+
+fn to_csv(samples: &[Sample]) -> String {
+    let mut s = String::with_capacity(samples.len() * 160);
+    s.push_str(HEADER);
+    s.push('\n');
+    for r in samples {
+        let _ = write!(s, "{}", r.t);
+        for v in r.state.iter().chain([r.alpha, r.speed, r.fills.0, r.fills.1].iter()) {
+            let _ = write!(s, ",{v}");
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Runs the command.
+pub fn run(a: Args) -> Result<()> {
+    let file = a.params.load()?;
+    let engines = file.require_engines()?;
+    let (glide, fills0) = a.initial.solve(&file)?;
+    let fills0 = fills0.expect("engines present");
+    let fills = match &a.schedule {
+        Some(path) => {
+            let sched = Schedule::from_csv_path(path, engines.capacity)?;
+            FillTrajectory::new(&sched, fills0, a.duration).context("--duration")?
+        }
+        None => {
+            if !(a.duration.is_finite() && a.duration > 0.0) {
+                anyhow::bail!("--duration {}: must be a positive time in s", a.duration);
+            }
+            FillTrajectory::constant(fills0, a.duration)
+        }
+    };
+    let glider = TwinEngineGlider { vehicle: file.vehicle, engines, hydro: file.hydrodynamics };
+    let grid = output_grid(a.duration, a.output_interval)?;
+    let y0 = glide.twin_state();
+    let (samples, stats): (Vec<Sample>, Stats) = match a.integrator {
+        Method::Adaptive => {
+            let mut d = Dopri5::new(a.rtol, a.atol)?;
+            if let Some(h) = a.dt {
+                d = d.with_max_step(h)?;
+            }
+            run_with(&glider, &fills, &y0, &grid, &d)?
+        }
+        Method::Rk4 => {
+            let h = a.dt.context("--integrator rk4 needs --dt H (the fixed step in s)")?;
+            run_with(&glider, &fills, &y0, &grid, &Rk4::new(h)?)?
+        }
+    };
+    let csv = to_csv(&samples);
+    match &a.out {
+        Some(path) => write_atomic(path, csv.as_bytes())?,
+        None if !a.json => print!("{csv}"),
+        None => {}
+    }
+    if a.json {
+        let last = samples.last().context("no output samples")?;
+        let max_alpha = samples.iter().map(|s| s.alpha.abs()).fold(0.0, f64::max);
+        let max_depth = samples.iter().map(|s| s.state[1]).fold(f64::NEG_INFINITY, f64::max);
+        let min_depth = samples.iter().map(|s| s.state[1]).fold(f64::INFINITY, f64::min);
+        print_json(&json!({
+            "out": a.out.as_ref().map(|p| p.display().to_string()),
+            "rows": samples.len(),
+            "duration": a.duration,
+            "final": {
+                "t": last.t, "x": last.state[0], "z": last.state[1], "theta": last.state[2],
+                "omega2": last.state[3], "v1": last.state[4], "v3": last.state[5],
+                "fore_fill": last.fills.0, "aft_fill": last.fills.1,
+            },
+            "max_abs_alpha_deg": max_alpha.to_degrees(),
+            "depth_range": [min_depth, max_depth],
+            "integrator": {
+                "method": format!("{:?}", a.integrator).to_lowercase(),
+                "steps": stats.steps, "rejected": stats.rejected, "rhs_evals": stats.rhs_evals,
+            },
+        }))?;
+    }
+    Ok(())
+}
+
+fn run_with<I: Integrator>(
+    g: &TwinEngineGlider<f64, QuadraticHydro>,
+    fills: &FillTrajectory,
+    y0: &nalgebra::SVector<f64, 6>,
+    grid: &[f64],
+    integ: &I,
+) -> Result<(Vec<Sample>, Stats)> {
+    Ok(simulate(g, fills, y0, grid, integ)?)
+}
