@@ -3,7 +3,7 @@
 //! During a stage starting at `t_s` with command `c` and rate `r`, an engine starting from fill
 //! `f_s` follows `f(t) = f_s + sign(c - f_s) r min(t - t_s, |c - f_s| / r)`. The kinks are the
 //! stage starts and the arrival times `t_s + |c - f_s| / r` that fall inside the stage.
-use crate::{ActuatorError, Schedule};
+use crate::{ActuatorError, Schedule, Stage};
 
 /// Knot of the piecewise-linear fill: time [s], fore and aft fills [kg].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,30 +21,56 @@ pub struct FillTrajectory {
 impl FillTrajectory {
     /// Fills produced by `schedule` from the initial fills `(fore, aft)` over `[0, end]`.
     pub fn new(schedule: &Schedule, initial: (f64, f64), end: f64) -> Result<Self, ActuatorError> {
-        let cap = schedule.capacity();
+        Self::from_stages(0.0, initial, schedule.stages(), schedule.capacity(), end)
+    }
+
+    /// Fills produced by `stages` (validated, in time order, the first starting at `t0`) from
+    /// the fills `initial` at `t0`, over `[t0, end]`. This is how a continuation of a schedule
+    /// from a saved checkpoint is built.
+    pub fn from_stages(
+        t0: f64,
+        initial: (f64, f64),
+        stages: &[Stage],
+        capacity: f64,
+        end: f64,
+    ) -> Result<Self, ActuatorError> {
+        let cap = capacity;
         for (engine, v) in [("fore", initial.0), ("aft", initial.1)] {
             if !(v.is_finite() && (0.0..=cap).contains(&v)) {
                 return Err(ActuatorError::InitialFill { engine, value: v, capacity: cap });
             }
         }
-        if !(end.is_finite() && end > 0.0) {
+        if !(end.is_finite() && end > t0) {
             return Err(ActuatorError::Generator {
                 field: "duration",
-                value: end,
+                value: end - t0,
                 reason: "must be a positive time in s".into(),
             });
         }
-        let stages = schedule.stages();
-        let mut knots = vec![Knot { t: 0.0, fill: [initial.0, initial.1] }];
+        if stages.first().is_none_or(|s| (s.t_start - t0).abs() > 1e-9 * t0.abs().max(1.0)) {
+            return Err(ActuatorError::Generator {
+                field: "t_start_s",
+                value: stages.first().map_or(f64::NAN, |s| s.t_start),
+                reason: format!("the first stage must start at the trajectory start t0 = {t0} s"),
+            });
+        }
+        let mut knots = vec![Knot { t: t0, fill: [initial.0, initial.1] }];
         let mut fill = [initial.0, initial.1];
         for (k, stage) in stages.iter().enumerate() {
-            let t_s = stage.t_start;
+            let t_s = stage.t_start.max(t0);
             if t_s >= end {
                 break;
             }
             let t_e = stages.get(k + 1).map_or(end, |s| s.t_start.min(end));
             let cmd = [stage.fore_cmd, stage.aft_cmd];
             let r = stage.max_rate;
+            if !(r.is_finite() && r > 0.0) || cmd.iter().any(|c| !(0.0..=cap).contains(c)) || t_e < t_s {
+                return Err(ActuatorError::Generator {
+                    field: "stage",
+                    value: k as f64,
+                    reason: format!("invalid stage {stage:?} (commands in 0..={cap}, rate > 0, increasing times)"),
+                });
+            }
             let start = fill;
             let at = |i: usize, t: f64| {
                 let gap = cmd[i] - start[i];
@@ -74,6 +100,11 @@ impl FillTrajectory {
         Self { knots: vec![Knot { t: 0.0, fill: [fill.0, fill.1] }, Knot { t: end, fill: [fill.0, fill.1] }] }
     }
 
+    /// Start of the trajectory [s].
+    pub fn start(&self) -> f64 {
+        self.knots[0].t
+    }
+
     /// End of the trajectory [s].
     pub fn end(&self) -> f64 {
         self.knots.last().map_or(0.0, |k| k.t)
@@ -91,7 +122,7 @@ impl FillTrajectory {
 
     /// Fore and aft fills at time `t` [kg] (held constant outside `[0, end]`).
     pub fn fills(&self, t: f64) -> (f64, f64) {
-        if self.knots.len() == 1 || t <= 0.0 {
+        if self.knots.len() == 1 || t <= self.knots[0].t {
             let f = self.knots[0].fill;
             return (f[0], f[1]);
         }
@@ -107,7 +138,7 @@ impl FillTrajectory {
 
     /// Fill rates at time `t` [kg/s] (right derivative: the rate of the segment starting at `t`).
     pub fn rates(&self, t: f64) -> (f64, f64) {
-        if self.knots.len() == 1 || t < 0.0 || t >= self.end() {
+        if self.knots.len() == 1 || t < self.knots[0].t || t >= self.end() {
             return (0.0, 0.0);
         }
         let i = self.segment(t);
@@ -120,7 +151,6 @@ impl FillTrajectory {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Stage;
     use approx::assert_relative_eq;
     use proptest::prelude::*;
 
@@ -146,6 +176,19 @@ mod tests {
         assert_eq!(f.rates(185.0), (0.0, 0.0));
         let bp = f.breakpoints();
         assert!(bp.iter().any(|&t| (t - 180.0).abs() < 1e-9), "{bp:?}");
+    }
+
+    #[test]
+    fn continuation_from_a_checkpoint_matches_the_whole() {
+        let s = schedule(&[(0.0, 0.9, 0.1, 0.004), (70.0, 0.2, 0.6, 0.005), (130.0, 0.5, 0.5, 0.003)]);
+        let whole = FillTrajectory::new(&s, (0.5, 0.5), 200.0).unwrap();
+        let tail = FillTrajectory::from_stages(70.0, whole.fills(70.0), &s.stages()[1..], 1.0, 200.0).unwrap();
+        for k in 0..=130 {
+            let t = 70.0 + k as f64;
+            let (a, b) = (whole.fills(t), tail.fills(t));
+            assert!((a.0 - b.0).abs() < 1e-14 && (a.1 - b.1).abs() < 1e-14, "t = {t}");
+        }
+        assert_eq!(tail.start(), 70.0);
     }
 
     #[test]

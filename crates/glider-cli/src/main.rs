@@ -21,6 +21,9 @@ enum Command {
     /// Simulate the vertical-plane twin-engine glider under a ballast schedule, from the steady
     /// glide; writes the trajectory as CSV.
     Simulate(cmd::simulate::Args),
+    /// Fisher information of an input schedule: exact sensitivities, Cramer-Rao bounds and the
+    /// A/D/E-optimal design criteria.
+    Fisher(cmd::fisher::Args),
 }
 
 fn main() {
@@ -28,6 +31,7 @@ fn main() {
     let result = match cli.command {
         Command::Steady(a) => cmd::steady::run(a),
         Command::Simulate(a) => cmd::simulate::run(a),
+        Command::Fisher(a) => cmd::fisher::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {}", common::one_line(&e));

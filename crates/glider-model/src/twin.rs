@@ -45,18 +45,22 @@ impl<T: Scalar, H: HydrodynamicModel<T>> TwinEngineGlider<T, H> {
         let v = v_sq.sqrt();
         let alpha = v3.atan2(v1);
         let f = self.hydro.forces(alpha, v_sq, om);
-        let (sa, ca) = (v3 / v, v1 / v);
+        // sin(alpha) = v3 / V, cos(alpha) = v1 / V; reciprocals once (divisions of dual
+        // numbers are the expensive operation here).
+        let inv_v = v.recip();
+        let (sa, ca) = (v3 * inv_v, v1 * inv_v);
         let b1 = (m3 - m1) * v1 * v3 - (rp1 * pp1 + rp3 * pp3) * om - mbar * g * (rp1 * c + rp3 * s) + f.moment;
         let b2 = -m3 * v3 * om - pp3 * om - m0 * g * s + f.lift * sa - f.drag * ca;
         let b3 = m1 * v1 * om + pp1 * om + m0 * g * c - f.lift * ca - f.drag * sa;
         let a11 = p.pitch_inertia + mbar * (rp1 * rp1 + rp3 * rp3);
         let a12 = mbar * rp3;
         let a13 = -mbar * rp1;
-        let a22 = m1 + mbar;
-        let a33 = m3 + mbar;
-        let om_dot = (b1 - a12 * b2 / a22 - a13 * b3 / a33) / (a11 - a12 * a12 / a22 - a13 * a13 / a33);
-        let v1_dot = (b2 - a12 * om_dot) / a22;
-        let v3_dot = (b3 - a13 * om_dot) / a33;
+        let i22 = (m1 + mbar).recip();
+        let i33 = (m3 + mbar).recip();
+        let (c12, c13) = (a12 * i22, a13 * i33);
+        let om_dot = (b1 - c12 * b2 - c13 * b3) / (a11 - c12 * a12 - c13 * a13);
+        let v1_dot = (b2 - a12 * om_dot) * i22;
+        let v3_dot = (b3 - a13 * om_dot) * i33;
         SVector::<T, NS>::from([v1 * c + v3 * s, -v1 * s + v3 * c, om, om_dot, v1_dot, v3_dot])
     }
 

@@ -212,7 +212,7 @@ fn rk4_and_dopri5_converge_to_each_other() {
         Dopri5::new(1e-12, 1e-14).unwrap().integrate(&sys, 0.0, &y0, 250.0, &bp, &outs, |_, _, y| v.push(*y)).unwrap();
     });
     let default = collect(&|v| {
-        Dopri5::new(1e-8, 1e-8).unwrap().integrate(&sys, 0.0, &y0, 250.0, &bp, &outs, |_, _, y| v.push(*y)).unwrap();
+        Dopri5::new(1e-8, 1e-9).unwrap().integrate(&sys, 0.0, &y0, 250.0, &bp, &outs, |_, _, y| v.push(*y)).unwrap();
     });
     // Outputs (Omega2, v1, v3) and theta: relative to each output's range over the run.
     for i in 2..6 {

@@ -1,1 +1,31 @@
-//! Placeholder: this crate's implementation arrives with its issue.
+//! Exact output sensitivities of the twin-engine glider, the Fisher information of sampled
+//! outputs and the design criteria of optimal input design (MODEL.md section 6 restated in
+//! `docs/model.md`).
+//!
+//! The sensitivities `S(t) = dy/dp` of the outputs `y = (Omega2, v1, v3)` to any set of model
+//! parameters are exact: the state is carried as forward-mode dual numbers
+//! (`num_dual::DualSVec64<N>`) through the same generic right-hand side and the same adaptive
+//! integrator that simulate, whose error test covers the derivative parts. This is the
+//! variational equation integrated with the state, with no finite differences anywhere.
+//!
+//! * [`Experiment`]: the vehicle, the parameter set, the noise model and the sampling.
+//! * [`Checkpoint`]: (time, state, sensitivity, information) after a prefix of the schedule,
+//!   from which the next stage is evaluated without re-simulating the prefix.
+//! * [`FisherInfo`]: the information matrix `F = sum_k S_k^T R^-1 S_k` and its Cramer-Rao bounds.
+//! * [`DesignCriterion`]: the A-, D- and E-optimal costs, with singular information reported as
+//!   an error naming the coefficients that cannot be identified.
+#![deny(missing_docs)]
+
+mod criteria;
+mod error;
+mod experiment;
+mod fisher;
+mod noise;
+mod propagate;
+
+pub use criteria::{AOptimal, DOptimal, DesignCriterion, EOptimal, check_identifiable};
+pub use error::SensitivityError;
+pub use experiment::{Checkpoint, Experiment, SensitivitySample};
+pub use fisher::FisherInfo;
+pub use glider_model::Parameter;
+pub use noise::NoiseModel;

@@ -1,3 +1,4 @@
 //! One module per subcommand: each parses its flags, calls the libraries and prints.
+pub mod fisher;
 pub mod simulate;
 pub mod steady;

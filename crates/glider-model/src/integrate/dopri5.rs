@@ -43,6 +43,26 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
+/// `base + sum_i c_i v_i`, component by component with scalar-by-f64 products (cheap for
+/// dual numbers: no dual-by-dual multiplication).
+#[inline]
+pub(crate) fn lincomb<T: Scalar, const N: usize>(
+    base: Option<&SVector<T, N>>,
+    terms: &[(f64, &SVector<T, N>)],
+) -> SVector<T, N> {
+    SVector::from_fn(|i, _| {
+        let mut acc = match base {
+            Some(b) => b[i],
+            None => terms[0].1[i] * terms[0].0,
+        };
+        let skip = usize::from(base.is_none());
+        for (c, v) in &terms[skip..] {
+            acc += v[i] * *c;
+        }
+        acc
+    })
+}
+
 /// Adaptive Dormand-Prince 5(4).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Dopri5 {
@@ -163,41 +183,32 @@ impl Integrator for Dopri5 {
                 let remaining = b - t;
                 let last = h >= remaining * (1.0 - 1e-12);
                 let h_step = if last { remaining } else { h };
-                let hs = T::from(h_step);
-                let k2 = sys.rhs(t + C2 * h_step, &(y + k1 * (hs * A21)));
-                let k3 = sys.rhs(t + C3 * h_step, &(y + (k1 * T::from(A31) + k2 * T::from(A32)) * hs));
-                let k4 =
-                    sys.rhs(t + C4 * h_step, &(y + (k1 * T::from(A41) + k2 * T::from(A42) + k3 * T::from(A43)) * hs));
+                let hh = h_step;
+                let k2 = sys.rhs(t + C2 * hh, &lincomb(Some(&y), &[(A21 * hh, &k1)]));
+                let k3 = sys.rhs(t + C3 * hh, &lincomb(Some(&y), &[(A31 * hh, &k1), (A32 * hh, &k2)]));
+                let k4 = sys.rhs(t + C4 * hh, &lincomb(Some(&y), &[(A41 * hh, &k1), (A42 * hh, &k2), (A43 * hh, &k3)]));
                 let k5 = sys.rhs(
-                    t + C5 * h_step,
-                    &(y + (k1 * T::from(A51) + k2 * T::from(A52) + k3 * T::from(A53) + k4 * T::from(A54)) * hs),
+                    t + C5 * hh,
+                    &lincomb(Some(&y), &[(A51 * hh, &k1), (A52 * hh, &k2), (A53 * hh, &k3), (A54 * hh, &k4)]),
                 );
-                let t1 = if last { b } else { t + h_step };
+                let t1 = if last { b } else { t + hh };
                 let k6 = sys.rhs(
                     t1,
-                    &(y + (k1 * T::from(A61)
-                        + k2 * T::from(A62)
-                        + k3 * T::from(A63)
-                        + k4 * T::from(A64)
-                        + k5 * T::from(A65))
-                        * hs),
+                    &lincomb(
+                        Some(&y),
+                        &[(A61 * hh, &k1), (A62 * hh, &k2), (A63 * hh, &k3), (A64 * hh, &k4), (A65 * hh, &k5)],
+                    ),
                 );
-                let y1 = y
-                    + (k1 * T::from(A71)
-                        + k3 * T::from(A73)
-                        + k4 * T::from(A74)
-                        + k5 * T::from(A75)
-                        + k6 * T::from(A76))
-                        * hs;
+                let y1 = lincomb(
+                    Some(&y),
+                    &[(A71 * hh, &k1), (A73 * hh, &k3), (A74 * hh, &k4), (A75 * hh, &k5), (A76 * hh, &k6)],
+                );
                 let k7 = sys.rhs(t1, &y1);
                 stats.rhs_evals += 6;
-                let err_vec = (k1 * T::from(E1)
-                    + k3 * T::from(E3)
-                    + k4 * T::from(E4)
-                    + k5 * T::from(E5)
-                    + k6 * T::from(E6)
-                    + k7 * T::from(E7))
-                    * hs;
+                let err_vec = lincomb(
+                    None,
+                    &[(E1 * hh, &k1), (E3 * hh, &k3), (E4 * hh, &k4), (E5 * hh, &k5), (E6 * hh, &k6), (E7 * hh, &k7)],
+                );
                 let err = self.norm(&err_vec, &y, &y1);
                 if !err.is_finite() {
                     check_finite(t1, &y1)?;
@@ -207,15 +218,19 @@ impl Integrator for Dopri5 {
                     stats.steps += 1;
                     if next_out < outputs.len() && outputs[next_out] <= t1 {
                         let ydiff = y1 - y;
-                        let bspl = k1 * hs - ydiff;
-                        let r4 = ydiff - k7 * hs - bspl;
-                        let r5 = (k1 * T::from(D1)
-                            + k3 * T::from(D3)
-                            + k4 * T::from(D4)
-                            + k5 * T::from(D5)
-                            + k6 * T::from(D6)
-                            + k7 * T::from(D7))
-                            * hs;
+                        let bspl = lincomb(None, &[(hh, &k1), (-1.0, &ydiff)]);
+                        let r4 = lincomb(None, &[(1.0, &ydiff), (-hh, &k7), (-1.0, &bspl)]);
+                        let r5 = lincomb(
+                            None,
+                            &[
+                                (D1 * hh, &k1),
+                                (D3 * hh, &k3),
+                                (D4 * hh, &k4),
+                                (D5 * hh, &k5),
+                                (D6 * hh, &k6),
+                                (D7 * hh, &k7),
+                            ],
+                        );
                         while next_out < outputs.len() && outputs[next_out] <= t1 {
                             let to = outputs[next_out];
                             if to >= t1 {

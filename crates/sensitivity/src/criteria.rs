@@ -1,0 +1,174 @@
+//! Design criteria on the Fisher information (MODEL.md section 6, restated in docs/model.md):
+//!
+//! * A-optimal (default): `J_A = sum_i (F^-1)_ii / s_i^2`, `s_i = max(|p_i|, 1)`, the summed
+//!   squared relative Cramer-Rao bounds (absolute for parameters whose value is below 1);
+//! * D-optimal: `J_D = -ln det F`;
+//! * E-optimal: `J_E = 1 / lambda_min(F)`.
+//!
+//! All three are smaller for better experiments. A singular information matrix is an error
+//! that names the parameters that cannot be identified.
+use crate::{FisherInfo, SensitivityError};
+use nalgebra::DMatrix;
+
+/// Smallest eigenvalue ratio of the normalised information matrix below which it is singular.
+pub const SINGULAR_RATIO: f64 = 1e-12;
+
+/// A scalar cost of an information matrix: smaller is better.
+pub trait DesignCriterion: Send + Sync {
+    /// Short name (`a_optimal`, ...).
+    fn name(&self) -> &'static str;
+    /// The cost of the information `fim`.
+    fn cost(&self, fim: &FisherInfo) -> Result<f64, SensitivityError>;
+}
+
+/// A-optimal criterion with the report's scaling `s_i = max(|p_i|, 1)`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct AOptimal;
+
+/// D-optimal criterion `-ln det F`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct DOptimal;
+
+/// E-optimal criterion `1 / lambda_min(F)`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EOptimal;
+
+impl DesignCriterion for AOptimal {
+    fn name(&self) -> &'static str {
+        "a_optimal"
+    }
+    fn cost(&self, fim: &FisherInfo) -> Result<f64, SensitivityError> {
+        let c = fim.covariance()?;
+        Ok(fim.nominal.iter().enumerate().map(|(i, p)| c[(i, i)] / p.abs().max(1.0).powi(2)).sum())
+    }
+}
+
+impl DesignCriterion for DOptimal {
+    fn name(&self) -> &'static str {
+        "d_optimal"
+    }
+    fn cost(&self, fim: &FisherInfo) -> Result<f64, SensitivityError> {
+        check_identifiable(&fim.matrix, &fim.names)?;
+        // ln det F = ln det(D N D) = 2 sum ln d_i + ln det N, N normalised.
+        let d: Vec<f64> = (0..fim.matrix.nrows()).map(|i| fim.matrix[(i, i)].sqrt()).collect();
+        let n = DMatrix::from_fn(d.len(), d.len(), |i, j| fim.matrix[(i, j)] / (d[i] * d[j]));
+        let chol = n.cholesky().ok_or_else(|| SensitivityError::Singular {
+            ratio: 0.0,
+            threshold: SINGULAR_RATIO,
+            involved: fim.names.clone(),
+        })?;
+        let ln_det_n: f64 = (0..d.len()).map(|i| 2.0 * chol.l_dirty()[(i, i)].ln()).sum();
+        Ok(-(ln_det_n + d.iter().map(|x| 2.0 * x.ln()).sum::<f64>()))
+    }
+}
+
+impl DesignCriterion for EOptimal {
+    fn name(&self) -> &'static str {
+        "e_optimal"
+    }
+    fn cost(&self, fim: &FisherInfo) -> Result<f64, SensitivityError> {
+        check_identifiable(&fim.matrix, &fim.names)?;
+        let min = fim.matrix.clone().symmetric_eigenvalues().min();
+        Ok(1.0 / min)
+    }
+}
+
+/// Checks that the information matrix is numerically non-singular; otherwise the error names
+/// the parameters in the directions it cannot see.
+///
+/// The test is made on the normalised matrix `N = D^-1 F D^-1` (`D = sqrt(diag F)`), whose
+/// eigenvalues do not depend on the parameters' units: `lambda_min(N) / lambda_max(N)` below
+/// [`SINGULAR_RATIO`] is singular, and the parameters with a component above 0.1 in the
+/// corresponding eigenvectors are named. A parameter with no information at all (zero
+/// diagonal) is named directly.
+pub fn check_identifiable(f: &DMatrix<f64>, names: &[String]) -> Result<(), SensitivityError> {
+    let n = f.nrows();
+    if f.iter().any(|v| !v.is_finite()) {
+        return Err(SensitivityError::Invalid {
+            field: "information matrix",
+            value: "non-finite entries".into(),
+            reason: "the sensitivities diverged".into(),
+        });
+    }
+    let max_diag = (0..n).map(|i| f[(i, i)]).fold(0.0, f64::max);
+    let blind: Vec<String> =
+        (0..n).filter(|&i| !(f[(i, i)] > max_diag * 1e-300 && f[(i, i)] > 0.0)).map(|i| names[i].clone()).collect();
+    if !blind.is_empty() {
+        return Err(SensitivityError::Singular { ratio: 0.0, threshold: SINGULAR_RATIO, involved: blind });
+    }
+    let d: Vec<f64> = (0..n).map(|i| f[(i, i)].sqrt()).collect();
+    let norm = DMatrix::from_fn(n, n, |i, j| f[(i, j)] / (d[i] * d[j]));
+    let eig = norm.symmetric_eigen();
+    let max = eig.eigenvalues.max();
+    let ratio = eig.eigenvalues.min() / max;
+    if ratio < SINGULAR_RATIO {
+        let mut involved = Vec::new();
+        for k in 0..n {
+            if eig.eigenvalues[k] / max < SINGULAR_RATIO {
+                for i in 0..n {
+                    if eig.eigenvectors[(i, k)].abs() > 0.1 && !involved.contains(&names[i]) {
+                        involved.push(names[i].clone());
+                    }
+                }
+            }
+        }
+        return Err(SensitivityError::Singular { ratio, threshold: SINGULAR_RATIO, involved });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn fim(m: &[f64], nominal: &[f64]) -> FisherInfo {
+        let n = nominal.len();
+        FisherInfo::new(
+            (0..n).map(|i| format!("p{i}")).collect(),
+            nominal.to_vec(),
+            DMatrix::from_row_slice(n, n, m),
+            1,
+        )
+    }
+
+    /// F = [[4, 2], [2, 3]], p = (0.5, 10): F^-1 = [[3, -2], [-2, 4]] / 8, det F = 8,
+    /// eigenvalues (7 -+ sqrt 17) / 2.
+    #[test]
+    fn criteria_match_hand_computation() {
+        let f = fim(&[4.0, 2.0, 2.0, 3.0], &[0.5, 10.0]);
+        assert_relative_eq!(AOptimal.cost(&f).unwrap(), 3.0 / 8.0 + 4.0 / 8.0 / 100.0, epsilon = 1e-14);
+        assert_relative_eq!(DOptimal.cost(&f).unwrap(), -(8.0f64.ln()), epsilon = 1e-14);
+        assert_relative_eq!(EOptimal.cost(&f).unwrap(), 2.0 / (7.0 - 17f64.sqrt()), epsilon = 1e-13);
+        let sd = f.crb_sd().unwrap();
+        assert_relative_eq!(sd[0], (3.0f64 / 8.0).sqrt(), epsilon = 1e-14);
+    }
+
+    #[test]
+    fn criteria_are_invariant_to_reordering() {
+        let m = [9.0, 1.0, 2.0, 1.0, 5.0, 0.5, 2.0, 0.5, 4.0];
+        let f = fim(&m, &[0.1, 132.5, -100.0]);
+        // Permutation (2, 0, 1).
+        let perm = [2usize, 0, 1];
+        let pm: Vec<f64> = (0..9).map(|k| m[perm[k / 3] * 3 + perm[k % 3]]).collect();
+        let g = fim(&pm, &[-100.0, 0.1, 132.5]);
+        for c in [&AOptimal as &dyn DesignCriterion, &DOptimal, &EOptimal] {
+            assert_relative_eq!(c.cost(&f).unwrap(), c.cost(&g).unwrap(), max_relative = 1e-13);
+        }
+    }
+
+    #[test]
+    fn singular_information_names_the_parameters() {
+        // p1 and p2 enter only through p1 + p2: rank 2 of 3.
+        let f = fim(&[4.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 1.0, 1.0], &[1.0, 1.0, 1.0]);
+        let e = AOptimal.cost(&f).unwrap_err();
+        match &e {
+            SensitivityError::Singular { involved, .. } => assert_eq!(involved, &vec!["p1".to_string(), "p2".into()]),
+            other => panic!("{other:?}"),
+        }
+        assert!(e.to_string().contains("p1, p2"), "{e}");
+        let f = fim(&[4.0, 0.0, 0.0, 0.0], &[1.0, 1.0]);
+        let e = DOptimal.cost(&f).unwrap_err().to_string();
+        assert!(e.contains("p1 cannot be identified"), "{e}");
+    }
+}

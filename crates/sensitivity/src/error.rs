@@ -1,0 +1,45 @@
+//! Errors of the sensitivity crate.
+use glider_model::ModelError;
+use thiserror::Error;
+
+/// What can go wrong when computing sensitivities, information or criteria.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum SensitivityError {
+    /// The model or its integration failed.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// The schedule or the fills are invalid.
+    #[error(transparent)]
+    Actuator(#[from] ballast_actuator::ActuatorError),
+    /// An argument is out of range.
+    #[error("{field} = {value}: {reason}")]
+    Invalid {
+        /// The argument.
+        field: &'static str,
+        /// Its value (as text).
+        value: String,
+        /// The valid range.
+        reason: String,
+    },
+    /// The information matrix is singular or numerically rank deficient.
+    #[error(
+        "the information matrix is singular (normalised eigenvalue ratio {ratio:.3e} below {threshold:.1e}): {} cannot be identified from this input",
+        describe(.involved)
+    )]
+    Singular {
+        /// Smallest over largest eigenvalue of the normalised information matrix.
+        ratio: f64,
+        /// The threshold below which the matrix is declared singular.
+        threshold: f64,
+        /// The parameters that take part in the unidentifiable directions.
+        involved: Vec<String>,
+    },
+}
+
+fn describe(v: &[String]) -> String {
+    match v.len() {
+        0 => "some combination of the parameters".to_string(),
+        1 => v[0].clone(),
+        _ => format!("the combination of {}", v.join(", ")),
+    }
+}

@@ -1,0 +1,234 @@
+//! The experiment: vehicle, parameter set, noise, sampling; checkpoints and stage-wise
+//! accumulation of the information.
+use crate::{FisherInfo, NoiseModel, SensitivityError, propagate};
+use ballast_actuator::{FillTrajectory, Schedule, Stage, TwinEngines};
+use glider_model::integrate::Dopri5;
+use glider_model::{Parameter, QuadraticHydro, Vehicle, VehicleFile};
+use nalgebra::{DMatrix, SVector};
+
+/// The most parameters whose sensitivities are propagated at once.
+pub const MAX_PARAMETERS: usize = 14;
+
+/// A sensitivity experiment on the twin-engine glider.
+#[derive(Debug, Clone)]
+pub struct Experiment {
+    /// Mass properties.
+    pub vehicle: Vehicle,
+    /// Hydrodynamic coefficients (the nominal values of the K's).
+    pub hydro: QuadraticHydro,
+    /// The buoyancy engines.
+    pub engines: TwinEngines,
+    params: Vec<Parameter>,
+    noise: NoiseModel,
+    sample_interval: f64,
+    monitor_interval: Option<f64>,
+    integrator: Dopri5,
+}
+
+/// The state of an experiment after a prefix of its schedule: everything needed to evaluate
+/// the next stage without re-simulating the prefix.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Checkpoint {
+    /// Time [s].
+    pub t: f64,
+    /// State `x, z, theta, Omega2, v1, v3`.
+    pub state: [f64; 6],
+    /// State sensitivities d state / d p (6 x P).
+    pub sens: DMatrix<f64>,
+    /// Engine fills at `t` [kg].
+    pub fills: (f64, f64),
+    /// Information accumulated from the samples in `(0, t]` (P x P).
+    pub info: DMatrix<f64>,
+    /// Number of samples accumulated.
+    pub samples: usize,
+    /// Largest |alpha| seen so far at the observation times [rad].
+    pub max_abs_alpha: f64,
+    /// Smallest and largest depth seen so far at the observation times [m].
+    pub depth_range: (f64, f64),
+}
+
+/// The outputs and their sensitivities at one time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensitivitySample {
+    /// Time [s].
+    pub t: f64,
+    /// State `x, z, theta, Omega2, v1, v3`.
+    pub state: [f64; 6],
+    /// d(Omega2, v1, v3)/dp (3 x P).
+    pub sens: DMatrix<f64>,
+}
+
+impl Experiment {
+    /// An experiment on the six K's of the report with the default noise, 1-s samples and an
+    /// adaptive integrator at rtol 1e-8, atol 1e-9.
+    pub fn new(vehicle: Vehicle, hydro: QuadraticHydro, engines: TwinEngines) -> Self {
+        Self {
+            vehicle,
+            hydro,
+            engines,
+            params: Parameter::SIX.to_vec(),
+            noise: NoiseModel::default(),
+            sample_interval: 1.0,
+            monitor_interval: None,
+            integrator: Dopri5::new(1e-8, 1e-9).expect("valid tolerances"),
+        }
+    }
+
+    /// The experiment for a vehicle file (which must have `[ballast]`).
+    pub fn from_file(file: &VehicleFile) -> Result<Self, SensitivityError> {
+        Ok(Self::new(file.vehicle, file.hydrodynamics, file.require_engines()?))
+    }
+
+    /// Chooses the parameters (1 to 14, no repeats).
+    pub fn with_parameters(mut self, params: &[Parameter]) -> Result<Self, SensitivityError> {
+        if params.is_empty() || params.len() > MAX_PARAMETERS {
+            return Err(SensitivityError::Invalid {
+                field: "parameters",
+                value: params.len().to_string(),
+                reason: format!("choose between 1 and {MAX_PARAMETERS} parameters"),
+            });
+        }
+        for (i, p) in params.iter().enumerate() {
+            if params[..i].contains(p) {
+                return Err(SensitivityError::Invalid {
+                    field: "parameters",
+                    value: p.name().to_string(),
+                    reason: "listed twice".into(),
+                });
+            }
+        }
+        self.params = params.to_vec();
+        Ok(self)
+    }
+
+    /// Sets the noise model.
+    pub fn with_noise(mut self, noise: NoiseModel) -> Self {
+        self.noise = noise;
+        self
+    }
+
+    /// Samples every `dt` seconds, at t = dt, 2 dt, ... (t = 0 carries no information: S(0) = 0).
+    pub fn with_sample_interval(mut self, dt: f64) -> Result<Self, SensitivityError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(SensitivityError::Invalid {
+                field: "sample_interval",
+                value: dt.to_string(),
+                reason: "must be a positive time in s".into(),
+            });
+        }
+        self.sample_interval = dt;
+        Ok(self)
+    }
+
+    /// Also observes alpha and depth every `dt` seconds between samples (for constraints).
+    pub fn with_monitor_interval(mut self, dt: Option<f64>) -> Result<Self, SensitivityError> {
+        if let Some(d) = dt
+            && !(d.is_finite() && d > 0.0)
+        {
+            return Err(SensitivityError::Invalid {
+                field: "monitor_interval",
+                value: d.to_string(),
+                reason: "must be a positive time in s".into(),
+            });
+        }
+        self.monitor_interval = dt;
+        Ok(self)
+    }
+
+    /// Sets the integrator (its error test covers the sensitivities).
+    pub fn with_integrator(mut self, integrator: Dopri5) -> Self {
+        self.integrator = integrator;
+        self
+    }
+
+    /// The parameters, in order.
+    pub fn params(&self) -> &[Parameter] {
+        &self.params
+    }
+
+    /// The parameter names, in order.
+    pub fn names(&self) -> Vec<String> {
+        self.params.iter().map(|p| p.name().to_string()).collect()
+    }
+
+    /// The nominal parameter values, in order.
+    pub fn nominal(&self) -> Vec<f64> {
+        self.params.iter().map(|p| p.get(&self.vehicle, &self.hydro)).collect()
+    }
+
+    /// The noise model.
+    pub fn noise(&self) -> &NoiseModel {
+        &self.noise
+    }
+
+    /// The sample interval [s].
+    pub fn sample_interval(&self) -> f64 {
+        self.sample_interval
+    }
+
+    pub(crate) fn monitor_interval_value(&self) -> Option<f64> {
+        self.monitor_interval
+    }
+
+    pub(crate) fn integrator(&self) -> &Dopri5 {
+        &self.integrator
+    }
+
+    /// The sample times in `(t0, t_end]`: the multiples of the sample interval.
+    pub fn sample_times(&self, t0: f64, t_end: f64) -> Vec<f64> {
+        let dt = self.sample_interval;
+        let first = (t0 / dt + 1e-9).floor() as i64 + 1;
+        let last = (t_end / dt + 1e-9).floor() as i64;
+        (first..=last).map(|k| k as f64 * dt).collect()
+    }
+
+    /// The checkpoint at t = 0: state `y0`, fills `fills0`, zero sensitivity and information.
+    pub fn start(&self, y0: &SVector<f64, 6>, fills0: (f64, f64)) -> Checkpoint {
+        let p = self.params.len();
+        Checkpoint {
+            t: 0.0,
+            state: (*y0).into(),
+            sens: DMatrix::zeros(6, p),
+            fills: fills0,
+            info: DMatrix::zeros(p, p),
+            samples: 0,
+            max_abs_alpha: y0[5].atan2(y0[4]).abs(),
+            depth_range: (y0[1], y0[1]),
+        }
+    }
+
+    /// Evaluates `stages` (the first starting at `cp.t`) until `t_end` from the checkpoint,
+    /// adding the information of the samples in `(cp.t, t_end]`.
+    pub fn advance(&self, cp: &Checkpoint, stages: &[Stage], t_end: f64) -> Result<Checkpoint, SensitivityError> {
+        let fills = FillTrajectory::from_stages(cp.t, cp.fills, stages, self.engines.capacity, t_end)?;
+        let (next, _) = propagate::advance(self, cp, &fills, None)?;
+        Ok(next)
+    }
+
+    /// The information of a whole schedule from the steady state `y0` with fills `fills0`.
+    pub fn information(
+        &self,
+        schedule: &Schedule,
+        y0: &SVector<f64, 6>,
+        fills0: (f64, f64),
+        t_end: f64,
+    ) -> Result<FisherInfo, SensitivityError> {
+        let cp = self.advance(&self.start(y0, fills0), schedule.stages(), t_end)?;
+        Ok(FisherInfo::new(self.names(), self.nominal(), cp.info, cp.samples))
+    }
+
+    /// The time histories of the outputs and their sensitivities at `times` (sorted, in
+    /// `[0, t_end]`), e.g. for plots or finite-difference checks.
+    pub fn history(
+        &self,
+        schedule: &Schedule,
+        y0: &SVector<f64, 6>,
+        fills0: (f64, f64),
+        t_end: f64,
+        times: &[f64],
+    ) -> Result<Vec<SensitivitySample>, SensitivityError> {
+        let fills = FillTrajectory::new(schedule, fills0, t_end)?;
+        let (_, hist) = propagate::advance(self, &self.start(y0, fills0), &fills, Some(times))?;
+        Ok(hist)
+    }
+}

@@ -1,0 +1,200 @@
+//! The sensitivities are exact derivatives of the simulation (checked against central finite
+//! differences of independent f64 runs), the information is additive over stages, and a
+//! constant input is reported as unidentifiable.
+use ballast_actuator::{FillTrajectory, Schedule, Stage, TwinEngines};
+use glider_model::integrate::{Dopri5, Integrator};
+use glider_model::steady::{steady_glide, twin_fills};
+use glider_model::{GlideSpec, Parameter, QuadraticHydro, TwinEngineGlider, Vehicle};
+use nalgebra::SVector;
+use proptest::prelude::*;
+use sensitivity::{AOptimal, DesignCriterion, Experiment, SensitivityError};
+
+fn initial(v: &Vehicle, h: &QuadraticHydro, engines: &TwinEngines) -> (SVector<f64, 6>, (f64, f64)) {
+    let s = steady_glide(v, h, (-30f64).to_radians(), GlideSpec::Speed(0.4)).unwrap();
+    (s.twin_state(), twin_fills(v, engines, &s).unwrap())
+}
+
+fn outputs(
+    v: &Vehicle,
+    h: &QuadraticHydro,
+    e: &TwinEngines,
+    fills: &FillTrajectory,
+    y0: &SVector<f64, 6>,
+    t: &[f64],
+) -> Vec<[f64; 3]> {
+    let g = TwinEngineGlider { vehicle: *v, engines: *e, hydro: *h };
+    let mut out = Vec::new();
+    Dopri5::new(1e-12, 1e-14)
+        .unwrap()
+        .integrate(&g.system(fills), 0.0, y0, fills.end(), &fills.breakpoints(), t, |_, _, y| {
+            out.push([y[3], y[4], y[5]])
+        })
+        .unwrap();
+    out
+}
+
+fn schedule(f0: (f64, f64), stages: &[(f64, f64, f64, f64)]) -> (Schedule, f64) {
+    let mut t = 0.0;
+    let mut rows = Vec::new();
+    for &(dur, df, da, rate) in stages {
+        rows.push(Stage {
+            t_start: t,
+            fore_cmd: (f0.0 + df).clamp(0.0, 1.0),
+            aft_cmd: (f0.1 + da).clamp(0.0, 1.0),
+            max_rate: rate,
+        });
+        t += dur;
+    }
+    (Schedule::new(rows, 1.0, "test").unwrap(), t)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+
+    /// Sensitivities of (Omega2, v1, v3) to the six K's and to J2 and m_f3 agree with central
+    /// finite differences of the f64 simulation.
+    ///
+    /// Tolerance: 5e-6 of each column's largest |S| over the run. The finite differences use a
+    /// relative step of 1e-4 (truncation error ~1e-8 of the column) on runs at rtol 1e-12,
+    /// whose integration noise divided by the step is ~1e-8; the exact sensitivities are
+    /// integrated at rtol 1e-10 with their derivative parts in the error test. The worst
+    /// deviation observed over these cases is about 4e-7 (for J2, whose step is the largest);
+    /// a wrong or missing term in the model's derivatives gives deviations of order one.
+    #[test]
+    fn sensitivities_match_finite_differences(
+        stages in prop::collection::vec((20.0f64..50.0, -0.3f64..0.3, -0.3f64..0.3, 0.003f64..0.006), 1..4),
+        scale in prop::collection::vec(0.8f64..1.2, 6),
+        offsets in (-0.5f64..0.5, -0.5f64..0.5),
+    ) {
+        let v = Vehicle::report();
+        let base = QuadraticHydro::report();
+        let h = QuadraticHydro {
+            k_l0: offsets.0, k_l: base.k_l * scale[0], k_d0: base.k_d0 * scale[1], k_d: base.k_d * scale[2],
+            k_m0: offsets.1, k_m: base.k_m * scale[3], k_omega2: 0.0,
+        };
+        let v = Vehicle { pitch_inertia: v.pitch_inertia * scale[4], added_mass_normal: v.added_mass_normal * scale[5], ..v };
+        let engines = TwinEngines::new(0.5, -0.5, 1.0).unwrap();
+        let Ok(s) = steady_glide(&v, &h, (-30f64).to_radians(), GlideSpec::Speed(0.4)) else { return Ok(()) };
+        let Ok(f0) = twin_fills(&v, &engines, &s) else { return Ok(()) };
+        let y0 = s.twin_state();
+        let (sched, t_end) = schedule(f0, &stages);
+        let params = [Parameter::KL0, Parameter::KL, Parameter::KD0, Parameter::KD, Parameter::KM0, Parameter::KM,
+                      Parameter::PitchInertia, Parameter::AddedMassNormal];
+        let exp = Experiment::new(v, h, engines)
+            .with_parameters(&params).unwrap()
+            .with_integrator(Dopri5::new(1e-10, 1e-12).unwrap());
+        let times: Vec<f64> = (1..=(t_end as usize)).map(|k| k as f64).collect();
+        let hist = exp.history(&sched, &y0, f0, t_end, &times).unwrap();
+        let fills = FillTrajectory::new(&sched, f0, t_end).unwrap();
+        for (j, p) in params.iter().enumerate() {
+            let step = 1e-4 * p.get(&v, &h).abs().max(1.0);
+            let (mut vp, mut hp) = (v, h);
+            *p.slot(&mut vp, &mut hp) += step;
+            let (mut vm, mut hm) = (v, h);
+            *p.slot(&mut vm, &mut hm) -= step;
+            let yp = outputs(&vp, &hp, &engines, &fills, &y0, &times);
+            let ym = outputs(&vm, &hm, &engines, &fills, &y0, &times);
+            let col_max = hist.iter().map(|s| (0..3).map(|r| s.sens[(r, j)].abs()).fold(0.0, f64::max)).fold(0.0, f64::max);
+            for (k, s) in hist.iter().enumerate() {
+                for r in 0..3 {
+                    let fd = (yp[k][r] - ym[k][r]) / (2.0 * step);
+                    let ad = s.sens[(r, j)];
+                    prop_assert!((ad - fd).abs() <= 5e-6 * col_max + 1e-12,
+                        "{p} output {r} t = {}: exact {ad:e}, finite difference {fd:e}, column max {col_max:e}", s.t);
+                }
+            }
+        }
+    }
+}
+
+fn report_experiment() -> (Experiment, Schedule, SVector<f64, 6>, (f64, f64)) {
+    let (v, h) = (Vehicle::report(), QuadraticHydro::report());
+    let engines = TwinEngines::new(0.5, -0.5, 1.0).unwrap();
+    let (y0, f0) = initial(&v, &h, &engines);
+    let (sched, _) = schedule(
+        f0,
+        &[(60.0, -0.3, 0.3, 0.004), (50.0, 0.2, -0.2, 0.006), (60.0, -0.1, 0.1, 0.003), (80.0, 0.1, 0.1, 0.005)],
+    );
+    (Experiment::new(v, h, engines), sched, y0, f0)
+}
+
+/// F is symmetric and positive semi-definite.
+#[test]
+fn information_is_symmetric_psd() {
+    let (exp, sched, y0, f0) = report_experiment();
+    let f = exp.information(&sched, &y0, f0, 250.0).unwrap();
+    assert_eq!(f.samples, 250);
+    let m = &f.matrix;
+    for i in 0..6 {
+        for j in 0..6 {
+            assert_eq!(m[(i, j)], m[(j, i)]);
+        }
+    }
+    let eig = m.clone().symmetric_eigenvalues();
+    assert!(eig.min() >= -1e-12 * eig.max(), "{eig}");
+}
+
+/// The information of a schedule equals the sum over its stages computed from checkpoints.
+#[test]
+fn information_is_additive_over_stages_from_checkpoints() {
+    let (exp, sched, y0, f0) = report_experiment();
+    let whole = exp.information(&sched, &y0, f0, 250.0).unwrap();
+    let stages = sched.stages();
+    let mut cp = exp.start(&y0, f0);
+    let mut parts = Vec::new();
+    for k in 0..stages.len() {
+        let end = stages.get(k + 1).map_or(250.0, |s| s.t_start);
+        let next = exp.advance(&cp, &stages[k..=k], end).unwrap();
+        parts.push(&next.info - &cp.info);
+        cp = next;
+    }
+    assert_eq!(cp.samples, whole.samples);
+    let sum = parts.iter().fold(nalgebra::DMatrix::zeros(6, 6), |a, b| a + b);
+    // Stage-wise and whole runs take different step sequences: agreement to the integrator's accuracy.
+    let rel = (&sum - &whole.matrix).norm() / whole.matrix.norm();
+    assert!(rel < 1e-6, "relative difference {rel:e}");
+    for p in &parts {
+        let eig = p.clone().symmetric_eigenvalues();
+        assert!(eig.min() >= -1e-9 * eig.max());
+    }
+}
+
+/// Reordering the parameters permutes F and leaves the criteria unchanged.
+#[test]
+fn parameter_order_does_not_matter() {
+    let (exp, sched, y0, f0) = report_experiment();
+    let f = exp.information(&sched, &y0, f0, 250.0).unwrap();
+    let order = [Parameter::KM, Parameter::KD0, Parameter::KL, Parameter::KM0, Parameter::KL0, Parameter::KD];
+    let g = exp.clone().with_parameters(&order).unwrap().information(&sched, &y0, f0, 250.0).unwrap();
+    for (a, pa) in order.iter().enumerate() {
+        for (b, pb) in order.iter().enumerate() {
+            let (i, j) = (
+                Parameter::SIX.iter().position(|p| p == pa).unwrap(),
+                Parameter::SIX.iter().position(|p| p == pb).unwrap(),
+            );
+            assert!(
+                (g.matrix[(a, b)] - f.matrix[(i, j)]).abs()
+                    <= 1e-9 * f.matrix[(i, j)].abs().max(f.matrix.norm() * 1e-6)
+            );
+        }
+    }
+    assert!((AOptimal.cost(&f).unwrap() - AOptimal.cost(&g).unwrap()).abs() < 1e-8 * AOptimal.cost(&f).unwrap());
+}
+
+/// Holding the trim fills at one angle of attack alpha0, K_L and K_L0 (likewise the D and M
+/// pairs) enter the linearised motion only as K_L0 + K_L alpha0: F has rank 3 and the
+/// coefficients are named.
+#[test]
+fn constant_input_is_unidentifiable() {
+    let (exp, _, y0, f0) = report_experiment();
+    let (sched, _) = schedule(f0, &[(250.0, 0.0, 0.0, 0.004)]);
+    let f = exp.information(&sched, &y0, f0, 250.0).unwrap();
+    match AOptimal.cost(&f) {
+        Err(SensitivityError::Singular { involved, .. }) => {
+            for name in ["k_l0", "k_l", "k_d0", "k_d", "k_m0", "k_m"] {
+                assert!(involved.iter().any(|n| n == name), "{name} not in {involved:?}");
+            }
+        }
+        other => panic!("expected a singular matrix, got {other:?}"),
+    }
+}
