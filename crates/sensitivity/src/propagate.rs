@@ -108,9 +108,6 @@ fn advance_n<const N: usize>(
             });
         }
     })?;
-    if std::env::var("SENS_STATS").is_ok() {
-        eprintln!("{stats:?}");
-    }
     let mut total = cp.info.clone();
     for a in 0..p {
         for b in a..p {
