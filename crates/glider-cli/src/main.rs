@@ -24,6 +24,9 @@ enum Command {
     /// Fisher information of an input schedule: exact sensitivities, Cramer-Rao bounds and the
     /// A/D/E-optimal design criteria.
     Fisher(cmd::fisher::Args),
+    /// Optimal input design (dynamic programming over stages + gradient refinement) and the
+    /// conventional baseline; writes both schedules.
+    Design(cmd::design::Args),
 }
 
 fn main() {
@@ -32,6 +35,7 @@ fn main() {
         Command::Steady(a) => cmd::steady::run(a),
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Fisher(a) => cmd::fisher::run(a),
+        Command::Design(a) => cmd::design::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {}", common::one_line(&e));

@@ -26,12 +26,13 @@ pub struct TwinEngineGlider<T, H> {
 }
 
 impl<T: Scalar, H: HydrodynamicModel<T>> TwinEngineGlider<T, H> {
-    /// The right-hand side for the fills `(m_bf, m_ba)` [kg].
-    pub fn rhs(&self, y: &SVector<T, NS>, fills: (f64, f64)) -> SVector<T, NS> {
+    /// The right-hand side for the fills `(m_bf, m_ba)` [kg] (of the scalar type, so that the
+    /// fills themselves may carry derivatives with respect to design variables).
+    pub fn rhs(&self, y: &SVector<T, NS>, fills: (T, T)) -> SVector<T, NS> {
         let p = &self.vehicle;
         let (theta, om, v1, v3) = (y[2], y[3], y[4], y[5]);
         let mbar = p.movable_mass;
-        let eq = self.engines.equivalent(T::from(fills.0), T::from(fills.1), mbar);
+        let eq = self.engines.equivalent(fills.0, fills.1, mbar);
         let (mb, rp1, rp3) = (eq.ballast, eq.rp1, p.movable_mass_z);
         let ms = p.hull_mass + mb;
         let m1 = ms + p.added_mass_axial;
@@ -64,22 +65,41 @@ impl<T: Scalar, H: HydrodynamicModel<T>> TwinEngineGlider<T, H> {
         SVector::<T, NS>::from([v1 * c + v3 * s, -v1 * s + v3 * c, om, om_dot, v1_dot, v3_dot])
     }
 
-    /// The ODE system of this glider driven by a fill trajectory.
-    pub fn system<'a>(&'a self, fills: &'a FillTrajectory) -> TwinSystem<'a, T, H> {
+    /// The ODE system of this glider driven by a source of fills.
+    pub fn system<'a, F: FillSource<T>>(&'a self, fills: &'a F) -> TwinSystem<'a, T, H, F> {
         TwinSystem { glider: self, fills }
     }
 }
 
-/// A twin-engine glider driven by a fill trajectory, as an [`OdeSystem`].
-#[derive(Debug, Clone, Copy)]
-pub struct TwinSystem<'a, T, H> {
-    glider: &'a TwinEngineGlider<T, H>,
-    fills: &'a FillTrajectory,
+/// Engine fills as functions of time, with the kinks the integrators must stop at.
+pub trait FillSource<T> {
+    /// Fore and aft fills at `t` [kg].
+    fn fills_at(&self, t: f64) -> (T, T);
+    /// The kinks, increasing.
+    fn kinks(&self) -> Vec<f64>;
 }
 
-impl<T: Scalar, H: HydrodynamicModel<T>> OdeSystem<T, NS> for TwinSystem<'_, T, H> {
+impl<T: Scalar> FillSource<T> for FillTrajectory {
+    #[inline]
+    fn fills_at(&self, t: f64) -> (T, T) {
+        let (f, a) = self.fills(t);
+        (T::from(f), T::from(a))
+    }
+    fn kinks(&self) -> Vec<f64> {
+        self.breakpoints()
+    }
+}
+
+/// A twin-engine glider driven by a source of fills, as an [`OdeSystem`].
+#[derive(Debug, Clone, Copy)]
+pub struct TwinSystem<'a, T, H, F> {
+    glider: &'a TwinEngineGlider<T, H>,
+    fills: &'a F,
+}
+
+impl<T: Scalar, H: HydrodynamicModel<T>, F: FillSource<T>> OdeSystem<T, NS> for TwinSystem<'_, T, H, F> {
     #[inline]
     fn rhs(&self, t: f64, y: &SVector<T, NS>) -> SVector<T, NS> {
-        self.glider.rhs(y, self.fills.fills(t))
+        self.glider.rhs(y, self.fills.fills_at(t))
     }
 }

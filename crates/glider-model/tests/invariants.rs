@@ -108,7 +108,7 @@ proptest! {
         let mut hd = h.cast::<DualSVec64<1>>();
         hd.k_m = hd.k_m.derivative(0);
         let gd = TwinEngineGlider { vehicle: v.cast::<DualSVec64<1>>(), engines, hydro: hd };
-        let fd = gd.rhs(&y.map(DualSVec64::<1>::from_re), fills);
+        let fd = gd.rhs(&y.map(DualSVec64::<1>::from_re), (fills.0.into(), fills.1.into()));
         let eps = 1e-4;
         let mut hp = h;
         hp.k_m += eps;

@@ -19,6 +19,9 @@ pub trait DesignCriterion: Send + Sync {
     fn name(&self) -> &'static str;
     /// The cost of the information `fim`.
     fn cost(&self, fim: &FisherInfo) -> Result<f64, SensitivityError>;
+    /// The derivative of the cost along a change `d_fim` of the information (exact, from the
+    /// derivative of the matrix function).
+    fn derivative(&self, fim: &FisherInfo, d_fim: &DMatrix<f64>) -> Result<f64, SensitivityError>;
 }
 
 /// A-optimal criterion with the report's scaling `s_i = max(|p_i|, 1)`.
@@ -41,6 +44,12 @@ impl DesignCriterion for AOptimal {
         let c = fim.covariance()?;
         Ok(fim.nominal.iter().enumerate().map(|(i, p)| c[(i, i)] / p.abs().max(1.0).powi(2)).sum())
     }
+    /// d(F^-1) = -F^-1 dF F^-1.
+    fn derivative(&self, fim: &FisherInfo, d_fim: &DMatrix<f64>) -> Result<f64, SensitivityError> {
+        let c = fim.covariance()?;
+        let m = &c * d_fim * &c;
+        Ok(-fim.nominal.iter().enumerate().map(|(i, p)| m[(i, i)] / p.abs().max(1.0).powi(2)).sum::<f64>())
+    }
 }
 
 impl DesignCriterion for DOptimal {
@@ -60,6 +69,11 @@ impl DesignCriterion for DOptimal {
         let ln_det_n: f64 = (0..d.len()).map(|i| 2.0 * chol.l_dirty()[(i, i)].ln()).sum();
         Ok(-(ln_det_n + d.iter().map(|x| 2.0 * x.ln()).sum::<f64>()))
     }
+    /// d ln det F = tr(F^-1 dF).
+    fn derivative(&self, fim: &FisherInfo, d_fim: &DMatrix<f64>) -> Result<f64, SensitivityError> {
+        let c = fim.covariance()?;
+        Ok(-(&c * d_fim).trace())
+    }
 }
 
 impl DesignCriterion for EOptimal {
@@ -70,6 +84,15 @@ impl DesignCriterion for EOptimal {
         check_identifiable(&fim.matrix, &fim.names)?;
         let min = fim.matrix.clone().symmetric_eigenvalues().min();
         Ok(1.0 / min)
+    }
+    /// d lambda_min = v^T dF v for the unit eigenvector v of a simple smallest eigenvalue.
+    fn derivative(&self, fim: &FisherInfo, d_fim: &DMatrix<f64>) -> Result<f64, SensitivityError> {
+        check_identifiable(&fim.matrix, &fim.names)?;
+        let eig = fim.matrix.clone().symmetric_eigen();
+        let k = eig.eigenvalues.imin();
+        let v = eig.eigenvectors.column(k);
+        let lambda = eig.eigenvalues[k];
+        Ok(-(v.transpose() * d_fim * v)[(0, 0)] / (lambda * lambda))
     }
 }
 
@@ -142,6 +165,21 @@ mod tests {
         assert_relative_eq!(EOptimal.cost(&f).unwrap(), 2.0 / (7.0 - 17f64.sqrt()), epsilon = 1e-13);
         let sd = f.crb_sd().unwrap();
         assert_relative_eq!(sd[0], (3.0f64 / 8.0).sqrt(), epsilon = 1e-14);
+    }
+
+    /// The derivatives agree with central differences of the costs along F + h dF.
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let f = fim(&[9.0, 1.0, 2.0, 1.0, 5.0, 0.5, 2.0, 0.5, 4.0], &[0.1, 132.5, -100.0]);
+        let d = DMatrix::from_row_slice(3, 3, &[0.3, -0.2, 0.1, -0.2, 0.5, 0.05, 0.1, 0.05, -0.4]);
+        let h = 1e-6;
+        for c in [&AOptimal as &dyn DesignCriterion, &DOptimal, &EOptimal] {
+            let shifted = |s: f64| FisherInfo { matrix: &f.matrix + &d * s, ..f.clone() };
+            let fd = (c.cost(&shifted(h)).unwrap() - c.cost(&shifted(-h)).unwrap()) / (2.0 * h);
+            let exact = c.derivative(&f, &d).unwrap();
+            // Central differences: truncation ~h^2 |J'''| and round-off ~1e-16 |J| / h, both < 1e-8 here.
+            assert_relative_eq!(exact, fd, max_relative = 1e-7, epsilon = 1e-10);
+        }
     }
 
     #[test]

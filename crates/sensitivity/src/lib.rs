@@ -29,3 +29,4 @@ pub use experiment::{Checkpoint, Experiment, SensitivitySample};
 pub use fisher::FisherInfo;
 pub use glider_model::Parameter;
 pub use noise::NoiseModel;
+pub use propagate::{BaseFills, DirectionalInfo, information_directional};

@@ -1,136 +1,269 @@
 //! Propagation of the state and its sensitivities as dual numbers, and accumulation of the
-//! information at the sample times. The parameter count is a const generic of the dual type;
-//! [`advance`] dispatches a run-time parameter set onto a monomorphised size.
+//! information at the sample times.
+//!
+//! The parameter count is a const generic of the dual type; a run-time parameter set is
+//! dispatched onto a monomorphised size. The base scalar `B` of the duals is `f64` for
+//! information and `Dual64` for information *and* its derivative along a direction in the
+//! space of design variables (the fills then carry that derivative).
 use crate::{Checkpoint, Experiment, SensitivityError, SensitivitySample};
 use ballast_actuator::FillTrajectory;
-use glider_model::TwinEngineGlider;
 use glider_model::integrate::Integrator;
-use nalgebra::{DMatrix, SVector};
-use num_dual::{Derivative, DualSVec64};
+use glider_model::twin::FillSource;
+use glider_model::{Scalar, TwinEngineGlider};
+use nalgebra::{Const, DMatrix, SVector};
+use num_dual::{Derivative, Dual64, DualVec};
 
-/// Advances `cp` along `fills` to `fills.end()`. With `history`, records the outputs and
-/// sensitivities at those times instead of nothing.
+/// Engine fills of base scalar type `B`, as functions of time.
+pub trait BaseFills<B> {
+    /// Fore and aft fills at `t` [kg].
+    fn fills_at(&self, t: f64) -> (B, B);
+    /// Times of the kinks, increasing.
+    fn kinks(&self) -> Vec<f64>;
+    /// End of the run [s].
+    fn end(&self) -> f64;
+}
+
+impl BaseFills<f64> for FillTrajectory {
+    fn fills_at(&self, t: f64) -> (f64, f64) {
+        self.fills(t)
+    }
+    fn kinks(&self) -> Vec<f64> {
+        self.breakpoints()
+    }
+    fn end(&self) -> f64 {
+        FillTrajectory::end(self)
+    }
+}
+
+/// Base fills lifted to parameter duals (no parameter derivative).
+struct Lift<'a, F>(&'a F);
+
+impl<B: Scalar, const N: usize, F: BaseFills<B>> FillSource<DualVec<B, Const<N>>> for Lift<'_, F>
+where
+    DualVec<B, Const<N>>: Scalar,
+{
+    #[inline]
+    fn fills_at(&self, t: f64) -> (DualVec<B, Const<N>>, DualVec<B, Const<N>>) {
+        let (a, b) = self.0.fills_at(t);
+        (DualVec::new(a, Derivative::none()), DualVec::new(b, Derivative::none()))
+    }
+    fn kinks(&self) -> Vec<f64> {
+        self.0.kinks()
+    }
+}
+
+/// The result of one propagation.
+pub(crate) struct Run<B> {
+    /// Information added by the samples (P x P, row-major).
+    pub info: Vec<B>,
+    /// Final state.
+    pub state: [B; 6],
+    /// Final state sensitivities (6 x P, row-major).
+    pub sens: Vec<B>,
+    pub samples: usize,
+    pub max_abs_alpha: f64,
+    pub depth_range: (f64, f64),
+    pub history: Vec<SensitivitySample>,
+}
+
+/// One observation time: a sample (adds information) and/or a history point.
+#[derive(Clone, Copy)]
+struct Obs {
+    sample: bool,
+    history: Option<usize>,
+}
+
+fn observation_times(exp: &Experiment, t0: f64, t_end: f64, history: Option<&[f64]>) -> (Vec<f64>, Vec<Obs>) {
+    let mut obs: Vec<(f64, Obs)> =
+        exp.sample_times(t0, t_end).into_iter().map(|t| (t, Obs { sample: true, history: None })).collect();
+    if let Some(h) = history {
+        obs.extend(h.iter().enumerate().map(|(i, &t)| (t, Obs { sample: false, history: Some(i) })));
+    }
+    if let Some(dt) = exp.monitor_interval_value() {
+        let n = ((t_end - t0) / dt).floor() as usize;
+        obs.extend((1..=n).map(|k| (t0 + k as f64 * dt, Obs { sample: false, history: None })));
+    }
+    obs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    obs.into_iter().unzip()
+}
+
+/// Propagates from `(t0, state, sens)` along `fills` to `fills.end()`.
+pub(crate) fn run<B, F>(
+    exp: &Experiment,
+    t0: f64,
+    state: &[B; 6],
+    sens: &[B],
+    start_alpha: f64,
+    start_depth: (f64, f64),
+    fills: &F,
+    history: Option<&[f64]>,
+) -> Result<Run<B>, SensitivityError>
+where
+    B: Scalar,
+    F: BaseFills<B>,
+    DualVec<B, Const<1>>: Scalar,
+    DualVec<B, Const<2>>: Scalar,
+    DualVec<B, Const<3>>: Scalar,
+    DualVec<B, Const<4>>: Scalar,
+    DualVec<B, Const<5>>: Scalar,
+    DualVec<B, Const<6>>: Scalar,
+    DualVec<B, Const<8>>: Scalar,
+    DualVec<B, Const<14>>: Scalar,
+{
+    let a = (t0, state, sens, start_alpha, start_depth, fills, history);
+    match exp.params().len() {
+        1 => run_n::<B, 1, F>(exp, a),
+        2 => run_n::<B, 2, F>(exp, a),
+        3 => run_n::<B, 3, F>(exp, a),
+        4 => run_n::<B, 4, F>(exp, a),
+        5 => run_n::<B, 5, F>(exp, a),
+        6 => run_n::<B, 6, F>(exp, a),
+        7 | 8 => run_n::<B, 8, F>(exp, a),
+        _ => run_n::<B, 14, F>(exp, a),
+    }
+}
+
+type RunArgs<'a, B, F> = (f64, &'a [B; 6], &'a [B], f64, (f64, f64), &'a F, Option<&'a [f64]>);
+
+fn run_n<B, const N: usize, F>(exp: &Experiment, args: RunArgs<'_, B, F>) -> Result<Run<B>, SensitivityError>
+where
+    B: Scalar,
+    F: BaseFills<B>,
+    DualVec<B, Const<N>>: Scalar,
+{
+    let (t0, state, sens, start_alpha, start_depth, fills, history) = args;
+    let p = exp.params().len();
+    let zero = B::from(0.0);
+    // Parameters as duals: the j-th carries the unit derivative e_j.
+    let (mut vehicle, mut hydro) =
+        (exp.vehicle.cast::<DualVec<B, Const<N>>>(), exp.hydro.cast::<DualVec<B, Const<N>>>());
+    for (j, par) in exp.params().iter().enumerate() {
+        let slot = par.slot(&mut vehicle, &mut hydro);
+        *slot = DualVec::new(slot.re, Derivative::derivative_generic(Const::<N>, nalgebra::U1, j));
+    }
+    let glider = TwinEngineGlider { vehicle, engines: exp.engines, hydro };
+    // The state carries its sensitivities from the checkpoint.
+    let y0: SVector<DualVec<B, Const<N>>, 6> = SVector::from_fn(|i, _| {
+        let eps = SVector::<B, N>::from_fn(|j, _| if j < p { sens[i * p + j] } else { zero });
+        DualVec::new(state[i], Derivative::some(eps))
+    });
+    let t_end = fills.end();
+    let (times, obs) = observation_times(exp, t0, t_end, history);
+    let w = exp.noise().weights();
+    let mut info = vec![zero; p * p];
+    let mut samples = 0usize;
+    let mut max_alpha = start_alpha;
+    let mut depth = start_depth;
+    let mut hist = vec![None; history.map_or(0, |h| h.len())];
+    let lifted = Lift(fills);
+    let sys = glider.system(&lifted);
+    let (y1, _) = exp.integrator().integrate(&sys, t0, &y0, t_end, &fills.kinks(), &times, |k, t, y| {
+        let o = obs[k];
+        max_alpha = max_alpha.max(y[5].value().atan2(y[4].value()).abs());
+        depth = (depth.0.min(y[1].value()), depth.1.max(y[1].value()));
+        if o.sample || o.history.is_some() {
+            let rows = [part(&y[3], zero), part(&y[4], zero), part(&y[5], zero)];
+            if o.sample {
+                for (r, wr) in rows.iter().zip(w) {
+                    for a in 0..p {
+                        let ra = r[a] * wr;
+                        for b in a..p {
+                            info[a * p + b] += ra * r[b];
+                        }
+                    }
+                }
+                samples += 1;
+            }
+            if let Some(i) = o.history {
+                hist[i] = Some(SensitivitySample {
+                    t,
+                    state: std::array::from_fn(|s| y[s].value()),
+                    sens: DMatrix::from_fn(3, p, |r, c| rows[r][c].value()),
+                });
+            }
+        }
+    })?;
+    for a in 0..p {
+        for b in 0..a {
+            info[a * p + b] = info[b * p + a];
+        }
+    }
+    let mut sens1 = Vec::with_capacity(6 * p);
+    for i in 0..6 {
+        let r = part(&y1[i], zero);
+        sens1.extend_from_slice(&r[..p]);
+    }
+    Ok(Run {
+        info,
+        state: std::array::from_fn(|s| y1[s].re),
+        sens: sens1,
+        samples,
+        max_abs_alpha: max_alpha,
+        depth_range: depth,
+        history: hist.into_iter().flatten().collect(),
+    })
+}
+
+#[inline]
+fn part<B: Scalar, const N: usize>(x: &DualVec<B, Const<N>>, zero: B) -> [B; N] {
+    x.eps.0.as_ref().map_or([zero; N], |e| std::array::from_fn(|j| e[j]))
+}
+
+/// Advances a checkpoint along real-valued fills.
 pub(crate) fn advance(
     exp: &Experiment,
     cp: &Checkpoint,
     fills: &FillTrajectory,
     history: Option<&[f64]>,
 ) -> Result<(Checkpoint, Vec<SensitivitySample>), SensitivityError> {
-    match exp.params().len() {
-        1 => advance_n::<1>(exp, cp, fills, history),
-        2 => advance_n::<2>(exp, cp, fills, history),
-        3 => advance_n::<3>(exp, cp, fills, history),
-        4 => advance_n::<4>(exp, cp, fills, history),
-        5 => advance_n::<5>(exp, cp, fills, history),
-        6 => advance_n::<6>(exp, cp, fills, history),
-        7 | 8 => advance_n::<8>(exp, cp, fills, history),
-        _ => advance_n::<14>(exp, cp, fills, history),
-    }
-}
-
-/// One observation time: is it a sample (adds information), and where does it go in the history.
-#[derive(Clone, Copy)]
-struct Obs {
-    t: f64,
-    sample: bool,
-    history: Option<usize>,
-}
-
-fn observation_times(exp: &Experiment, t0: f64, t_end: f64, history: Option<&[f64]>) -> Vec<Obs> {
-    let mut obs: Vec<Obs> =
-        exp.sample_times(t0, t_end).into_iter().map(|t| Obs { t, sample: true, history: None }).collect();
-    if let Some(h) = history {
-        obs.extend(h.iter().enumerate().map(|(i, &t)| Obs { t, sample: false, history: Some(i) }));
-    }
-    if let Some(dt) = exp.monitor_interval_value() {
-        let n = ((t_end - t0) / dt).floor() as usize;
-        obs.extend((1..=n).map(|k| Obs { t: t0 + k as f64 * dt, sample: false, history: None }));
-    }
-    obs.sort_by(|a, b| a.t.total_cmp(&b.t));
-    obs
-}
-
-fn advance_n<const N: usize>(
-    exp: &Experiment,
-    cp: &Checkpoint,
-    fills: &FillTrajectory,
-    history: Option<&[f64]>,
-) -> Result<(Checkpoint, Vec<SensitivitySample>), SensitivityError> {
-    type D<const N: usize> = DualSVec64<N>;
     let p = exp.params().len();
-    // Parameters as duals: the j-th carries the unit derivative e_j.
-    let (mut vehicle, mut hydro) = (exp.vehicle.cast::<D<N>>(), exp.hydro.cast::<D<N>>());
-    for (j, par) in exp.params().iter().enumerate() {
-        let slot = par.slot(&mut vehicle, &mut hydro);
-        *slot = D::<N>::from(slot.re).derivative(j);
-    }
-    let glider = TwinEngineGlider { vehicle, engines: exp.engines, hydro };
-    // The state carries its sensitivities from the checkpoint.
-    let y0: SVector<D<N>, 6> = SVector::from_fn(|i, _| {
-        let mut eps = SVector::<f64, N>::zeros();
-        for j in 0..p {
-            eps[j] = cp.sens[(i, j)];
-        }
-        D::<N>::new(cp.state[i], Derivative::some(eps))
-    });
-    let t_end = fills.end();
-    let obs = observation_times(exp, cp.t, t_end, history);
-    let times: Vec<f64> = obs.iter().map(|o| o.t).collect();
-    let w = exp.noise().weights();
-    let mut info = [[0.0f64; N]; N];
-    let mut samples = 0usize;
-    let mut max_alpha = cp.max_abs_alpha;
-    let mut depth = cp.depth_range;
-    let mut hist = vec![None; history.map_or(0, |h| h.len())];
-    let sys = glider.system(fills);
-    let (y1, _) = exp.integrator().integrate(&sys, cp.t, &y0, t_end, &fills.breakpoints(), &times, |k, t, y| {
-        let o = obs[k];
-        max_alpha = max_alpha.max(y[5].re.atan2(y[4].re).abs());
-        depth = (depth.0.min(y[1].re), depth.1.max(y[1].re));
-        if o.sample {
-            let rows = [part(&y[3]), part(&y[4]), part(&y[5])];
-            for (r, wr) in rows.iter().zip(w) {
-                for a in 0..p {
-                    let ra = r[a] * wr;
-                    for b in a..p {
-                        info[a][b] += ra * r[b];
-                    }
-                }
-            }
-            samples += 1;
-        }
-        if let Some(i) = o.history {
-            let rows = [part(&y[3]), part(&y[4]), part(&y[5])];
-            hist[i] = Some(SensitivitySample {
-                t,
-                state: std::array::from_fn(|s| y[s].re),
-                sens: DMatrix::from_fn(3, p, |r, c| rows[r][c]),
-            });
-        }
-    })?;
-    let mut total = cp.info.clone();
-    for a in 0..p {
-        for b in a..p {
-            total[(a, b)] += info[a][b];
-            if a != b {
-                total[(b, a)] += info[a][b];
-            }
-        }
-    }
+    let sens: Vec<f64> = (0..6).flat_map(|i| (0..p).map(move |j| (i, j))).map(|(i, j)| cp.sens[(i, j)]).collect();
+    let r = run(exp, cp.t, &cp.state, &sens, cp.max_abs_alpha, cp.depth_range, fills, history)?;
     let next = Checkpoint {
-        t: t_end,
-        state: std::array::from_fn(|s| y1[s].re),
-        sens: DMatrix::from_fn(6, p, |i, j| part(&y1[i])[j]),
-        fills: fills.fills(t_end),
-        info: total,
-        samples: cp.samples + samples,
-        max_abs_alpha: max_alpha,
-        depth_range: depth,
+        t: fills.end(),
+        state: r.state,
+        sens: DMatrix::from_row_slice(6, p, &r.sens),
+        fills: fills.fills(fills.end()),
+        info: &cp.info + DMatrix::from_row_slice(p, p, &r.info),
+        samples: cp.samples + r.samples,
+        max_abs_alpha: r.max_abs_alpha,
+        depth_range: r.depth_range,
     };
-    Ok((next, hist.into_iter().flatten().collect()))
+    Ok((next, r.history))
 }
 
-#[inline]
-fn part<const N: usize>(x: &DualSVec64<N>) -> [f64; N] {
-    x.eps.0.as_ref().map_or([0.0; N], |e| std::array::from_fn(|j| e[j]))
+/// The information of a run from the state `y0` at t = 0 along fills that carry a derivative
+/// with respect to one design direction, and the derivative of the information along it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DirectionalInfo {
+    /// The information F.
+    pub info: DMatrix<f64>,
+    /// dF along the direction.
+    pub d_info: DMatrix<f64>,
+    /// Number of samples.
+    pub samples: usize,
+    /// Largest |alpha| at the observation times [rad].
+    pub max_abs_alpha: f64,
+    /// Depth range at the observation times [m].
+    pub depth_range: (f64, f64),
+}
+
+/// See [`DirectionalInfo`].
+pub fn information_directional<F: BaseFills<Dual64>>(
+    exp: &Experiment,
+    y0: &SVector<f64, 6>,
+    fills: &F,
+) -> Result<DirectionalInfo, SensitivityError> {
+    let p = exp.params().len();
+    let state: [Dual64; 6] = std::array::from_fn(|i| Dual64::from(y0[i]));
+    let sens = vec![Dual64::from(0.0); 6 * p];
+    let alpha = y0[5].atan2(y0[4]).abs();
+    let r = run(exp, 0.0, &state, &sens, alpha, (y0[1], y0[1]), fills, None)?;
+    Ok(DirectionalInfo {
+        info: DMatrix::from_fn(p, p, |a, b| r.info[a * p + b].re),
+        d_info: DMatrix::from_fn(p, p, |a, b| r.info[a * p + b].eps),
+        samples: r.samples,
+        max_abs_alpha: r.max_abs_alpha,
+        depth_range: r.depth_range,
+    })
 }

@@ -1,4 +1,5 @@
 //! One module per subcommand: each parses its flags, calls the libraries and prints.
+pub mod design;
 pub mod fisher;
 pub mod simulate;
 pub mod steady;

@@ -7,9 +7,11 @@
 use crate::{ModelError, Scalar};
 use nalgebra::SVector;
 
+mod dop853;
 mod dopri5;
 mod rk4;
 
+pub use dop853::Dop853;
 pub use dopri5::Dopri5;
 pub use rk4::Rk4;
 

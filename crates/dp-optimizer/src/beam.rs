@@ -1,0 +1,337 @@
+//! The stage-wise search (dynamic programming with a beam) and the evaluation of schedules.
+use crate::decision::{Decision, legal_decisions, schedule_of};
+use crate::{DesignConfig, DesignError, conventional, refine};
+use ballast_actuator::{Schedule, Stage};
+use glider_model::VehicleFile;
+use glider_model::integrate::Dopri5;
+use glider_model::steady::{steady_glide, twin_fills};
+use glider_model::{GlideSpec, SteadyGlide};
+use nalgebra::{DMatrix, SVector};
+use rayon::prelude::*;
+use sensitivity::{AOptimal, Checkpoint, DOptimal, DesignCriterion, EOptimal, Experiment, FisherInfo, NoiseModel};
+
+/// One stage of a result with the cost of the partial design ending there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StageRecord {
+    /// The decision.
+    pub decision: Decision,
+    /// Criterion of the information up to the end of this stage (with the weak prior).
+    pub partial_cost: f64,
+}
+
+/// A designed (or baseline) input and its evaluation at the final tolerance.
+#[derive(Debug, Clone)]
+pub struct DesignResult {
+    /// The stages (empty for the conventional input, which is not a pulse design).
+    pub stages: Vec<StageRecord>,
+    /// The schedule.
+    pub schedule: Schedule,
+    /// Total duration [s].
+    pub duration: f64,
+    /// The criterion of its information.
+    pub cost: f64,
+    /// Its information.
+    pub fim: FisherInfo,
+    /// Largest |alpha| over the run [deg] (samples and monitoring grid).
+    pub max_abs_alpha_deg: f64,
+    /// Depth range over the run [m].
+    pub depth_range: (f64, f64),
+    /// Whether every constraint holds.
+    pub constraints_ok: bool,
+    /// Cost of the design the search found, before refinement.
+    pub search_cost: f64,
+    /// Partial designs evaluated.
+    pub evaluations: usize,
+}
+
+/// A schedule evaluated at the final tolerance.
+#[derive(Debug, Clone)]
+pub struct Evaluation {
+    /// Its information.
+    pub fim: FisherInfo,
+    /// The criterion of the information.
+    pub cost: f64,
+    /// Largest |alpha| over the run [deg].
+    pub max_abs_alpha_deg: f64,
+    /// Depth range [m].
+    pub depth_range: (f64, f64),
+    /// Whether every constraint holds.
+    pub constraints_ok: bool,
+}
+
+/// The final beam: stage records and ranking cost of each partial design, best first.
+type Finalists = Vec<(Vec<StageRecord>, f64)>;
+
+impl DesignResult {
+    /// A result from its evaluation (the search cost is the evaluated cost).
+    pub fn new(stages: Vec<StageRecord>, schedule: Schedule, duration: f64, e: Evaluation, evaluations: usize) -> Self {
+        Self {
+            stages,
+            schedule,
+            duration,
+            cost: e.cost,
+            fim: e.fim,
+            max_abs_alpha_deg: e.max_abs_alpha_deg,
+            depth_range: e.depth_range,
+            constraints_ok: e.constraints_ok,
+            search_cost: e.cost,
+            evaluations,
+        }
+    }
+}
+
+/// Everything fixed during a design: vehicle, initial glide, experiments at both tolerances.
+pub(crate) struct Setup {
+    pub glide: SteadyGlide,
+    pub trim: (f64, f64),
+    pub climb: (f64, f64),
+    pub capacity: f64,
+    pub search: Experiment,
+    pub exact: Experiment,
+    pub criterion: Box<dyn DesignCriterion>,
+    pub prior: DMatrix<f64>,
+}
+
+impl Setup {
+    pub(crate) fn new(file: &VehicleFile, cfg: &DesignConfig) -> Result<Self, DesignError> {
+        let e = &cfg.experiment;
+        let engines = file.require_engines()?;
+        let xi = e.glide_angle_deg.to_radians();
+        let glide = steady_glide(&file.vehicle, &file.hydrodynamics, xi, GlideSpec::Speed(e.speed))?;
+        let trim = twin_fills(&file.vehicle, &engines, &glide)?;
+        let mirror = steady_glide(&file.vehicle, &file.hydrodynamics, -xi, GlideSpec::Speed(e.speed))?;
+        let climb = twin_fills(&file.vehicle, &engines, &mirror)?;
+        let base = Experiment::from_file(file)?
+            .with_noise(NoiseModel::new(e.noise)?)
+            .with_sample_interval(e.sample_interval_s)?
+            .with_monitor_interval(Some(cfg.constraints.monitor_interval_s))?;
+        let search = base.clone().with_integrator(Dopri5::new(cfg.search.search_rtol, cfg.search.search_rtol * 0.1)?);
+        let exact = base.with_integrator(Dopri5::new(cfg.search.final_rtol, cfg.search.final_rtol * 0.1)?);
+        let criterion = criterion_by_name(&cfg.search.criterion)?;
+        // Weak prior for ranking partial designs: prior sd of 100 s_i per parameter.
+        let nominal = search.nominal();
+        let prior = DMatrix::from_fn(nominal.len(), nominal.len(), |i, j| {
+            if i == j { 1.0 / (100.0 * nominal[i].abs().max(1.0)).powi(2) } else { 0.0 }
+        });
+        Ok(Self { glide, trim, climb, capacity: engines.capacity, search, exact, criterion, prior })
+    }
+
+    pub(crate) fn y0(&self) -> SVector<f64, 6> {
+        self.glide.twin_state()
+    }
+
+    /// The ranking cost of a partial design (information plus the weak prior).
+    fn partial_cost(&self, cp: &Checkpoint) -> f64 {
+        let f = FisherInfo::new(self.search.names(), self.search.nominal(), &cp.info + &self.prior, cp.samples);
+        self.criterion.cost(&f).unwrap_or(f64::INFINITY)
+    }
+
+    pub(crate) fn feasible(&self, cfg: &DesignConfig, max_alpha: f64, depth: (f64, f64)) -> bool {
+        let c = &cfg.constraints;
+        max_alpha.to_degrees() < c.max_abs_alpha_deg - c.alpha_margin_deg
+            && c.min_depth_m.is_none_or(|d| depth.0 >= d)
+            && c.max_depth_m.is_none_or(|d| depth.1 <= d)
+    }
+
+    /// Evaluates a whole schedule at the final tolerance.
+    pub(crate) fn evaluate(
+        &self,
+        cfg: &DesignConfig,
+        schedule: &Schedule,
+        duration: f64,
+    ) -> Result<Evaluation, DesignError> {
+        let cp = self.exact.advance(&self.exact.start(&self.y0(), self.trim), schedule.stages(), duration)?;
+        let fim = FisherInfo::new(self.exact.names(), self.exact.nominal(), cp.info, cp.samples);
+        let cost = self.criterion.cost(&fim)?;
+        let constraints_ok = self.feasible(cfg, cp.max_abs_alpha, cp.depth_range)
+            && cfg.constraints.max_duration_s.is_none_or(|d| duration <= d + 1e-9);
+        Ok(Evaluation {
+            fim,
+            cost,
+            max_abs_alpha_deg: cp.max_abs_alpha.to_degrees(),
+            depth_range: cp.depth_range,
+            constraints_ok,
+        })
+    }
+}
+
+/// The criterion of a name (`a_optimal`, `d_optimal`, `e_optimal`).
+pub(crate) fn criterion_by_name(name: &str) -> Result<Box<dyn DesignCriterion>, DesignError> {
+    match name {
+        "a_optimal" => Ok(Box::new(AOptimal)),
+        "d_optimal" => Ok(Box::new(DOptimal)),
+        "e_optimal" => Ok(Box::new(EOptimal)),
+        other => Err(DesignError::Invalid {
+            file: "<config>".into(),
+            field: "search.criterion".into(),
+            value: other.into(),
+            reason: "must be a_optimal, d_optimal or e_optimal".into(),
+        }),
+    }
+}
+
+/// A partial design in the beam.
+#[derive(Clone)]
+struct Node {
+    stages: Vec<StageRecord>,
+    cp: Checkpoint,
+    cost: f64,
+}
+
+impl Node {
+    fn duration(&self) -> f64 {
+        self.cp.t
+    }
+}
+
+/// Whether two checkpoints are the same point of the search (same fills and state).
+fn same_point(a: &Checkpoint, b: &Checkpoint) -> bool {
+    (a.fills.0 - b.fills.0).abs() < 1e-12
+        && (a.fills.1 - b.fills.1).abs() < 1e-12
+        && (a.t - b.t).abs() < 1e-9
+        && a.state.iter().zip(&b.state).all(|(x, y)| (x - y).abs() <= 1e-9 * x.abs().max(1.0))
+}
+
+/// The stage-wise beam search; returns the final beam, best first, and the evaluation count.
+pub(crate) fn search(
+    setup: &Setup,
+    cfg: &DesignConfig,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<(Finalists, usize), DesignError> {
+    let legal = legal_decisions(&cfg.grid, setup.trim, setup.capacity);
+    if legal.is_empty() {
+        return Err(DesignError::Infeasible {
+            reason: format!(
+                "every decision of the grid commands a fill outside 0..={} kg from the trim fills ({:.4}, {:.4}) kg",
+                setup.capacity, setup.trim.0, setup.trim.1
+            ),
+        });
+    }
+    let start = setup.search.start(&setup.y0(), setup.trim);
+    let mut beam = vec![Node { stages: Vec::new(), cp: start, cost: f64::INFINITY }];
+    let stages = cfg.grid.stages;
+    let total_work = legal.len() * (1 + (stages - 1) * cfg.search.beam_width);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let mut evaluations = 0;
+    for _stage in 0..stages {
+        let jobs: Vec<(usize, usize)> = (0..beam.len())
+            .flat_map(|p| (0..legal.len()).map(move |d| (p, d)))
+            .filter(|&(p, d)| {
+                cfg.constraints.max_duration_s.is_none_or(|m| beam[p].duration() + legal[d].duration <= m + 1e-9)
+            })
+            .collect();
+        evaluations += jobs.len();
+        let results: Vec<Option<Node>> = jobs
+            .par_iter()
+            .map(|&(p, d)| {
+                let parent = &beam[p];
+                let dec = legal[d];
+                let (fore, aft) = dec.commands(setup.trim);
+                let stage = Stage { t_start: parent.cp.t, fore_cmd: fore, aft_cmd: aft, max_rate: dec.rate };
+                let out = setup.search.advance(&parent.cp, &[stage], parent.cp.t + dec.duration).ok().and_then(|cp| {
+                    if !setup.feasible(cfg, cp.max_abs_alpha, cp.depth_range) {
+                        return None;
+                    }
+                    let cost = setup.partial_cost(&cp);
+                    let mut stages = parent.stages.clone();
+                    stages.push(StageRecord { decision: dec, partial_cost: cost });
+                    Some(Node { stages, cp, cost })
+                });
+                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress(n.min(total_work), total_work);
+                out
+            })
+            .collect();
+        // Rank by (cost, job order): independent of the number of threads.
+        let mut ranked: Vec<(usize, Node)> =
+            results.into_iter().enumerate().filter_map(|(i, n)| n.map(|n| (i, n))).collect();
+        ranked.sort_by(|a, b| a.1.cost.total_cmp(&b.1.cost).then(a.0.cmp(&b.0)));
+        let mut next: Vec<Node> = Vec::with_capacity(cfg.search.beam_width);
+        for (_, node) in ranked {
+            if next.len() == cfg.search.beam_width {
+                break;
+            }
+            if !next.iter().any(|kept| same_point(&kept.cp, &node.cp)) {
+                next.push(node);
+            }
+        }
+        if next.is_empty() {
+            return Err(DesignError::Infeasible {
+                reason: format!(
+                    "no continuation of stage {} keeps |alpha| < {} deg{}{}",
+                    beam[0].stages.len() + 1,
+                    cfg.constraints.max_abs_alpha_deg,
+                    cfg.constraints.min_depth_m.map_or(String::new(), |d| format!(", depth >= {d} m")),
+                    cfg.constraints.max_depth_m.map_or(String::new(), |d| format!(", depth <= {d} m")),
+                ),
+            });
+        }
+        beam = next;
+    }
+    Ok((beam.into_iter().map(|n| (n.stages, n.cost)).collect(), evaluations))
+}
+
+/// Designs the optimal input and evaluates the conventional baseline over the same duration.
+/// `progress(done, total)` is called as candidates are evaluated (from worker threads).
+pub fn design(
+    file: &VehicleFile,
+    cfg: &DesignConfig,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<(DesignResult, DesignResult), DesignError> {
+    cfg.validate("<config>")?;
+    let run = || -> Result<(DesignResult, DesignResult), DesignError> {
+        let setup = Setup::new(file, cfg)?;
+        let (finalists, evaluations) = search(&setup, cfg, progress)?;
+        // Re-evaluate the finalists at the final tolerance and without the prior.
+        let evaluated: Vec<Result<(usize, DesignResult), DesignError>> = finalists
+            .par_iter()
+            .enumerate()
+            .map(|(i, (stages, _))| {
+                let decisions: Vec<Decision> = stages.iter().map(|s| s.decision).collect();
+                let (schedule, duration) = schedule_of(&decisions, setup.trim, setup.capacity)?;
+                let e = setup.evaluate(cfg, &schedule, duration)?;
+                Ok((i, DesignResult::new(stages.clone(), schedule, duration, e, evaluations)))
+            })
+            .collect();
+        let mut best: Option<(usize, DesignResult)> = None;
+        for r in evaluated {
+            let (i, d) = r?;
+            if d.constraints_ok && best.as_ref().is_none_or(|(j, b)| d.cost < b.cost || (d.cost == b.cost && i < *j)) {
+                best = Some((i, d));
+            }
+        }
+        let (_, best) = best.ok_or_else(|| DesignError::Infeasible {
+            reason: "no finalist satisfies the constraints at the final tolerance".into(),
+        })?;
+        let optimal = if cfg.search.refine { refine(&setup, cfg, best)? } else { best };
+        let conv = conventional(
+            setup.trim,
+            setup.climb,
+            optimal.duration,
+            cfg.conventional.half_periods,
+            cfg.conventional.rate_g_per_s * 1e-3,
+            setup.capacity,
+        )?;
+        let e = setup.evaluate(cfg, &conv, optimal.duration)?;
+        let conventional = DesignResult::new(Vec::new(), conv, optimal.duration, e, 0);
+        Ok((optimal, conventional))
+    };
+    if cfg.search.threads > 0 {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(cfg.search.threads).build().map_err(|e| {
+            DesignError::Infeasible { reason: format!("cannot start {} threads: {e}", cfg.search.threads) }
+        })?;
+        pool.install(run)
+    } else {
+        run()
+    }
+}
+
+/// Evaluates any schedule for a vehicle and configuration at the final tolerance.
+pub fn evaluate_schedule(
+    file: &VehicleFile,
+    cfg: &DesignConfig,
+    schedule: &Schedule,
+    duration: f64,
+) -> Result<Evaluation, DesignError> {
+    Setup::new(file, cfg)?.evaluate(cfg, schedule, duration)
+}

@@ -1,0 +1,266 @@
+//! The design configuration (`design.toml`): grid, constraints, search, experiment and the
+//! conventional baseline. Every key is optional; the defaults are the report's.
+use crate::DesignError;
+use serde::Deserialize;
+use std::path::Path;
+
+/// The decision grid of one stage (report Fig. 6).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Grid {
+    /// Number of stages.
+    pub stages: usize,
+    /// Maximum pumping rates [g/s].
+    pub rates_g_per_s: Vec<f64>,
+    /// Command amplitudes relative to the trim fills [kg].
+    pub amplitudes_kg: Vec<f64>,
+    /// Stage times [s].
+    pub durations_s: Vec<f64>,
+}
+
+impl Default for Grid {
+    fn default() -> Self {
+        Self {
+            stages: 4,
+            rates_g_per_s: vec![3.0, 4.0, 5.0, 6.0],
+            amplitudes_kg: vec![0.1, 0.2, 0.3, 0.4, 0.5],
+            durations_s: vec![40.0, 50.0, 60.0],
+        }
+    }
+}
+
+/// Constraints every returned design satisfies.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Constraints {
+    /// Largest |angle of attack| over the run [deg].
+    pub max_abs_alpha_deg: f64,
+    /// Shallowest depth allowed [m] (z is positive down; the run starts at z = 0 m).
+    pub min_depth_m: Option<f64>,
+    /// Deepest depth allowed [m].
+    pub max_depth_m: Option<f64>,
+    /// Longest total duration [s].
+    pub max_duration_s: Option<f64>,
+    /// Interval of the monitoring grid on which alpha and depth are checked between samples [s].
+    pub monitor_interval_s: f64,
+    /// Margin kept below `max_abs_alpha_deg` on the monitoring grid [deg]: between grid points
+    /// |alpha| can exceed its sampled maximum by at most |alpha''| dt^2 / 8, about 0.006 deg for
+    /// |alpha''| < 0.35 rad/s^2 and dt = 0.05 s, so 0.01 deg keeps the limit for any re-simulation.
+    pub alpha_margin_deg: f64,
+}
+
+impl Default for Constraints {
+    fn default() -> Self {
+        Self {
+            max_abs_alpha_deg: 20.0,
+            min_depth_m: None,
+            max_depth_m: None,
+            max_duration_s: None,
+            monitor_interval_s: 0.05,
+            alpha_margin_deg: 0.01,
+        }
+    }
+}
+
+/// How the search is run.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SearchConfig {
+    /// Partial designs kept per stage.
+    pub beam_width: usize,
+    /// Design criterion: `a_optimal`, `d_optimal` or `e_optimal`.
+    pub criterion: String,
+    /// Relative tolerance of the integration during the search (final costs use `final_rtol`).
+    pub search_rtol: f64,
+    /// Relative tolerance of the final evaluation.
+    pub final_rtol: f64,
+    /// Gradient refinement after the search.
+    pub refine: bool,
+    /// Iterations of the gradient refinement.
+    pub refine_iterations: usize,
+    /// Threads (0: all cores). The result does not depend on it.
+    pub threads: usize,
+}
+
+impl Default for SearchConfig {
+    fn default() -> Self {
+        Self {
+            beam_width: 12,
+            criterion: "a_optimal".into(),
+            search_rtol: 1e-6,
+            final_rtol: 1e-8,
+            refine: true,
+            refine_iterations: 15,
+            threads: 0,
+        }
+    }
+}
+
+/// The experiment the design is for.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ExperimentConfig {
+    /// Sample interval [s].
+    pub sample_interval_s: f64,
+    /// Noise standard deviations of (Omega2, v1, v3).
+    pub noise: [f64; 3],
+    /// Initial glide-path angle [deg].
+    pub glide_angle_deg: f64,
+    /// Initial speed [m/s].
+    pub speed: f64,
+}
+
+impl Default for ExperimentConfig {
+    fn default() -> Self {
+        Self { sample_interval_s: 1.0, noise: [1e-3, 5e-3, 5e-3], glide_angle_deg: -30.0, speed: 0.4 }
+    }
+}
+
+/// The conventional baseline: a yo-yo between the dive and the climb trim.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ConventionalConfig {
+    /// Number of half periods (dive or climb) over the design's duration.
+    pub half_periods: usize,
+    /// Pumping rate [g/s].
+    pub rate_g_per_s: f64,
+}
+
+impl Default for ConventionalConfig {
+    fn default() -> Self {
+        Self { half_periods: 4, rate_g_per_s: 6.0 }
+    }
+}
+
+/// The whole `design.toml`.
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DesignConfig {
+    /// `[grid]`.
+    pub grid: Grid,
+    /// `[constraints]`.
+    pub constraints: Constraints,
+    /// `[search]`.
+    pub search: SearchConfig,
+    /// `[experiment]`.
+    pub experiment: ExperimentConfig,
+    /// `[conventional]`.
+    pub conventional: ConventionalConfig,
+}
+
+impl DesignConfig {
+    /// Parses and validates TOML text; `source` names the file in errors.
+    pub fn from_toml_str(text: &str, source: &str) -> Result<Self, DesignError> {
+        let c: DesignConfig = toml::from_str(text).map_err(|e| DesignError::Config {
+            file: source.into(),
+            message: e.to_string().lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join(" "),
+        })?;
+        c.validate(source)?;
+        Ok(c)
+    }
+
+    /// Reads a configuration file.
+    pub fn from_path(path: &Path) -> Result<Self, DesignError> {
+        let source = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| DesignError::Config { file: source.clone(), message: e.to_string() })?;
+        Self::from_toml_str(&text, &source)
+    }
+
+    /// Checks every value.
+    pub fn validate(&self, file: &str) -> Result<(), DesignError> {
+        let bad = |field: &str, value: String, reason: &str| DesignError::Invalid {
+            file: file.into(),
+            field: field.into(),
+            value,
+            reason: reason.into(),
+        };
+        let g = &self.grid;
+        if !(1..=12).contains(&g.stages) {
+            return Err(bad("grid.stages", g.stages.to_string(), "must be between 1 and 12"));
+        }
+        for (field, list) in [
+            ("grid.rates_g_per_s", &g.rates_g_per_s),
+            ("grid.amplitudes_kg", &g.amplitudes_kg),
+            ("grid.durations_s", &g.durations_s),
+        ] {
+            if list.is_empty() || list.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+                return Err(bad(field, format!("{list:?}"), "must be a non-empty list of positive numbers"));
+            }
+        }
+        let c = &self.constraints;
+        if !(c.max_abs_alpha_deg > 0.0 && c.max_abs_alpha_deg < 90.0) {
+            return Err(bad("constraints.max_abs_alpha_deg", c.max_abs_alpha_deg.to_string(), "must be in (0, 90)"));
+        }
+        if let (Some(a), Some(b)) = (c.min_depth_m, c.max_depth_m)
+            && a >= b
+        {
+            return Err(bad("constraints.min_depth_m", a.to_string(), &format!("must be below max_depth_m = {b}")));
+        }
+        if let Some(d) = c.max_duration_s
+            && !(d > 0.0)
+        {
+            return Err(bad("constraints.max_duration_s", d.to_string(), "must be positive"));
+        }
+        if !(c.alpha_margin_deg >= 0.0 && c.alpha_margin_deg < c.max_abs_alpha_deg) {
+            return Err(bad(
+                "constraints.alpha_margin_deg",
+                c.alpha_margin_deg.to_string(),
+                "must be in [0, max_abs_alpha_deg)",
+            ));
+        }
+        if !(c.monitor_interval_s > 0.0) {
+            return Err(bad("constraints.monitor_interval_s", c.monitor_interval_s.to_string(), "must be positive"));
+        }
+        let s = &self.search;
+        if s.beam_width == 0 {
+            return Err(bad("search.beam_width", "0".into(), "must be at least 1"));
+        }
+        if !["a_optimal", "d_optimal", "e_optimal"].contains(&s.criterion.as_str()) {
+            return Err(bad("search.criterion", s.criterion.clone(), "must be a_optimal, d_optimal or e_optimal"));
+        }
+        for (field, v) in [("search.search_rtol", s.search_rtol), ("search.final_rtol", s.final_rtol)] {
+            if !(v > 0.0 && v < 1e-2) {
+                return Err(bad(field, v.to_string(), "must be in (0, 1e-2)"));
+            }
+        }
+        let e = &self.experiment;
+        if !(e.sample_interval_s > 0.0) {
+            return Err(bad("experiment.sample_interval_s", e.sample_interval_s.to_string(), "must be positive"));
+        }
+        if e.noise.iter().any(|s| !(*s > 0.0 && s.is_finite())) {
+            return Err(bad("experiment.noise", format!("{:?}", e.noise), "standard deviations must be positive"));
+        }
+        let cv = &self.conventional;
+        if cv.half_periods == 0 || !(cv.rate_g_per_s > 0.0) {
+            return Err(bad("conventional", format!("{cv:?}"), "half_periods >= 1 and rate_g_per_s > 0"));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn empty_file_is_the_report_grid() {
+        let c = DesignConfig::from_toml_str("", "d.toml").unwrap();
+        assert_eq!(c, DesignConfig::default());
+        assert_eq!(c.grid.rates_g_per_s.len() * c.grid.amplitudes_kg.len() * c.grid.durations_s.len() * 4, 240);
+    }
+
+    #[test]
+    fn bad_values_are_named() {
+        let e = DesignConfig::from_toml_str("[grid]\nstages = 0\n", "d.toml").unwrap_err().to_string();
+        assert!(e.contains("d.toml") && e.contains("grid.stages"), "{e}");
+        let e = DesignConfig::from_toml_str("[grid]\nstagse = 3\n", "d.toml").unwrap_err().to_string();
+        assert!(e.contains("stagse"), "{e}");
+        let e = DesignConfig::from_toml_str("[constraints]\nmin_depth_m = 20.0\nmax_depth_m = 10.0\n", "d.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("min_depth_m"), "{e}");
+        let e = DesignConfig::from_toml_str("[search]\ncriterion = \"b_optimal\"\n", "d.toml").unwrap_err().to_string();
+        assert!(e.contains("search.criterion"), "{e}");
+    }
+}

@@ -1,0 +1,324 @@
+//! Gradient refinement of a design's continuous variables: stage times (the switching times),
+//! amplitudes and rates, with exact gradients and projection onto the bounds.
+//!
+//! The fills of a pulse design are written as functions of its variables ([`DesignFills`]);
+//! evaluated with a dual number seeded on one variable, they carry its derivative through the
+//! dual-number propagation of the sensitivities, which yields `dF/dtheta_i` exactly, and the
+//! criterion's derivative gives `dJ/dtheta_i`. The fills are continuous in time, so their kinks
+//! moving with the variables add no impulsive terms. The total duration is held fixed (the
+//! samples are at fixed times; a change of duration would add or drop a sample, a jump of the
+//! cost), so the stage times move on the plane `sum T_k = T`. Steps are projected steepest
+//! descent in variables normalised to their ranges, with backtracking; a step is accepted only
+//! if it lowers the cost and keeps every constraint, so the result is never worse than the
+//! design it started from.
+use crate::beam::{DesignResult, Setup, StageRecord};
+use crate::decision::{Decision, schedule_of};
+use crate::{DesignConfig, DesignError};
+use ballast_actuator::generators::Direction;
+use num_dual::Dual64;
+use rayon::prelude::*;
+use sensitivity::{BaseFills, FisherInfo, information_directional};
+
+/// Fills of a pulse design as functions of its continuous variables, in the scalar `B`.
+#[derive(Debug, Clone)]
+pub struct DesignFills<B> {
+    /// Per stage: start time, fills at the start, commands, rate.
+    stages: Vec<(B, [B; 2], [B; 2], B)>,
+    end: B,
+}
+
+impl<B: glider_model::Scalar> DesignFills<B> {
+    /// The fills of stages `(duration, amplitude, rate)` with the given directions from the
+    /// trim fills, which are also the reference of the commands.
+    pub fn new(vars: &[(B, B, B)], dirs: &[(Direction, Direction)], trim: (f64, f64)) -> Self {
+        let mut t = B::from(0.0);
+        let mut fill = [B::from(trim.0), B::from(trim.1)];
+        let mut stages = Vec::with_capacity(vars.len());
+        for (&(dur, amp, rate), &(df, da)) in vars.iter().zip(dirs) {
+            let cmd = [B::from(trim.0) + amp * df.sign(), B::from(trim.1) + amp * da.sign()];
+            stages.push((t, fill, cmd, rate));
+            let end = t + dur;
+            fill = [Self::ramp(fill[0], cmd[0], rate, dur), Self::ramp(fill[1], cmd[1], rate, dur)];
+            t = end;
+        }
+        Self { stages, end: t }
+    }
+
+    /// The fill after `dt` from `f` toward `c` at rate `r`.
+    #[inline]
+    fn ramp(f: B, c: B, r: B, dt: B) -> B {
+        let gap = c - f;
+        let moved = r * dt;
+        if moved.value() >= gap.value().abs() {
+            c
+        } else if gap.value() >= 0.0 {
+            f + moved
+        } else {
+            f - moved
+        }
+    }
+}
+
+impl<B: glider_model::Scalar> BaseFills<B> for DesignFills<B> {
+    fn fills_at(&self, t: f64) -> (B, B) {
+        let k = self.stages.partition_point(|s| s.0.value() <= t).max(1) - 1;
+        let (t_s, f, c, r) = self.stages[k];
+        let dt = B::from(t) - t_s;
+        (Self::ramp(f[0], c[0], r, dt), Self::ramp(f[1], c[1], r, dt))
+    }
+    fn kinks(&self) -> Vec<f64> {
+        let mut k = Vec::new();
+        for (i, (t_s, f, c, r)) in self.stages.iter().enumerate() {
+            let t_e = self.stages.get(i + 1).map_or(self.end.value(), |s| s.0.value());
+            k.push(t_s.value());
+            for e in 0..2 {
+                let ta = t_s.value() + (c[e] - f[e]).value().abs() / r.value();
+                if ta > t_s.value() && ta < t_e {
+                    k.push(ta);
+                }
+            }
+        }
+        k.push(self.end.value());
+        k.sort_by(f64::total_cmp);
+        k
+    }
+    fn end(&self) -> f64 {
+        self.end.value()
+    }
+}
+
+/// Bounds of the variables of one stage.
+#[derive(Debug, Clone, Copy)]
+struct Bounds {
+    dur: (f64, f64),
+    amp: (f64, f64),
+    rate: (f64, f64),
+}
+
+fn bounds(cfg: &DesignConfig, d: &Decision, trim: (f64, f64), capacity: f64) -> Bounds {
+    let g = &cfg.grid;
+    let lo = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+    let room = |dir: Direction, f: f64| if dir == Direction::Absorb { capacity - f } else { f };
+    let amp_hi = hi(&g.amplitudes_kg).min(room(d.fore, trim.0)).min(room(d.aft, trim.1));
+    Bounds {
+        dur: (lo(&g.durations_s), hi(&g.durations_s)),
+        amp: (lo(&g.amplitudes_kg).min(amp_hi), amp_hi),
+        rate: (lo(&g.rates_g_per_s) * 1e-3, hi(&g.rates_g_per_s) * 1e-3),
+    }
+}
+
+/// Projects the stage times onto `lo <= T_k <= hi`, `sum T_k = total` (bisection on a shift).
+fn project_durations(x: &mut [f64], b: &[Bounds], total: f64) {
+    let sum = |s: f64, x: &[f64]| -> f64 { x.iter().zip(b).map(|(v, b)| (v - s).clamp(b.dur.0, b.dur.1)).sum() };
+    let (mut lo, mut hi) = (-1e4, 1e4);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if sum(mid, x) > total { lo = mid } else { hi = mid }
+    }
+    let s = 0.5 * (lo + hi);
+    for (v, b) in x.iter_mut().zip(b) {
+        *v = (*v - s).clamp(b.dur.0, b.dur.1);
+    }
+}
+
+fn decisions_of(x: &[f64], base: &[Decision]) -> Vec<Decision> {
+    let n = base.len();
+    base.iter()
+        .enumerate()
+        .map(|(k, d)| Decision { duration: x[k], amplitude: x[n + k], rate: x[2 * n + k], ..*d })
+        .collect()
+}
+
+/// Refines `start` (a design of the search) and returns the better of the two.
+pub(crate) fn refine(setup: &Setup, cfg: &DesignConfig, start: DesignResult) -> Result<DesignResult, DesignError> {
+    let base: Vec<Decision> = start.stages.iter().map(|s| s.decision).collect();
+    let n = base.len();
+    let b: Vec<Bounds> = base.iter().map(|d| bounds(cfg, d, setup.trim, setup.capacity)).collect();
+    let dirs: Vec<(Direction, Direction)> = base.iter().map(|d| (d.fore, d.aft)).collect();
+    let total = start.duration;
+    let range = |i: usize| -> (f64, f64) {
+        let k = i % n;
+        match i / n {
+            0 => b[k].dur,
+            1 => b[k].amp,
+            _ => b[k].rate,
+        }
+    };
+    let mut x: Vec<f64> = (0..3 * n)
+        .map(|i| {
+            let d = &base[i % n];
+            [d.duration, d.amplitude, d.rate][i / n]
+        })
+        .collect();
+    let (search_cost, evaluations) = (start.search_cost, start.evaluations);
+    let mut best = start;
+    let evaluate = |x: &[f64]| -> Result<Option<(DesignResult, f64)>, DesignError> {
+        let dec = decisions_of(x, &base);
+        let (schedule, duration) = schedule_of(&dec, setup.trim, setup.capacity)?;
+        let e = setup.evaluate(cfg, &schedule, duration)?;
+        if !e.constraints_ok {
+            return Ok(None);
+        }
+        let stages = dec.iter().map(|&decision| StageRecord { decision, partial_cost: f64::NAN }).collect();
+        let cost = e.cost;
+        let mut r = DesignResult::new(stages, schedule, duration, e, evaluations);
+        r.search_cost = search_cost;
+        Ok(Some((r, cost)))
+    };
+    let mut step = 0.25;
+    for _ in 0..cfg.search.refine_iterations {
+        let g = gradient(setup, &x, &dirs, &best.fim)?;
+        // Steepest descent in variables normalised to their ranges.
+        let scaled: Vec<f64> = (0..3 * n).map(|i| g[i] * (range(i).1 - range(i).0)).collect();
+        let norm = scaled.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !(norm > 0.0 && norm.is_finite()) {
+            break;
+        }
+        let mut improved = false;
+        for _ in 0..8 {
+            let mut trial: Vec<f64> = (0..3 * n)
+                .map(|i| {
+                    let (lo, hi) = range(i);
+                    (x[i] - step * (hi - lo) * scaled[i] / norm).clamp(lo, hi)
+                })
+                .collect();
+            project_durations(&mut trial[..n], &b, total);
+            if let Some((cand, cost)) = evaluate(&trial)?
+                && cost < best.cost * (1.0 - 1e-9)
+            {
+                best = cand;
+                x = trial;
+                improved = true;
+                step = (step * 1.5).min(0.5);
+                break;
+            }
+            step *= 0.5;
+        }
+        if !improved {
+            break;
+        }
+    }
+    Ok(best)
+}
+
+/// The exact gradient dJ/dx of the cost with respect to (durations, amplitudes, rates), one
+/// dual-seeded propagation per variable (in parallel; the order of the result is fixed).
+fn gradient(
+    setup: &Setup,
+    x: &[f64],
+    dirs: &[(Direction, Direction)],
+    fim: &FisherInfo,
+) -> Result<Vec<f64>, DesignError> {
+    let n = dirs.len();
+    let y0 = setup.y0();
+    (0..3 * n)
+        .into_par_iter()
+        .map(|i| {
+            let vars: Vec<(Dual64, Dual64, Dual64)> = (0..n)
+                .map(|k| {
+                    let v = |j: usize| {
+                        let idx = j * n + k;
+                        if idx == i { Dual64::new(x[idx], 1.0) } else { Dual64::from(x[idx]) }
+                    };
+                    (v(0), v(1), v(2))
+                })
+                .collect();
+            let fills = DesignFills::new(&vars, dirs, setup.trim);
+            let d = information_directional(&setup.exact, &y0, &fills)?;
+            Ok(setup.criterion.derivative(fim, &d.d_info)?)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::DesignConfig;
+    use ballast_actuator::FillTrajectory;
+
+    fn dirs() -> Vec<(Direction, Direction)> {
+        vec![
+            (Direction::Drain, Direction::Absorb),
+            (Direction::Absorb, Direction::Drain),
+            (Direction::Drain, Direction::Drain),
+        ]
+    }
+
+    /// The design fills equal the actuator's exact fills of the same schedule.
+    #[test]
+    fn design_fills_match_the_actuator() {
+        let trim = (0.76, 0.31);
+        let vars = [(40.0, 0.2, 0.004), (55.0, 0.15, 0.006), (47.0, 0.1, 0.003)];
+        let dec: Vec<Decision> = vars
+            .iter()
+            .zip(dirs())
+            .map(|(&(duration, amplitude, rate), (fore, aft))| Decision { rate, amplitude, duration, fore, aft })
+            .collect();
+        let (sched, total) = schedule_of(&dec, trim, 1.0).unwrap();
+        let exact = FillTrajectory::new(&sched, trim, total).unwrap();
+        let f = DesignFills::<f64>::new(&vars, &dirs(), trim);
+        for k in 0..=1420 {
+            let t = k as f64 * 0.1;
+            let (a, b) = (exact.fills(t), f.fills_at(t));
+            assert!((a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-12, "t = {t}: {a:?} vs {b:?}");
+        }
+        assert_eq!(f.end(), total);
+    }
+
+    /// The exact gradient agrees with central differences of the cost.
+    #[test]
+    fn gradient_matches_finite_differences() {
+        let file = glider_model::VehicleFile::report();
+        let mut cfg = DesignConfig::default();
+        cfg.search.final_rtol = 1e-11;
+        let setup = Setup::new(&file, &cfg).unwrap();
+        let x = [40.0, 55.0, 47.0, 0.2, 0.15, 0.1, 0.004, 0.006, 0.003];
+        let base: Vec<Decision> = dirs()
+            .into_iter()
+            .map(|(fore, aft)| Decision { rate: 0.0, amplitude: 0.0, duration: 0.0, fore, aft })
+            .collect();
+        let cost = |x: &[f64]| {
+            let (s, t) = schedule_of(&decisions_of(x, &base), setup.trim, setup.capacity).unwrap();
+            let e = setup.evaluate(&cfg, &s, t).unwrap();
+            (e.fim, e.cost)
+        };
+        let (fim, _) = cost(&x);
+        let g = gradient(&setup, &x, &dirs(), &fim).unwrap();
+        // Directions: stage times moved on the plane of fixed total duration (as the
+        // refinement moves them: a change of the total would add or drop a sample), an
+        // amplitude, two rates.
+        let mut dirs_x: Vec<[f64; 9]> = Vec::new();
+        for (i, j) in [(0usize, 2usize), (1, 0)] {
+            let mut d = [0.0; 9];
+            d[i] = 1.0;
+            d[j] = -1.0;
+            dirs_x.push(d);
+        }
+        for i in [4usize, 7, 8] {
+            let mut d = [0.0; 9];
+            d[i] = 1.0;
+            dirs_x.push(d);
+        }
+        for d in dirs_x {
+            let h = d
+                .iter()
+                .zip(&x)
+                .map(|(di, xi)| if *di != 0.0 { 1e-4 * xi.abs() } else { f64::INFINITY })
+                .fold(f64::INFINITY, f64::min);
+            let xp: Vec<f64> = x.iter().zip(&d).map(|(xi, di)| xi + h * di).collect();
+            let xm: Vec<f64> = x.iter().zip(&d).map(|(xi, di)| xi - h * di).collect();
+            let fd = (cost(&xp).1 - cost(&xm).1) / (2.0 * h);
+            let exact: f64 = g.iter().zip(&d).map(|(gi, di)| gi * di).sum();
+            // Costs integrated at rtol 1e-11 (noise ~1e-10 of the cost, divided by the relative
+            // step 1e-4: ~1e-6). The cost is C1 but only piecewise C2 in the rates and stage
+            // times (an engine's arrival kink moves with them), which limits the central
+            // difference's truncation error to ~h |J''| jumps: 1e-4 relative observed at worst
+            // 2e-5.
+            assert!(
+                (exact - fd).abs() <= 1e-4 * exact.abs() + 1e-9,
+                "direction {d:?}: exact {exact} vs finite difference {fd}"
+            );
+        }
+    }
+}

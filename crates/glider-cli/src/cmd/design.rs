@@ -1,0 +1,157 @@
+//! `glider design`: the optimal input by dynamic programming over stages and gradient
+//! refinement, and the conventional yo-yo baseline over the same duration.
+use crate::common::{ParamsArg, print_json, write_atomic};
+use anyhow::Result;
+use ballast_actuator::Schedule;
+use dp_optimizer::{DesignConfig, DesignResult, design};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use serde_json::{Value, json};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// Flags of `glider design`.
+#[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Example:\n  glider design --params params/report-glider.toml --out-optimal opt.csv --out-conventional conv.csv --json\n\n\
+The configuration file (TOML; every key optional, defaults = the report's grid) has the sections\n\
+[grid] stages, rates_g_per_s, amplitudes_kg, durations_s; [constraints] max_abs_alpha_deg,\n\
+min_depth_m, max_depth_m, max_duration_s, monitor_interval_s; [search] beam_width, criterion,\n\
+search_rtol, final_rtol, refine, refine_iterations, threads; [experiment] sample_interval_s,\n\
+noise, glide_angle_deg, speed; [conventional] half_periods, rate_g_per_s.\n\
+`glider fisher` on the written schedules reproduces the reported costs."
+)]
+pub struct Args {
+    #[command(flatten)]
+    params: ParamsArg,
+    /// Design configuration (TOML). Default: the report's grid and constraints.
+    #[arg(long, value_name = "design.toml")]
+    config: Option<PathBuf>,
+    /// Where to write the optimal schedule (CSV).
+    #[arg(long, value_name = "opt.csv")]
+    out_optimal: Option<PathBuf>,
+    /// Where to write the conventional schedule (CSV).
+    #[arg(long, value_name = "conv.csv")]
+    out_conventional: Option<PathBuf>,
+    /// Print one JSON object instead of a summary.
+    #[arg(long)]
+    json: bool,
+}
+
+/// A schedule as JSON rows.
+pub fn schedule_json(s: &Schedule) -> Value {
+    Value::Array(
+        s.stages()
+            .iter()
+            .map(|st| {
+                json!({"t_start_s": st.t_start, "fore_cmd_kg": st.fore_cmd, "aft_cmd_kg": st.aft_cmd,
+                       "max_rate_kg_per_s": st.max_rate})
+            })
+            .collect(),
+    )
+}
+
+fn result_json(r: &DesignResult) -> Value {
+    json!({
+        "cost": r.cost,
+        "duration": r.duration,
+        "schedule": schedule_json(&r.schedule),
+        "max_abs_alpha_deg": r.max_abs_alpha_deg,
+        "depth_range": [r.depth_range.0, r.depth_range.1],
+        "constraints_ok": r.constraints_ok,
+        "crb_sd": r.fim.crb_sd().ok(),
+    })
+}
+
+/// Runs the command.
+pub fn run(a: Args) -> Result<()> {
+    let file = a.params.load()?;
+    let cfg = match &a.config {
+        Some(p) => DesignConfig::from_path(p)?,
+        None => DesignConfig::default(),
+    };
+    let started = Instant::now();
+    let quiet = a.json && !std::io::stdout().is_terminal();
+    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::hidden());
+    bar.set_style(
+        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} candidates, {elapsed} (eta {eta})")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    bar.set_message("designing");
+    let shown = Mutex::new(false);
+    let progress = |done: usize, total: usize| {
+        if quiet {
+            return;
+        }
+        if let Ok(mut s) = shown.lock()
+            && !*s
+            && started.elapsed().as_secs_f64() > 1.0
+        {
+            bar.set_draw_target(ProgressDrawTarget::stderr());
+            *s = true;
+        }
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    };
+    let (opt, conv) = design(&file, &cfg, &progress)?;
+    bar.finish_and_clear();
+    if let Some(p) = &a.out_optimal {
+        write_atomic(p, opt.schedule.to_csv_string().as_bytes())?;
+    }
+    if let Some(p) = &a.out_conventional {
+        write_atomic(p, conv.schedule.to_csv_string().as_bytes())?;
+    }
+    let stages: Vec<Value> = opt
+        .stages
+        .iter()
+        .map(|s| {
+            let d = &s.decision;
+            json!({"duration_s": d.duration, "amplitude_kg": d.amplitude, "rate_g_per_s": d.rate * 1e3,
+                   "fore": format!("{:?}", d.fore).to_lowercase(), "aft": format!("{:?}", d.aft).to_lowercase()})
+        })
+        .collect();
+    let out = json!({
+        "criterion": cfg.search.criterion,
+        "optimal": result_json(&opt),
+        "conventional": result_json(&conv),
+        "constraints_ok": opt.constraints_ok,
+        "max_abs_alpha_deg": opt.max_abs_alpha_deg,
+        "cost_ratio": opt.cost / conv.cost,
+        "search_cost": opt.search_cost,
+        "stages": stages,
+        "evaluations": opt.evaluations,
+        "elapsed_s": started.elapsed().as_secs_f64(),
+    });
+    if a.json {
+        return print_json(&out);
+    }
+    println!(
+        "criterion {}: optimal {:.6e}, conventional {:.6e} (ratio {:.4})",
+        cfg.search.criterion,
+        opt.cost,
+        conv.cost,
+        opt.cost / conv.cost
+    );
+    println!(
+        "duration {} s, max |alpha| {:.4} deg, constraints {}",
+        opt.duration,
+        opt.max_abs_alpha_deg,
+        if opt.constraints_ok { "ok" } else { "VIOLATED" }
+    );
+    for (k, s) in opt.stages.iter().enumerate() {
+        let d = &s.decision;
+        println!(
+            "  stage {}: {:.2} s, amplitude {:.4} kg, rate {:.3} g/s, fore {:?}, aft {:?}",
+            k + 1,
+            d.duration,
+            d.amplitude,
+            d.rate * 1e3,
+            d.fore,
+            d.aft
+        );
+    }
+    println!("{} candidates evaluated in {:.2} s", opt.evaluations, started.elapsed().as_secs_f64());
+    Ok(())
+}
