@@ -4,7 +4,7 @@ use ballast_actuator::Stage;
 use criterion::{Criterion, criterion_group, criterion_main};
 use dp_optimizer::{DesignConfig, legal_decisions};
 use glider_model::VehicleFile;
-use glider_model::integrate::Dopri5;
+use glider_model::integrate::Dop853;
 use glider_model::steady::{steady_glide, twin_fills};
 use glider_model::{GlideSpec, QuadraticHydro, Vehicle};
 use rayon::prelude::*;
@@ -22,7 +22,7 @@ fn bench(c: &mut Criterion) {
         .unwrap()
         .with_monitor_interval(Some(cfg.constraints.monitor_interval_s))
         .unwrap()
-        .with_integrator(Dopri5::new(cfg.search.search_rtol, cfg.search.search_rtol * 0.1).unwrap());
+        .with_integrator(Dop853::new(cfg.search.search_rtol, cfg.search.search_rtol * 0.1).unwrap());
     let legal = legal_decisions(&cfg.grid, trim, engines.capacity);
     let cp = exp.start(&s.twin_state(), trim);
     eprintln!("{} legal decisions per stage", legal.len());

@@ -3,7 +3,7 @@ use crate::decision::{Decision, legal_decisions, schedule_of};
 use crate::{DesignConfig, DesignError, conventional, refine};
 use ballast_actuator::{Schedule, Stage};
 use glider_model::VehicleFile;
-use glider_model::integrate::Dopri5;
+use glider_model::integrate::Dop853;
 use glider_model::steady::{steady_glide, twin_fills};
 use glider_model::{GlideSpec, SteadyGlide};
 use nalgebra::{DMatrix, SVector};
@@ -42,6 +42,8 @@ pub struct DesignResult {
     pub search_cost: f64,
     /// Partial designs evaluated.
     pub evaluations: usize,
+    /// Wall time of the search and of the refinement [s].
+    pub timings: (f64, f64),
 }
 
 /// A schedule evaluated at the final tolerance.
@@ -76,6 +78,7 @@ impl DesignResult {
             constraints_ok: e.constraints_ok,
             search_cost: e.cost,
             evaluations,
+            timings: (0.0, 0.0),
         }
     }
 }
@@ -105,8 +108,8 @@ impl Setup {
             .with_noise(NoiseModel::new(e.noise)?)
             .with_sample_interval(e.sample_interval_s)?
             .with_monitor_interval(Some(cfg.constraints.monitor_interval_s))?;
-        let search = base.clone().with_integrator(Dopri5::new(cfg.search.search_rtol, cfg.search.search_rtol * 0.1)?);
-        let exact = base.with_integrator(Dopri5::new(cfg.search.final_rtol, cfg.search.final_rtol * 0.1)?);
+        let search = base.clone().with_integrator(Dop853::new(cfg.search.search_rtol, cfg.search.search_rtol * 0.1)?);
+        let exact = base.with_integrator(Dop853::new(cfg.search.final_rtol, cfg.search.final_rtol * 0.1)?);
         let criterion = criterion_by_name(&cfg.search.criterion)?;
         // Weak prior for ranking partial designs: prior sd of 100 s_i per parameter.
         let nominal = search.nominal();
@@ -281,6 +284,7 @@ pub fn design(
     cfg.validate("<config>")?;
     let run = || -> Result<(DesignResult, DesignResult), DesignError> {
         let setup = Setup::new(file, cfg)?;
+        let clock = std::time::Instant::now();
         let (finalists, evaluations) = search(&setup, cfg, progress)?;
         // Re-evaluate the finalists at the final tolerance and without the prior.
         let evaluated: Vec<Result<(usize, DesignResult), DesignError>> = finalists
@@ -303,7 +307,9 @@ pub fn design(
         let (_, best) = best.ok_or_else(|| DesignError::Infeasible {
             reason: "no finalist satisfies the constraints at the final tolerance".into(),
         })?;
-        let optimal = if cfg.search.refine { refine(&setup, cfg, best)? } else { best };
+        let t_search = clock.elapsed().as_secs_f64();
+        let mut optimal = if cfg.search.refine { refine(&setup, cfg, best)? } else { best };
+        optimal.timings = (t_search, clock.elapsed().as_secs_f64() - t_search);
         let conv = conventional(
             setup.trim,
             setup.climb,

@@ -120,6 +120,15 @@ fn project_durations(x: &mut [f64], b: &[Bounds], total: f64) {
     for (v, b) in x.iter_mut().zip(b) {
         *v = (*v - s).clamp(b.dur.0, b.dur.1);
     }
+    // Close the sum exactly with the last stage (within its bounds), so the schedule ends on the
+    // sample grid without rounding.
+    if let Some((last, rest)) = x.split_last_mut() {
+        let r = total - rest.iter().sum::<f64>();
+        let lb = b[b.len() - 1].dur;
+        if r >= lb.0 && r <= lb.1 {
+            *last = r;
+        }
+    }
 }
 
 fn decisions_of(x: &[f64], base: &[Decision]) -> Vec<Decision> {

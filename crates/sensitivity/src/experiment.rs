@@ -2,16 +2,18 @@
 //! accumulation of the information.
 use crate::{FisherInfo, NoiseModel, SensitivityError, propagate};
 use ballast_actuator::{FillTrajectory, Schedule, Stage, TwinEngines};
-use glider_model::integrate::Dopri5;
+use glider_model::integrate::{Dop853, Integrator};
 use glider_model::{Parameter, QuadraticHydro, Vehicle, VehicleFile};
 use nalgebra::{DMatrix, SVector};
 
 /// The most parameters whose sensitivities are propagated at once.
 pub const MAX_PARAMETERS: usize = 14;
 
-/// A sensitivity experiment on the twin-engine glider.
+/// A sensitivity experiment on the twin-engine glider, integrated by `I` (by default the
+/// eighth-order Dormand-Prince method, whose high order pays at the tight tolerances exact
+/// information needs).
 #[derive(Debug, Clone)]
-pub struct Experiment {
+pub struct Experiment<I = Dop853> {
     /// Mass properties.
     pub vehicle: Vehicle,
     /// Hydrodynamic coefficients (the nominal values of the K's).
@@ -22,7 +24,7 @@ pub struct Experiment {
     noise: NoiseModel,
     sample_interval: f64,
     monitor_interval: Option<f64>,
-    integrator: Dopri5,
+    integrator: I,
 }
 
 /// The state of an experiment after a prefix of its schedule: everything needed to evaluate
@@ -58,9 +60,9 @@ pub struct SensitivitySample {
     pub sens: DMatrix<f64>,
 }
 
-impl Experiment {
-    /// An experiment on the six K's of the report with the default noise, 1-s samples and an
-    /// adaptive integrator at rtol 1e-8, atol 1e-9.
+impl Experiment<Dop853> {
+    /// An experiment on the six K's of the report with the default noise, 1-s samples and the
+    /// adaptive Dop853 integrator at rtol 1e-8, atol 1e-9.
     pub fn new(vehicle: Vehicle, hydro: QuadraticHydro, engines: TwinEngines) -> Self {
         Self {
             vehicle,
@@ -70,7 +72,7 @@ impl Experiment {
             noise: NoiseModel::default(),
             sample_interval: 1.0,
             monitor_interval: None,
-            integrator: Dopri5::new(1e-8, 1e-9).expect("valid tolerances"),
+            integrator: Dop853::new(1e-8, 1e-9).expect("valid tolerances"),
         }
     }
 
@@ -78,7 +80,9 @@ impl Experiment {
     pub fn from_file(file: &VehicleFile) -> Result<Self, SensitivityError> {
         Ok(Self::new(file.vehicle, file.hydrodynamics, file.require_engines()?))
     }
+}
 
+impl<I: Integrator> Experiment<I> {
     /// Chooses the parameters (1 to 14, no repeats).
     pub fn with_parameters(mut self, params: &[Parameter]) -> Result<Self, SensitivityError> {
         if params.is_empty() || params.len() > MAX_PARAMETERS {
@@ -135,10 +139,19 @@ impl Experiment {
         Ok(self)
     }
 
-    /// Sets the integrator (its error test covers the sensitivities).
-    pub fn with_integrator(mut self, integrator: Dopri5) -> Self {
-        self.integrator = integrator;
-        self
+    /// Sets the integrator (its error test must cover the derivative parts, as both of the
+    /// model crate's adaptive integrators do).
+    pub fn with_integrator<J: Integrator>(self, integrator: J) -> Experiment<J> {
+        Experiment {
+            vehicle: self.vehicle,
+            hydro: self.hydro,
+            engines: self.engines,
+            params: self.params,
+            noise: self.noise,
+            sample_interval: self.sample_interval,
+            monitor_interval: self.monitor_interval,
+            integrator,
+        }
     }
 
     /// The parameters, in order.
@@ -170,7 +183,7 @@ impl Experiment {
         self.monitor_interval
     }
 
-    pub(crate) fn integrator(&self) -> &Dopri5 {
+    pub(crate) fn integrator(&self) -> &I {
         &self.integrator
     }
 

@@ -73,7 +73,12 @@ struct Obs {
     history: Option<usize>,
 }
 
-fn observation_times(exp: &Experiment, t0: f64, t_end: f64, history: Option<&[f64]>) -> (Vec<f64>, Vec<Obs>) {
+fn observation_times<I: Integrator>(
+    exp: &Experiment<I>,
+    t0: f64,
+    t_end: f64,
+    history: Option<&[f64]>,
+) -> (Vec<f64>, Vec<Obs>) {
     let mut obs: Vec<(f64, Obs)> =
         exp.sample_times(t0, t_end).into_iter().map(|t| (t, Obs { sample: true, history: None })).collect();
     if let Some(h) = history {
@@ -88,8 +93,8 @@ fn observation_times(exp: &Experiment, t0: f64, t_end: f64, history: Option<&[f6
 }
 
 /// Propagates from `(t0, state, sens)` along `fills` to `fills.end()`.
-pub(crate) fn run<B, F>(
-    exp: &Experiment,
+pub(crate) fn run<B, F, I: Integrator>(
+    exp: &Experiment<I>,
     t0: f64,
     state: &[B; 6],
     sens: &[B],
@@ -112,20 +117,23 @@ where
 {
     let a = (t0, state, sens, start_alpha, start_depth, fills, history);
     match exp.params().len() {
-        1 => run_n::<B, 1, F>(exp, a),
-        2 => run_n::<B, 2, F>(exp, a),
-        3 => run_n::<B, 3, F>(exp, a),
-        4 => run_n::<B, 4, F>(exp, a),
-        5 => run_n::<B, 5, F>(exp, a),
-        6 => run_n::<B, 6, F>(exp, a),
-        7 | 8 => run_n::<B, 8, F>(exp, a),
-        _ => run_n::<B, 14, F>(exp, a),
+        1 => run_n::<B, 1, F, I>(exp, a),
+        2 => run_n::<B, 2, F, I>(exp, a),
+        3 => run_n::<B, 3, F, I>(exp, a),
+        4 => run_n::<B, 4, F, I>(exp, a),
+        5 => run_n::<B, 5, F, I>(exp, a),
+        6 => run_n::<B, 6, F, I>(exp, a),
+        7 | 8 => run_n::<B, 8, F, I>(exp, a),
+        _ => run_n::<B, 14, F, I>(exp, a),
     }
 }
 
 type RunArgs<'a, B, F> = (f64, &'a [B; 6], &'a [B], f64, (f64, f64), &'a F, Option<&'a [f64]>);
 
-fn run_n<B, const N: usize, F>(exp: &Experiment, args: RunArgs<'_, B, F>) -> Result<Run<B>, SensitivityError>
+fn run_n<B, const N: usize, F, I: Integrator>(
+    exp: &Experiment<I>,
+    args: RunArgs<'_, B, F>,
+) -> Result<Run<B>, SensitivityError>
 where
     B: Scalar,
     F: BaseFills<B>,
@@ -210,8 +218,8 @@ fn part<B: Scalar, const N: usize>(x: &DualVec<B, Const<N>>, zero: B) -> [B; N] 
 }
 
 /// Advances a checkpoint along real-valued fills.
-pub(crate) fn advance(
-    exp: &Experiment,
+pub(crate) fn advance<I: Integrator>(
+    exp: &Experiment<I>,
     cp: &Checkpoint,
     fills: &FillTrajectory,
     history: Option<&[f64]>,
@@ -249,8 +257,8 @@ pub struct DirectionalInfo {
 }
 
 /// See [`DirectionalInfo`].
-pub fn information_directional<F: BaseFills<Dual64>>(
-    exp: &Experiment,
+pub fn information_directional<F: BaseFills<Dual64>, I: Integrator>(
+    exp: &Experiment<I>,
     y0: &SVector<f64, 6>,
     fills: &F,
 ) -> Result<DirectionalInfo, SensitivityError> {

@@ -123,6 +123,8 @@ pub fn run(a: Args) -> Result<()> {
         "stages": stages,
         "evaluations": opt.evaluations,
         "elapsed_s": started.elapsed().as_secs_f64(),
+        "search_s": opt.timings.0,
+        "refine_s": opt.timings.1,
     });
     if a.json {
         return print_json(&out);

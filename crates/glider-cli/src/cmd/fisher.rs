@@ -4,7 +4,7 @@ use crate::common::{InitialGlide, ParamsArg, print_json};
 use anyhow::{Context, Result, bail};
 use ballast_actuator::Schedule;
 use glider_model::Parameter;
-use glider_model::integrate::Dopri5;
+use glider_model::integrate::Dop853;
 use sensitivity::{AOptimal, DOptimal, DesignCriterion, EOptimal, Experiment, NoiseModel};
 use serde_json::json;
 use std::path::PathBuf;
@@ -69,7 +69,7 @@ pub fn run(a: Args) -> Result<()> {
         .with_parameters(&params)?
         .with_noise(NoiseModel::new([s1, s2, s3])?)
         .with_sample_interval(a.sample_interval)?
-        .with_integrator(Dopri5::new(a.rtol, a.atol)?);
+        .with_integrator(Dop853::new(a.rtol, a.atol)?);
     if !(a.duration.is_finite() && a.duration > 0.0) {
         bail!("--duration {}: must be a positive time in s", a.duration);
     }

@@ -3,7 +3,7 @@
 use crate::common::{InitialGlide, ParamsArg, print_json, write_atomic};
 use anyhow::{Context, Result};
 use ballast_actuator::{FillTrajectory, Schedule};
-use glider_model::integrate::{Dopri5, Integrator, Rk4, Stats};
+use glider_model::integrate::{Dop853, Dopri5, Integrator, Rk4, Stats};
 use glider_model::simulate::{Sample, output_grid, run as simulate};
 use glider_model::{QuadraticHydro, TwinEngineGlider};
 use serde_json::json;
@@ -13,8 +13,12 @@ use std::path::PathBuf;
 /// The integrator to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Method {
-    /// Adaptive Dormand-Prince 5(4) with dense output (error-controlled).
+    /// The default adaptive method (Dormand-Prince 8(5,3), the same as dop853).
     Adaptive,
+    /// Adaptive Dormand-Prince 8(5,3) with 7th-order dense output.
+    Dop853,
+    /// Adaptive Dormand-Prince 5(4) with 4th-order dense output.
+    Dopri5,
     /// Classic fourth-order Runge-Kutta with a fixed step --dt.
     Rk4,
 }
@@ -98,7 +102,14 @@ pub fn run(a: Args) -> Result<()> {
     let grid = output_grid(a.duration, a.output_interval)?;
     let y0 = glide.twin_state();
     let (samples, stats): (Vec<Sample>, Stats) = match a.integrator {
-        Method::Adaptive => {
+        Method::Adaptive | Method::Dop853 => {
+            let mut d = Dop853::new(a.rtol, a.atol)?;
+            if let Some(h) = a.dt {
+                d = d.with_max_step(h)?;
+            }
+            run_with(&glider, &fills, &y0, &grid, &d)?
+        }
+        Method::Dopri5 => {
             let mut d = Dopri5::new(a.rtol, a.atol)?;
             if let Some(h) = a.dt {
                 d = d.with_max_step(h)?;
