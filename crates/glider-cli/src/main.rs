@@ -27,6 +27,8 @@ enum Command {
     /// Optimal input design (dynamic programming over stages + gradient refinement) and the
     /// conventional baseline; writes both schedules.
     Design(cmd::design::Args),
+    /// Myring hull: dimensions, hydrostatics, added mass, ITTC meshing numbers, STL and SVG.
+    Hull(cmd::hull::Args),
 }
 
 fn main() {
@@ -36,6 +38,7 @@ fn main() {
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Fisher(a) => cmd::fisher::run(a),
         Command::Design(a) => cmd::design::run(a),
+        Command::Hull(a) => cmd::hull::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {}", common::one_line(&e));

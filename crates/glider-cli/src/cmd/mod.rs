@@ -1,5 +1,6 @@
 //! One module per subcommand: each parses its flags, calls the libraries and prints.
 pub mod design;
 pub mod fisher;
+pub mod hull;
 pub mod simulate;
 pub mod steady;

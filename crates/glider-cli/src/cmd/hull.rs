@@ -1,0 +1,112 @@
+//! `glider hull`: the Myring hull of a torpedo-shaped glider: dimensions, hydrostatics, added
+//! masses, the ITTC meshing numbers, an STL surface for CFD meshing and an SVG of the profile.
+use crate::common::{print_json, write_atomic};
+use anyhow::{Result, bail};
+use myring_geometry::{FlowConditions, HullReport, Myring, stl, svg};
+use std::path::PathBuf;
+
+/// Flags of `glider hull`.
+#[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Example (the CFD paper's \"Hulke\"):\n  glider hull --nose-length 0.042 --body-length 0.688 --tail-length 0.1 --diameter 0.085 \\\n      --nose-index 3 --tail-angle-deg 25 --speed 0.5 --density 1005 --viscosity 1.33e-3 --y-plus 2.4 --json"
+)]
+pub struct Args {
+    /// Nose length a [m].
+    #[arg(long, value_name = "A")]
+    nose_length: f64,
+    /// Parallel mid-body length b [m].
+    #[arg(long, value_name = "B")]
+    body_length: f64,
+    /// Tail length c [m].
+    #[arg(long, value_name = "C")]
+    tail_length: f64,
+    /// Maximum diameter D [m].
+    #[arg(long, value_name = "D")]
+    diameter: f64,
+    /// Nose index n of the Myring profile.
+    #[arg(long, value_name = "N")]
+    nose_index: f64,
+    /// Tail half-angle theta_t [deg].
+    #[arg(long, value_name = "T")]
+    tail_angle_deg: f64,
+    /// Flow speed V [m/s] (with --density and --viscosity: the ITTC numbers).
+    #[arg(long, value_name = "V", requires_all = ["density", "viscosity"])]
+    speed: Option<f64>,
+    /// Water density rho [kg/m^3].
+    #[arg(long, value_name = "RHO")]
+    density: Option<f64>,
+    /// Dynamic viscosity mu [kg/(m s)].
+    #[arg(long, value_name = "MU")]
+    viscosity: Option<f64>,
+    /// Target y+ of the first cell.
+    #[arg(long, value_name = "YP", default_value_t = 1.0)]
+    y_plus: f64,
+    /// Write the hull surface as binary STL.
+    #[arg(long, value_name = "hull.stl")]
+    stl: Option<PathBuf>,
+    /// Write ASCII instead of binary STL.
+    #[arg(long, requires = "stl")]
+    ascii: bool,
+    /// Stations along the hull in the STL.
+    #[arg(long, default_value_t = stl::DEFAULT_N_AXIAL)]
+    stl_axial: usize,
+    /// Points around the hull in the STL.
+    #[arg(long, default_value_t = stl::DEFAULT_N_CIRC)]
+    stl_circumferential: usize,
+    /// Write an SVG plot of the profile.
+    #[arg(long, value_name = "profile.svg")]
+    svg: Option<PathBuf>,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs the command.
+pub fn run(a: Args) -> Result<()> {
+    let hull = Myring::new(
+        a.nose_length,
+        a.body_length,
+        a.tail_length,
+        a.diameter,
+        a.nose_index,
+        a.tail_angle_deg.to_radians(),
+    )?;
+    let flow = match (a.speed, a.density, a.viscosity) {
+        (Some(v), Some(rho), Some(mu)) => Some(FlowConditions::new(v, rho, mu, a.y_plus)?),
+        (None, None, None) => None,
+        (None, Some(_), _) | (None, _, Some(_)) => bail!("--density and --viscosity need --speed"),
+        _ => bail!("--speed needs --density and --viscosity"),
+    };
+    let report = HullReport::new(&hull, flow.as_ref())?;
+    if let Some(path) = &a.stl {
+        let mut buf = Vec::new();
+        if a.ascii {
+            stl::write_ascii(&hull, a.stl_axial, a.stl_circumferential, &mut buf)?;
+        } else {
+            stl::write_binary(&hull, a.stl_axial, a.stl_circumferential, &mut buf)?;
+        }
+        write_atomic(path, &buf)?;
+    }
+    if let Some(path) = &a.svg {
+        write_atomic(path, svg::profile_svg(&hull).as_bytes())?;
+    }
+    let value = serde_json::to_value(&report)?;
+    if a.json {
+        return print_json(&value);
+    }
+    println!("Myring hull");
+    if let Some(map) = value.as_object() {
+        for (k, v) in map {
+            match v {
+                serde_json::Value::Number(n) => println!("  {k:<20} {}", n),
+                serde_json::Value::Object(o) => {
+                    for (k2, v2) in o {
+                        println!("  {:<20} {}", format!("{k}.{k2}"), v2);
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    Ok(())
+}
