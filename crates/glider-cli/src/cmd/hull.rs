@@ -90,7 +90,7 @@ pub fn run(a: Args) -> Result<()> {
     if let Some(path) = &a.svg {
         write_atomic(path, svg::profile_svg(&hull).as_bytes())?;
     }
-    let value = serde_json::to_value(&report)?;
+    let value = serde_json::to_value(report)?;
     if a.json {
         return print_json(&value);
     }
