@@ -1,9 +1,10 @@
-//! ODE integrators behind one trait, both stopping exactly at the input's breakpoints.
+//! ODE integrators behind one trait, all stopping exactly at the input's breakpoints:
+//! [`Dop853`] (adaptive, 8th order), [`Dopri5`] (adaptive, 5th order) and [`Rk4`] (fixed step).
 //!
 //! The ballast fills are piecewise linear, so the right-hand side has kinks; an integrator that
-//! steps across a kink loses its order there. Both integrators split the run at every
-//! breakpoint and restart, and both give outputs at arbitrary times: the adaptive method by its
-//! own continuous extension, RK4 by cubic Hermite interpolation.
+//! steps across a kink loses its order there. Every integrator splits the run at every
+//! breakpoint and restarts, and gives outputs at arbitrary times: the adaptive methods by their
+//! continuous extensions, RK4 by cubic Hermite interpolation.
 use crate::{ModelError, Scalar};
 use nalgebra::SVector;
 
