@@ -18,7 +18,8 @@ fn small() -> DesignConfig {
 
 fn trim() -> (f64, f64) {
     let f = VehicleFile::report();
-    let s = steady_glide(&Vehicle::report(), &QuadraticHydro::report(), (-30f64).to_radians(), GlideSpec::Speed(0.4)).unwrap();
+    let s = steady_glide(&Vehicle::report(), &QuadraticHydro::report(), (-30f64).to_radians(), GlideSpec::Speed(0.4))
+        .unwrap();
     twin_fills(&f.vehicle, &f.require_engines().unwrap(), &s).unwrap()
 }
 

@@ -27,8 +27,14 @@ enum Command {
     /// Optimal input design (dynamic programming over stages + gradient refinement) and the
     /// conventional baseline; writes both schedules.
     Design(cmd::design::Args),
+    /// Steady-state flight-model calibration of a real glider log (Merckelbach et al. 2019):
+    /// fitted constants, standard errors, the K form and a figure.
+    FlightFit(cmd::flight_fit::Args),
     /// Myring hull: dimensions, hydrostatics, added mass, ITTC meshing numbers, STL and SVG.
     Hull(cmd::hull::Args),
+    /// Identify the hydrodynamic coefficients from measured (Omega2, v1, v3): the report's
+    /// equation error or output error (maximum likelihood), with honest standard errors.
+    Identify(cmd::identify::Args),
 }
 
 fn main() {
@@ -38,7 +44,9 @@ fn main() {
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Fisher(a) => cmd::fisher::run(a),
         Command::Design(a) => cmd::design::run(a),
+        Command::FlightFit(a) => cmd::flight_fit::run(a),
         Command::Hull(a) => cmd::hull::run(a),
+        Command::Identify(a) => cmd::identify::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {}", common::one_line(&e));

@@ -23,6 +23,7 @@ pub mod parameter;
 pub mod params;
 mod scalar;
 pub mod simulate;
+pub mod six_dof;
 pub mod steady;
 pub mod twin;
 

@@ -145,6 +145,10 @@ pub struct VehicleFile {
     pub hydrodynamics: QuadraticHydro,
     /// `[ballast]`, optional.
     pub ballast: Option<BallastSection>,
+    /// `[six_dof]`, optional: lateral properties of the 6-DOF model (defaults when absent,
+    /// see [`crate::six_dof::SixDofSection`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub six_dof: Option<crate::six_dof::SixDofSection>,
     /// Where it was read from (for messages).
     #[serde(skip)]
     pub source: String,
@@ -159,6 +163,9 @@ impl VehicleFile {
         file.vehicle.validate(source)?;
         validate_hydro(&file.hydrodynamics, source)?;
         file.engines()?;
+        if let Some(s) = &file.six_dof {
+            s.validate(source)?;
+        }
         Ok(file)
     }
 
@@ -176,6 +183,7 @@ impl VehicleFile {
             vehicle: Vehicle::report(),
             hydrodynamics: QuadraticHydro::report(),
             ballast: Some(BallastSection { fore_position: 0.5, aft_position: -0.5, capacity: 1.0 }),
+            six_dof: None,
             source: "<report glider>".into(),
         }
     }

@@ -7,7 +7,7 @@
 //! momentum rate into the general equations gives the symmetric positive-definite system
 //! `A [Omega2', v1', v3'] = b`, solved here in closed form by its Schur complement.
 use crate::integrate::OdeSystem;
-use crate::{HydrodynamicModel, Scalar, Vehicle};
+use crate::{HydroForces, HydrodynamicModel, Scalar, Vehicle};
 use ballast_actuator::{FillTrajectory, TwinEngines};
 use nalgebra::SVector;
 
@@ -65,6 +65,44 @@ impl<T: Scalar, H: HydrodynamicModel<T>> TwinEngineGlider<T, H> {
         SVector::<T, NS>::from([v1 * c + v3 * s, -v1 * s + v3 * c, om, om_dot, v1_dot, v3_dot])
     }
 
+    /// The inverse dynamics of the equation-error method (report eqs. 13-14): the lift, drag
+    /// and pitching moment `L, D, M_DL` that produce the accelerations
+    /// `accel = [Omega2', v1', v3']` at the state `y` with the fills `(m_bf, m_ba)` [kg].
+    ///
+    /// It uses the same `A` matrix and `b` vector as [`rhs`](Self::rhs) (MODEL.md section 4):
+    /// the hydrodynamic terms enter `b` linearly, `b1 += M`, `b2 += L sin(alpha) - D cos(alpha)`,
+    /// `b3 += -L cos(alpha) - D sin(alpha)`, so with `r = A accel - b(no hydrodynamics)`,
+    /// `M = r1`, `L = r2 sin(alpha) - r3 cos(alpha)` and `D = -r2 cos(alpha) - r3 sin(alpha)`.
+    /// The hydrodynamic model of `self` is not used (the moment returned is the whole M_DL,
+    /// including any K_Omega2 term).
+    pub fn inverse_hydro(&self, y: &SVector<T, NS>, fills: (T, T), accel: [T; 3]) -> HydroForces<T> {
+        let p = &self.vehicle;
+        let (theta, om, v1, v3) = (y[2], y[3], y[4], y[5]);
+        let mbar = p.movable_mass;
+        let eq = self.engines.equivalent(fills.0, fills.1, mbar);
+        let (mb, rp1, rp3) = (eq.ballast, eq.rp1, p.movable_mass_z);
+        let ms = p.hull_mass + mb;
+        let m1 = ms + p.added_mass_axial;
+        let m3 = ms + p.added_mass_normal;
+        let m0 = ms + mbar - p.displaced_mass;
+        let g = p.gravity;
+        let pp1 = mbar * (v1 + rp3 * om);
+        let pp3 = mbar * (v3 - rp1 * om);
+        let (s, c) = theta.sin_cos();
+        let inv_v = (v1 * v1 + v3 * v3).sqrt().recip();
+        let (sa, ca) = (v3 * inv_v, v1 * inv_v);
+        let b1 = (m3 - m1) * v1 * v3 - (rp1 * pp1 + rp3 * pp3) * om - mbar * g * (rp1 * c + rp3 * s);
+        let b2 = -m3 * v3 * om - pp3 * om - m0 * g * s;
+        let b3 = m1 * v1 * om + pp1 * om + m0 * g * c;
+        let a11 = p.pitch_inertia + mbar * (rp1 * rp1 + rp3 * rp3);
+        let (a12, a13) = (mbar * rp3, -mbar * rp1);
+        let [om_dot, v1_dot, v3_dot] = accel;
+        let r1 = a11 * om_dot + a12 * v1_dot + a13 * v3_dot - b1;
+        let r2 = a12 * om_dot + (m1 + mbar) * v1_dot - b2;
+        let r3 = a13 * om_dot + (m3 + mbar) * v3_dot - b3;
+        HydroForces { lift: r2 * sa - r3 * ca, drag: -r2 * ca - r3 * sa, moment: r1 }
+    }
+
     /// The ODE system of this glider driven by a source of fills.
     pub fn system<'a, F: FillSource<T>>(&'a self, fills: &'a F) -> TwinSystem<'a, T, H, F> {
         TwinSystem { glider: self, fills }
@@ -101,5 +139,38 @@ impl<T: Scalar, H: HydrodynamicModel<T>, F: FillSource<T>> OdeSystem<T, NS> for 
     #[inline]
     fn rhs(&self, t: f64, y: &SVector<T, NS>) -> SVector<T, NS> {
         self.glider.rhs(y, self.fills.fills_at(t))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::QuadraticHydro;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+
+        /// rhs with quadratic forces gives accelerations; `inverse_hydro` of those accelerations
+        /// gives the forces back (to 1e-10 of the largest force: the 3x3 solve and its inverse
+        /// lose a few digits to the O(100) entries of A and b).
+        #[test]
+        fn inverse_hydro_round_trips(
+            theta in -1.2f64..1.2, om in -0.3f64..0.3, v1 in 0.05f64..1.0, v3 in -0.2f64..0.2,
+            fore in 0.0f64..1.0, aft in 0.0f64..1.0,
+            k in (-5.0f64..5.0, 50.0f64..200.0, 0.5f64..5.0, 0.0f64..50.0, -5.0f64..5.0, -200.0f64..0.0, -5.0f64..5.0),
+        ) {
+            let hydro = QuadraticHydro { k_l0: k.0, k_l: k.1, k_d0: k.2, k_d: k.3, k_m0: k.4, k_m: k.5, k_omega2: k.6 };
+            let engines = TwinEngines::new(0.5, -0.5, 1.0).unwrap();
+            let glider = TwinEngineGlider { vehicle: Vehicle::report(), engines, hydro };
+            let y = SVector::<f64, NS>::from([3.0, 7.0, theta, om, v1, v3]);
+            let f = glider.rhs(&y, (fore, aft));
+            let back = glider.inverse_hydro(&y, (fore, aft), [f[3], f[4], f[5]]);
+            let truth = hydro.forces(v3.atan2(v1), v1 * v1 + v3 * v3, om);
+            let scale = truth.lift.abs().max(truth.drag.abs()).max(truth.moment.abs()).max(1.0);
+            prop_assert!((back.lift - truth.lift).abs() <= 1e-10 * scale, "lift {} vs {}", back.lift, truth.lift);
+            prop_assert!((back.drag - truth.drag).abs() <= 1e-10 * scale, "drag {} vs {}", back.drag, truth.drag);
+            prop_assert!((back.moment - truth.moment).abs() <= 1e-10 * scale, "moment {} vs {}", back.moment, truth.moment);
+        }
     }
 }

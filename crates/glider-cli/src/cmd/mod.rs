@@ -1,6 +1,8 @@
 //! One module per subcommand: each parses its flags, calls the libraries and prints.
 pub mod design;
 pub mod fisher;
+pub mod flight_fit;
 pub mod hull;
+pub mod identify;
 pub mod simulate;
 pub mod steady;

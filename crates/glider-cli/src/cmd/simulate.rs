@@ -23,10 +23,19 @@ pub enum Method {
     Rk4,
 }
 
+/// The dynamic model to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Model {
+    /// The vertical-plane twin-engine glider (the report's model).
+    Planar,
+    /// The 6-DOF Leonard-Graver glider (lateral data from the optional [six_dof] section).
+    SixDof,
+}
+
 /// Flags of `glider simulate`.
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Example:\n  glider simulate --params params/report-glider.toml --schedule examples/pulses.csv \\\n      --duration 250 --out traj.csv\n\nCSV columns: t [s], x [m], z [m, down], theta [rad], omega2 [rad/s], v1, v3 [m/s],\nalpha [rad], speed [m/s], fore_fill, aft_fill [kg]."
+    after_help = "Example:\n  glider simulate --params params/report-glider.toml --schedule examples/pulses.csv \\\n      --duration 250 --out traj.csv\n\nCSV columns: t [s], x [m], z [m, down], theta [rad], omega2 [rad/s], v1, v3 [m/s],\nalpha [rad], speed [m/s], fore_fill, aft_fill [kg]; with --model six-dof also y [m],\nphi, psi [rad], v2 [m/s], omega1, omega3 [rad/s]."
 )]
 pub struct Args {
     #[command(flatten)]
@@ -61,6 +70,20 @@ pub struct Args {
     /// Print a JSON summary (final state, extremes, integrator work) on stdout.
     #[arg(long)]
     json: bool,
+    /// Dynamic model: `planar` (vertical plane) or `six-dof` (adds the CSV columns
+    /// y,phi,psi,v2,omega1,omega3).
+    #[arg(long, value_enum, default_value_t = Model::Planar)]
+    model: Model,
+    /// Roll input of the six-dof model: lateral offset rP2 of the equivalent movable mass [m]
+    /// (starboard positive; default 0).
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    rp2: Option<f64>,
+    /// Initial heading of the six-dof model [deg] (default 0).
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    heading_deg: Option<f64>,
+    /// Also write an SVG figure of the 3D path (oblique view and plan view; six-dof only).
+    #[arg(long, value_name = "FILE.svg")]
+    svg: Option<PathBuf>,
 }
 
 /// The CSV header of a trajectory.
@@ -98,6 +121,16 @@ pub fn run(a: Args) -> Result<()> {
             FillTrajectory::constant(fills0, a.duration)
         }
     };
+    if a.model == Model::SixDof {
+        return six_dof::run(&a, &file, engines, &glide, &fills);
+    }
+    for (flag, given) in
+        [("--rp2", a.rp2.is_some()), ("--heading-deg", a.heading_deg.is_some()), ("--svg", a.svg.is_some())]
+    {
+        if given {
+            anyhow::bail!("{flag} needs --model six-dof");
+        }
+    }
     let glider = TwinEngineGlider { vehicle: file.vehicle, engines, hydro: file.hydrodynamics };
     let grid = output_grid(a.duration, a.output_interval)?;
     let y0 = glide.twin_state();
@@ -160,4 +193,128 @@ fn run_with<I: Integrator>(
     integ: &I,
 ) -> Result<(Vec<Sample>, Stats)> {
     Ok(simulate(g, fills, y0, grid, integ)?)
+}
+
+/// `--model six-dof`: the same vehicle, schedule and initial glide in the 6-DOF model.
+mod six_dof {
+    use super::{Args, Method};
+    use crate::common::{print_json, write_atomic};
+    use anyhow::{Context, Result};
+    use ballast_actuator::{FillTrajectory, TwinEngines};
+    use glider_model::VehicleFile;
+    use glider_model::integrate::{Dop853, Dopri5, Integrator, Rk4, Stats};
+    use glider_model::simulate::output_grid;
+    use glider_model::six_dof::trajectory::{HEADER_3D, Sample3d, run as simulate3d, spiral_svg};
+    use glider_model::six_dof::{QuadraticHydro3d, SixDofSection, TwinGlider3d, from_planar};
+    use glider_model::steady::SteadyGlide;
+    use serde_json::json;
+    use std::fmt::Write as _;
+
+    fn to_csv(samples: &[Sample3d]) -> String {
+        let mut s = String::with_capacity(samples.len() * 260);
+        s.push_str(HEADER_3D);
+        s.push('\n');
+        for r in samples {
+            let c = r.columns();
+            let _ = write!(s, "{}", c[0]);
+            for v in &c[1..] {
+                let _ = write!(s, ",{v}");
+            }
+            s.push('\n');
+        }
+        s
+    }
+
+    pub(super) fn run(
+        a: &Args,
+        file: &VehicleFile,
+        engines: TwinEngines,
+        glide: &SteadyGlide,
+        fills: &FillTrajectory,
+    ) -> Result<()> {
+        let rp2 = a.rp2.unwrap_or(0.0);
+        if !rp2.is_finite() {
+            anyhow::bail!("--rp2 {rp2}: must be a finite offset in m");
+        }
+        let heading = a.heading_deg.unwrap_or(0.0);
+        if !heading.is_finite() {
+            anyhow::bail!("--heading-deg {heading}: must be a finite angle in deg");
+        }
+        let (vehicle, hydro) = SixDofSection::resolve(file);
+        let glider = TwinGlider3d { vehicle, engines, hydro, rp2 };
+        let grid = output_grid(a.duration, a.output_interval)?;
+        let y0 = from_planar(&glide.twin_state(), heading.to_radians());
+        let (samples, stats) = match a.integrator {
+            Method::Adaptive | Method::Dop853 => {
+                let mut d = Dop853::new(a.rtol, a.atol)?;
+                if let Some(h) = a.dt {
+                    d = d.with_max_step(h)?;
+                }
+                run_with(&glider, fills, &y0, &grid, &d)?
+            }
+            Method::Dopri5 => {
+                let mut d = Dopri5::new(a.rtol, a.atol)?;
+                if let Some(h) = a.dt {
+                    d = d.with_max_step(h)?;
+                }
+                run_with(&glider, fills, &y0, &grid, &d)?
+            }
+            Method::Rk4 => {
+                let h = a.dt.context("--integrator rk4 needs --dt H (the fixed step in s)")?;
+                run_with(&glider, fills, &y0, &grid, &Rk4::new(h)?)?
+            }
+        };
+        let csv = to_csv(&samples);
+        let svg =
+            a.svg.as_ref().map(|_| spiral_svg(&samples, &format!("6-DOF glide, rP2 = {rp2} m, {} s", a.duration)));
+        match &a.out {
+            Some(path) => write_atomic(path, csv.as_bytes())?,
+            None if !a.json => print!("{csv}"),
+            None => {}
+        }
+        if let (Some(path), Some(svg)) = (&a.svg, svg) {
+            write_atomic(path, svg.as_bytes())?;
+        }
+        if a.json {
+            let last = samples.last().context("no output samples")?;
+            let max_alpha = samples.iter().map(|s| s.alpha.abs()).fold(0.0, f64::max);
+            let max_depth = samples.iter().map(|s| s.position[2]).fold(f64::NEG_INFINITY, f64::max);
+            let min_depth = samples.iter().map(|s| s.position[2]).fold(f64::INFINITY, f64::min);
+            let max_roll = samples.iter().map(|s| s.euler.phi.abs()).fold(0.0, f64::max);
+            let (p, e, o, v) = (last.position, last.euler, last.omega, last.v);
+            print_json(&json!({
+                "model": "six-dof",
+                "out": a.out.as_ref().map(|p| p.display().to_string()),
+                "svg": a.svg.as_ref().map(|p| p.display().to_string()),
+                "rows": samples.len(),
+                "duration": a.duration,
+                "rp2": rp2,
+                "final": {
+                    "t": last.t, "x": p[0], "y": p[1], "z": p[2],
+                    "phi": e.phi, "theta": e.theta, "psi": e.psi,
+                    "omega1": o[0], "omega2": o[1], "omega3": o[2],
+                    "v1": v[0], "v2": v[1], "v3": v[2],
+                    "fore_fill": last.fills.0, "aft_fill": last.fills.1,
+                },
+                "max_abs_alpha_deg": max_alpha.to_degrees(),
+                "max_abs_phi_deg": max_roll.to_degrees(),
+                "depth_range": [min_depth, max_depth],
+                "integrator": {
+                    "method": format!("{:?}", a.integrator).to_lowercase(),
+                    "steps": stats.steps, "rejected": stats.rejected, "rhs_evals": stats.rhs_evals,
+                },
+            }))?;
+        }
+        Ok(())
+    }
+
+    fn run_with<I: Integrator>(
+        g: &TwinGlider3d<f64, QuadraticHydro3d>,
+        fills: &FillTrajectory,
+        y0: &nalgebra::SVector<f64, 12>,
+        grid: &[f64],
+        integ: &I,
+    ) -> Result<(Vec<Sample3d>, Stats)> {
+        Ok(simulate3d(g, fills, y0, grid, integ)?)
+    }
 }

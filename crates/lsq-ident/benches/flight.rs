@@ -1,0 +1,25 @@
+//! The comet calibration (published gliderflight reference settings): read the log, fit
+//! C_d0 and m_g. gliderflight 1.2.1 takes about 0.5-0.7 s for the same fit in Python.
+use criterion::{Criterion, criterion_group, criterion_main};
+use lsq_ident::NalgebraSvd;
+use lsq_ident::flight::{FitConfig, FlightLog, calibrate};
+use std::hint::black_box;
+
+fn comet(c: &mut Criterion) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/comet-2016-174/comet-2016-174.csv");
+    let text = std::fs::read_to_string(&path).expect("comet log");
+    let config = FitConfig::comet_reference();
+    c.bench_function("flight_fit_comet_read_and_fit", |b| {
+        b.iter(|| {
+            let log = FlightLog::from_csv_str(black_box(&text), "comet").expect("reads");
+            calibrate(&log, &config, &NalgebraSvd::new()).expect("fits")
+        })
+    });
+    let log = FlightLog::from_csv_str(&text, "comet").expect("reads");
+    c.bench_function("flight_fit_comet_fit_only", |b| {
+        b.iter(|| calibrate(black_box(&log), &config, &NalgebraSvd::new()).expect("fits"))
+    });
+}
+
+criterion_group!(benches, comet);
+criterion_main!(benches);

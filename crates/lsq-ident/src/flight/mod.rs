@@ -1,0 +1,122 @@
+//! Steady-state flight-model calibration of real glider logs: the model of Merckelbach,
+//! Berger, Krahmann, Dengler & Carpenter (2019), *A dynamic flight model for Slocum gliders and
+//! implications for turbulence microstructure measurements*, J. Atmos. Oceanic Technol. 36(2),
+//! 281-296, section 2, with the constants of gliderflight 1.2.1.
+//!
+//! * [`model`]: buoyancy, lift and drag, the steady angle of attack per sample, w and U with
+//!   exact parameter derivatives.
+//! * [`FlightLog`]: the CSV log and dh/dt from pressure.
+//! * [`calibrate`]: nonlinear least squares through a [`LeastSquares`](crate::LeastSquares)
+//!   solver, standard errors, correlations and identifiability notes.
+//! * [`KForm`]: the result as the K coefficients of the dynamic model and a `[hydrodynamics]`
+//!   section.
+//!
+//! ```
+//! use lsq_ident::flight::{FlightInput, FlightLog, FlightParams, model::steady_flight};
+//! // A dive at -26 deg pitch with the pump at -230 cc, gliderflight's default constants.
+//! let p = FlightParams::default();
+//! let f = steady_flight(&p, &FlightInput { pitch: -0.45, rho: 1006.0, pressure_pa: 2e5, dv_m3: -230e-6 });
+//! assert!(f.flies && f.w < 0.0 && f.alpha < 0.0);
+//! let csv = "time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3\n\
+//!            0,1.0,-0.45,-230,1006\n1,1.001,-0.45,-230,1006\n2,1.002,-0.45,-230,1006\n";
+//! let log = FlightLog::from_csv_str(csv, "dive.csv").unwrap();
+//! let w = log.observed_vertical_speed(1004.0);
+//! assert!((w[1] + 100.0 / (1004.0 * 9.81)).abs() < 1e-12); // 100 Pa/s down
+//! ```
+mod fit;
+mod k_form;
+mod log;
+pub mod model;
+
+pub use fit::{AdcpComparison, CORRELATION_LIMIT, FitConfig, FlightFit, FlightTrace, calibrate, compare_adcp, trace};
+pub use k_form::KForm;
+pub use log::{ADCP_COLUMN, FlightLog, LogError, REQUIRED_COLUMNS};
+pub use model::{FlightInput, FlightParam, FlightParams, SteadyFlight};
+
+use crate::LsqError;
+use thiserror::Error;
+
+/// Everything that can stop a flight-model calibration.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum FlightError {
+    /// The log could not be read.
+    #[error(transparent)]
+    Log(#[from] LogError),
+    /// A parameter name that the model does not have.
+    #[error("unknown parameter `{name}` (expected one of cd0, cd1, ah, mg, vg, epsilon, s, ar, sweep)")]
+    UnknownParameter {
+        /// The name given.
+        name: String,
+    },
+    /// A parameter that may be set but not fitted.
+    #[error("`{name}` cannot be fitted (fittable: cd0, cd1, ah, mg, vg, epsilon)")]
+    NotFittable {
+        /// The parameter.
+        name: &'static str,
+    },
+    /// A parameter listed twice among the fitted ones.
+    #[error("`{name}` is listed twice among the fitted parameters")]
+    Repeated {
+        /// The parameter.
+        name: &'static str,
+    },
+    /// No parameter to fit.
+    #[error("no parameter to fit (give at least one of cd0, cd1, ah, mg, vg, epsilon)")]
+    NothingToFit,
+    /// A value outside its range.
+    #[error("{name} = {value}: must be {range}")]
+    InvalidValue {
+        /// The parameter or setting.
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// The valid range.
+        range: &'static str,
+    },
+    /// A depth window with min >= max or non-finite ends.
+    #[error("depth window {min}..{max} m: need finite min < max")]
+    BadWindow {
+        /// Lower end [m].
+        min: f64,
+        /// Upper end [m].
+        max: f64,
+    },
+    /// Too few samples in the depth window.
+    #[error("depth window {min}..{max} m (pressure in dbar) holds {samples} samples; need at least {needed}")]
+    EmptyWindow {
+        /// Lower end [m].
+        min: f64,
+        /// Upper end [m].
+        max: f64,
+        /// Samples inside.
+        samples: usize,
+        /// Samples needed (fitted parameters + 1).
+        needed: usize,
+    },
+    /// An ADCP constraint on a log without the `u_adcp_m_s` column.
+    #[error("an ADCP weight was given but the log has no u_adcp_m_s column")]
+    NoAdcp,
+    /// The Jacobian is rank deficient: the named parameters cannot be separately identified.
+    #[error(
+        "parameters [{}] cannot be separately identified from this log (the Jacobian of the {fitted} fitted \
+         parameters is rank deficient): fix one of them with --set or add a constraint",
+        .involved.join(", ")
+    )]
+    NotIdentifiable {
+        /// The parameters in the null space.
+        involved: Vec<String>,
+        /// Number of fitted parameters.
+        fitted: usize,
+    },
+    /// A linear least-squares step failed.
+    #[error("least-squares step: {0}")]
+    Lsq(Box<LsqError>),
+    /// Levenberg-Marquardt did not converge.
+    #[error("no convergence after {iterations} iterations (cost {cost:e})")]
+    NoConvergence {
+        /// Iterations done.
+        iterations: usize,
+        /// Sum of squared residuals reached.
+        cost: f64,
+    },
+}

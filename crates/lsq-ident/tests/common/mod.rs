@@ -1,0 +1,43 @@
+//! The experiment the identification tests share: the report's glider from the steady glide
+//! at xi = -30 deg, V = 0.4 m/s under the four-stage schedule of `examples/pulses.csv`, 250 s,
+//! samples every second (MODEL.md section 5).
+#![allow(dead_code)]
+use ballast_actuator::{Schedule, TwinEngines};
+use glider_model::steady::{steady_glide, twin_fills};
+use glider_model::{GlideSpec, QuadraticHydro, Vehicle};
+use lsq_ident::{IdentProblem, Measurements};
+
+pub const PULSES: &str = include_str!("../../../../examples/pulses.csv");
+
+/// The problem with the true coefficients as the starting values.
+pub fn problem() -> IdentProblem {
+    let (v, h) = (Vehicle::report(), QuadraticHydro::report());
+    let engines = TwinEngines::new(0.5, -0.5, 1.0).unwrap();
+    let s = steady_glide(&v, &h, (-30f64).to_radians(), GlideSpec::Speed(0.4)).unwrap();
+    let f0 = twin_fills(&v, &engines, &s).unwrap();
+    let sched = Schedule::from_csv_str(PULSES, 1.0, "pulses.csv").unwrap();
+    IdentProblem::new(v, h, engines, sched, s.twin_state(), f0, 250.0).unwrap()
+}
+
+/// Sample times `dt, 2 dt, ..., 250`.
+pub fn times(dt: f64) -> Vec<f64> {
+    let n = (250.0 / dt).round() as usize;
+    (1..=n).map(|k| k as f64 * dt).collect()
+}
+
+/// Noiseless outputs of the true model at `times`, simulated at rtol 1e-13 (much tighter than
+/// the identification's 1e-10, so that recovery is not checked against itself), and theta.
+pub fn clean(p: &IdentProblem, times: &[f64]) -> (Measurements, Vec<f64>) {
+    let (y, theta) = p.simulate(&QuadraticHydro::report(), times, 1e-13, 1e-15).unwrap();
+    (Measurements::new(times.to_vec(), y).unwrap(), theta)
+}
+
+/// The six true coefficients.
+pub fn truth() -> [f64; 6] {
+    QuadraticHydro::report().six()
+}
+
+/// Error scaled like the A-optimal criterion: |x - K| / max(|K|, 1).
+pub fn scaled_error(x: f64, k: f64) -> f64 {
+    (x - k).abs() / k.abs().max(1.0)
+}

@@ -1,0 +1,220 @@
+//! The steady-state flight-model calibration: the published comet reference fit, recovery of
+//! known parameters from a synthetic log made by the model itself, and bad logs.
+use lsq_ident::flight::model::steady_flight;
+use lsq_ident::flight::{
+    FitConfig, FlightError, FlightInput, FlightLog, FlightParam, FlightParams, LogError, calibrate,
+};
+use lsq_ident::{FaerSvd, NalgebraSvd};
+use std::path::PathBuf;
+
+fn comet() -> FlightLog {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/comet-2016-174/comet-2016-174.csv");
+    FlightLog::from_path(&path).expect("the shipped comet log reads")
+}
+
+/// The published gliderflight fit of the comet log (shared README, "A published reference
+/// fit"): C_d0 = 0.14962, m_g = 70.103 kg, rms 0.039 m/s, ADCP rms 0.028 m/s.
+#[test]
+fn comet_reference_fit_agrees_with_gliderflight() {
+    let log = comet();
+    assert_eq!(log.len(), 13_140);
+    let fit = calibrate(&log, &FitConfig::comet_reference(), &NalgebraSvd::new()).expect("fit converges");
+    let (cd0, mg) = (fit.params.cd0, fit.params.mg);
+    // Acceptance tolerances of issue 7: 0.5 % on C_d0, 0.05 kg on m_g, 0.001 m/s on the rms.
+    // gliderflight's Nelder-Mead (xtol 1e-4 on C_d0/0.15) and its tabulated angle of attack
+    // (100 pitches, linear interpolation) leave differences of order 1e-4 in C_d0.
+    assert!((cd0 / 0.14962 - 1.0).abs() < 0.005, "C_d0 = {cd0}");
+    assert!((mg - 70.103).abs() < 0.05, "m_g = {mg}");
+    assert!((fit.rms_vertical_speed - 0.039).abs() < 0.001, "rms = {}", fit.rms_vertical_speed);
+    assert_eq!(fit.samples_without_flight, 0);
+    // The ADCP is an independent reference: the published 0.028 m/s rms (rounded to 1 mm/s).
+    let adcp = fit.adcp.expect("the comet log has ADCP speeds");
+    assert!((adcp.rms - 0.028).abs() < 0.001, "ADCP rms = {}", adcp.rms);
+    assert!(adcp.samples > 1000 && adcp.bias.abs() < adcp.rms);
+    // Two backends behind the same trait give the same fit (to the LM tolerance).
+    let faer = calibrate(&log, &FitConfig::comet_reference(), &FaerSvd::new()).expect("fit converges");
+    assert!((faer.params.cd0 - cd0).abs() < 1e-8 && (faer.params.mg - mg).abs() < 1e-6);
+    // Standard errors are positive and small against the values; C_d0 and m_g are separable.
+    assert!(fit.std_error.iter().zip(&fit.values).all(|(s, v)| *s > 0.0 && *s < 0.01 * v.abs()));
+    assert!(fit.unidentifiable_pairs.is_empty());
+}
+
+#[test]
+fn mass_and_volume_trade_off_on_the_comet_log() {
+    let mut cfg = FitConfig::comet_reference();
+    cfg.fit = vec![FlightParam::Cd0, FlightParam::Mg, FlightParam::Vg];
+    let fit = calibrate(&comet(), &cfg, &NalgebraSvd::new()).expect("still full rank");
+    let pair = fit.unidentifiable_pairs.iter().find(|(a, b, _)| (*a, *b) == (FlightParam::Mg, FlightParam::Vg));
+    assert!(pair.is_some(), "{:?}", fit.correlation);
+    assert!(fit.identifiability_notes()[0].contains("mg and vg cannot be separately identified"));
+}
+
+/// A tiny deterministic Gaussian generator (splitmix64 + Box-Muller), portable across platforms.
+struct Noise(u64);
+impl Noise {
+    fn uniform(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn gauss(&mut self) -> f64 {
+        let (u, v) = (1.0 - self.uniform(), self.uniform());
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+}
+
+/// A synthetic log from the model itself: legs between 3 and 45 m at different pitches and
+/// pump settings, density rising with depth, dz/dt = -w(z) integrated over each 1-s sample step
+/// by RK4 (so that central differences of the pressure reproduce w to O(dt^2 z''')), pressure
+/// noise.
+fn synthetic(truth: &FlightParams, rho0: f64, noise_bar: f64, density_gradient: f64) -> String {
+    let mut csv = String::from("time_s,extra,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3,u_adcp_m_s\n");
+    let mut rng = Noise(7);
+    let (mut t, mut depth) = (1.0e9, 3.0);
+    let legs = [(-0.45, -230.0), (0.42, 220.0), (-0.35, -150.0), (0.5, 240.0), (-0.55, -200.0), (0.38, 180.0)];
+    for k in 0..4 {
+        for (pitch, cc) in legs {
+            let down = pitch < 0.0;
+            for _ in 0..10_000 {
+                let rho = 1004.0 + density_gradient * depth;
+                let x = FlightInput { pitch, rho, pressure_pa: depth * rho0 * 9.81, dv_m3: cc * 1e-6 };
+                let bar = depth * rho0 * 9.81 / 1e5 + noise_bar * rng.gauss();
+                let flight = steady_flight(truth, &x);
+                // An ADCP speed on dives only (as on comet), with 5 mm/s noise when noisy.
+                let u =
+                    if down { format!("{:.10}", flight.speed + 25.0 * noise_bar * rng.gauss()) } else { String::new() };
+                csv += &format!("{t},{k},{bar:.10},{pitch},{cc},{rho},{u}\n");
+                let w = flight.w;
+                depth = rk4_depth_step(truth, rho0, pitch, cc, density_gradient, depth);
+                t += 1.0;
+                assert!(w != 0.0, "synthetic leg {pitch} {cc} does not fly at {depth} m");
+                if (down && depth > 45.0) || (!down && depth < 3.0) {
+                    break;
+                }
+            }
+        }
+    }
+    csv
+}
+
+/// One RK4 step of 1 s of dz/dt = -w(z) (w depends on z through the density and pressure).
+fn rk4_depth_step(truth: &FlightParams, rho0: f64, pitch: f64, cc: f64, gradient: f64, z: f64) -> f64 {
+    let f = |z: f64| {
+        let rho = 1004.0 + gradient * z;
+        -steady_flight(truth, &FlightInput { pitch, rho, pressure_pa: z * rho0 * 9.81, dv_m3: cc * 1e-6 }).w
+    };
+    let k1 = f(z);
+    let k2 = f(z + 0.5 * k1);
+    let k3 = f(z + 0.5 * k2);
+    let k4 = f(z + k3);
+    z + (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0
+}
+
+fn truth() -> FlightParams {
+    // V_g makes the glider neutral at mid-depth for a density gradient of 0.05 kg/m^3/m.
+    FlightParams { cd0: 0.21, mg: 65.4, vg: 65.4 / 1005.2, ..FlightParams::default() }
+}
+
+#[test]
+fn fit_recovers_known_parameters_from_a_synthetic_log() {
+    let truth = truth();
+    let log = FlightLog::from_csv_str(&synthetic(&truth, 1025.0, 2e-4, 0.05), "synthetic.csv").expect("reads");
+    let mut cfg = FitConfig::comet_reference();
+    cfg.rho0 = 1025.0;
+    cfg.min_depth = 5.0;
+    cfg.max_depth = 40.0;
+    cfg.initial = FlightParams { vg: truth.vg, ..FlightParams::default() };
+    let fit = calibrate(&log, &cfg, &NalgebraSvd::new()).expect("fit converges");
+    // Errors: pressure noise 2 mbar -> ~1.4 mm/s on dh/dt (central differences over 2 s), plus
+    // the O(dt^2 w'') depth-integration error; the fit must land within 4 standard errors and
+    // within 0.5 % of the truth.
+    for ((q, v), se) in fit.names.iter().zip(&fit.values).zip(&fit.std_error) {
+        let want = truth.get(*q);
+        assert!((v - want).abs() < 4.0 * se + 1e-9 && (v / want - 1.0).abs() < 5e-3, "{q}: {v} vs {want} (se {se})");
+    }
+    assert!(fit.rms_vertical_speed < 3e-3, "{}", fit.rms_vertical_speed);
+    // Noise-free: the only error left is the RK4 integration and the central differences.
+    let clean = FlightLog::from_csv_str(&synthetic(&truth, 1025.0, 0.0, 0.05), "clean.csv").expect("reads");
+    let fit = calibrate(&clean, &cfg, &NalgebraSvd::new()).expect("fit converges");
+    for (q, v) in fit.names.iter().zip(&fit.values) {
+        assert!((v / truth.get(*q) - 1.0).abs() < 1e-6, "{q}: {v}");
+    }
+}
+
+#[test]
+fn hull_lift_needs_the_speed_through_water() {
+    // From dh/dt alone a_h is nearly unidentifiable: w peaks in a_h (here near 3.3), so a_h
+    // and its mirror image on the other side of the peak give almost the same w. The measured
+    // speed through water (weight 1 per sample) pins it down, as in gliderflight.
+    let truth = truth();
+    let log = FlightLog::from_csv_str(&synthetic(&truth, 1025.0, 2e-4, 0.05), "synthetic.csv").expect("reads");
+    let mut cfg = FitConfig::comet_reference();
+    cfg.rho0 = 1025.0;
+    (cfg.min_depth, cfg.max_depth) = (5.0, 40.0);
+    // Start 0.4 kg off in mass (a ballasting sheet gives m_g to ~0.1 kg), 30 % off in C_d0.
+    cfg.initial = FlightParams { vg: truth.vg, ah: 3.0, mg: 65.0, ..FlightParams::default() };
+    cfg.fit = vec![FlightParam::Cd0, FlightParam::Mg, FlightParam::Ah];
+    cfg.adcp_weight = Some(1.0);
+    let fit = calibrate(&log, &cfg, &NalgebraSvd::new()).expect("fit converges");
+    for ((q, v), se) in fit.names.iter().zip(&fit.values).zip(&fit.std_error) {
+        let want = truth.get(*q);
+        // 4 standard errors, and a_h to 5 % (its standard error is ~1 %).
+        assert!((v - want).abs() < 4.0 * se && (v / want - 1.0).abs() < 5e-2, "{q}: {v} vs {want} (se {se})");
+    }
+    let adcp = fit.adcp.expect("ADCP present");
+    assert!(adcp.rms < 0.01 && adcp.samples > 1000, "{adcp:?}");
+}
+
+#[test]
+fn exactly_collinear_mass_and_volume_are_an_error_naming_both() {
+    // Constant density and no compressibility: w depends on rho V_g - m_g only.
+    let mut truth = truth();
+    truth.epsilon = 0.0;
+    let log = FlightLog::from_csv_str(&synthetic(&truth, 1025.0, 0.0, 0.0), "flat.csv").expect("reads");
+    let mut cfg = FitConfig::comet_reference();
+    cfg.rho0 = 1025.0;
+    cfg.initial = truth;
+    cfg.fit = vec![FlightParam::Cd0, FlightParam::Mg, FlightParam::Vg];
+    match calibrate(&log, &cfg, &NalgebraSvd::new()) {
+        Err(FlightError::NotIdentifiable { involved, .. }) => {
+            assert!(involved.contains(&"mg".to_string()) && involved.contains(&"vg".to_string()), "{involved:?}");
+        }
+        other => panic!("expected NotIdentifiable, got {other:?}"),
+    }
+}
+
+const HEADER: &str = "time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3,u_adcp_m_s\n";
+
+#[test]
+fn bad_logs_are_clear_errors() {
+    let e =
+        FlightLog::from_csv_str("time_s,pressure_bar,pitch_rad,density_kg_m3\n1,2,0.1,1000\n", "a.csv").unwrap_err();
+    assert!(matches!(e, LogError::MissingColumn { column: "buoyancy_change_cc", .. }), "{e}");
+    assert!(e.to_string().contains("a.csv") && e.to_string().contains("buoyancy_change_cc"));
+
+    let text = format!("{HEADER}1,0.1,-0.4,-200,1005,\n2,0.2,-0.4,-200,1005,0.3\n1.5,0.3,-0.4,-200,1005,\n");
+    let e = FlightLog::from_csv_str(&text, "b.csv").unwrap_err();
+    assert!(matches!(e, LogError::NonMonotonicTime { line: 4, .. }), "{e}");
+    assert!(e.to_string().contains("line 4") && e.to_string().contains("time_s"), "{e}");
+
+    let text = format!("{HEADER}1,0.1,-0.4,-200,1005,\n2,0.2,abc,-200,1005,\n3,0.3,-0.4,-200,1005,\n");
+    let e = FlightLog::from_csv_str(&text, "c.csv").unwrap_err().to_string();
+    assert!(e.contains("c.csv: line 3, column `pitch_rad`: `abc`"), "{e}");
+
+    let text = format!("{HEADER}1,0.1,-0.4,-200,1005,\n2,0.2,-0.4,-200,-3,\n3,0.3,-0.4,-200,1005,\n");
+    let e = FlightLog::from_csv_str(&text, "d.csv").unwrap_err().to_string();
+    assert!(e.contains("line 3, column `density_kg_m3`") && e.contains("> 0"), "{e}");
+
+    // A window with no samples: the comet log never goes below 45 m.
+    let mut cfg = FitConfig::comet_reference();
+    (cfg.min_depth, cfg.max_depth) = (60.0, 80.0);
+    let e = calibrate(&comet(), &cfg, &NalgebraSvd::new()).unwrap_err();
+    assert!(matches!(e, FlightError::EmptyWindow { samples: 0, .. }), "{e}");
+    assert!(e.to_string().contains("60..80 m"), "{e}");
+
+    cfg = FitConfig::comet_reference();
+    cfg.fit.push(FlightParam::S);
+    assert!(matches!(calibrate(&comet(), &cfg, &NalgebraSvd::new()), Err(FlightError::NotFittable { name: "s" })));
+}

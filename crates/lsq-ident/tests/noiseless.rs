@@ -1,0 +1,109 @@
+//! Noiseless recovery (issue acceptance): output error to 1e-8 relative, equation error to the
+//! accuracy of its differentiator; both solver backends give the same estimates.
+mod common;
+use common::*;
+use glider_model::QuadraticHydro;
+use lsq_ident::{EquationError, FaerSvd, NalgebraSvd, OutputError, SavitzkyGolay, ThetaSource};
+
+#[test]
+fn output_error_recovers_the_truth_from_a_distant_start() {
+    let p = problem();
+    let (data, _) = clean(&p, &times(1.0));
+    // Start 20 % off every coefficient (and K_L0, K_M0 = 0 moved by 0.5).
+    let k = truth();
+    let start = QuadraticHydro::from_six([0.5, k[1] * 1.2, k[2] * 0.8, k[3] * 1.2, -0.5, k[5] * 0.8]);
+    let id = OutputError::default().identify(&p.with_hydro(start), &data, &NalgebraSvd::new()).unwrap();
+    assert!(id.converged && id.iterations < 20, "{id:?}");
+    for (x, k) in id.estimate.iter().zip(truth()) {
+        // 1e-8: the acceptance bound; the data are simulated at rtol 1e-13 and the model at 1e-10.
+        assert!(scaled_error(*x, k) < 1e-8, "{x} vs {k}: {:e}", scaled_error(*x, k));
+    }
+}
+
+#[test]
+fn both_backends_give_the_same_output_error_estimates() {
+    let p = problem();
+    let (clean, _) = clean(&p, &times(1.0));
+    let noisy = clean.with_outputs(lsq_ident::add_noise(&clean.y, &sensitivity::NoiseModel::default(), 5));
+    let a = OutputError::default().identify(&p, &noisy, &NalgebraSvd::new()).unwrap();
+    let b = OutputError::default().identify(&p, &noisy, &FaerSvd::new()).unwrap();
+    for j in 0..6 {
+        // The two backends' solves agree to ~1e-12, so both take the same steps and stop at the
+        // same iteration: the estimates agree far inside 1e-8 of max(|K|, 1).
+        assert!(scaled_error(a.estimate[j], b.estimate[j]) < 1e-8, "{j}: {} vs {}", a.estimate[j], b.estimate[j]);
+        assert!((a.std_error[j] / b.std_error[j] - 1.0).abs() < 1e-8);
+    }
+    let (ea, eb) = (
+        EquationError::default().identify(&p, &noisy, &NalgebraSvd::new()).unwrap(),
+        EquationError::default().identify(&p, &noisy, &FaerSvd::new()).unwrap(),
+    );
+    for j in 0..6 {
+        // One linear solve each: the backends agree to 1e-10 (their own test tolerance).
+        assert!(scaled_error(ea.estimate[j], eb.estimate[j]) < 1e-10);
+        assert!((ea.std_error_corrected[j] / eb.std_error_corrected[j] - 1.0).abs() < 1e-10);
+    }
+}
+
+/// Equation error with the exact accelerations of the model at the true states: only the
+/// inverse dynamics and the linear regressions remain, exact up to rounding.
+#[test]
+fn equation_error_is_exact_with_exact_derivatives() {
+    let p = problem();
+    let (data, theta) = clean(&p, &times(1.0));
+    let glider =
+        glider_model::TwinEngineGlider { vehicle: p.vehicle, engines: p.engines, hydro: QuadraticHydro::report() };
+    let fills = p.fills().unwrap();
+    let accel: Vec<[f64; 3]> = (0..data.len())
+        .map(|k| {
+            let [om, v1, v3] = data.y[k];
+            let y = nalgebra::SVector::<f64, 6>::from([0.0, 0.0, theta[k], om, v1, v3]);
+            let f = glider.rhs(&y, fills.fills(data.t[k]));
+            [f[3], f[4], f[5]]
+        })
+        .collect();
+    let id = EquationError::default().identify_with_accelerations(&p, &data, &theta, &accel, &FaerSvd::new()).unwrap();
+    for (x, k) in id.estimate.iter().zip(truth()) {
+        // Rounding of O(10) forces through 2-column regressions with condition ~1e3.
+        assert!(scaled_error(*x, k) < 1e-9, "{x} vs {k}");
+    }
+}
+
+fn max_error(dt: f64, theta: ThetaSource) -> f64 {
+    let p = problem();
+    let (mut data, th) = clean(&p, &times(dt));
+    data.theta = Some(th);
+    let ee = EquationError { differentiator: SavitzkyGolay::default(), theta, ..Default::default() };
+    let id = ee.identify(&p, &data, &FaerSvd::new()).unwrap();
+    id.estimate.iter().zip(truth()).map(|(x, k)| scaled_error(*x, k)).fold(0.0, f64::max)
+}
+
+/// On noiseless data the equation-error estimates are off by what the differentiator gets
+/// wrong, and that shrinks with the sample interval: the default cubic 11-point fit is
+/// fourth-order accurate on smooth stretches, but the fill rates jump at the schedule's kinks
+/// (the accelerations have corners there), which limits the whole to about second order. So
+/// with the measured theta, halving the interval must at least halve the error; with the
+/// integrated theta the trapezoid rule's own error adds to it, and the error must still
+/// decrease. At the 0.1-s rate of `glider simulate` the scaled error is below 1e-4 either way.
+#[test]
+fn equation_error_recovers_the_truth_to_the_accuracy_of_the_differentiator() {
+    let e: Vec<f64> = [1.0, 0.5, 0.25].into_iter().map(|dt| max_error(dt, ThetaSource::Measured)).collect();
+    assert!(e[1] < 0.5 * e[0] && e[2] < 0.5 * e[1], "measured theta: {e:?}");
+    let e: Vec<f64> = [1.0, 0.5, 0.25].into_iter().map(|dt| max_error(dt, ThetaSource::Integrated)).collect();
+    assert!(e[1] < e[0] && e[2] < e[1], "integrated theta: {e:?}");
+    for theta in [ThetaSource::Measured, ThetaSource::Integrated] {
+        assert!(max_error(0.1, theta) < 1e-4, "{theta:?}");
+    }
+}
+
+#[test]
+fn output_error_started_from_the_equation_error_estimate_recovers_the_truth() {
+    let p = problem();
+    let (data, _) = clean(&p, &times(1.0));
+    let ee = EquationError::default().identify(&p, &data, &FaerSvd::new()).unwrap();
+    let start = p.with_hydro(ee.hydro(&p.hydro));
+    let id = OutputError::default().identify(&start, &data, &FaerSvd::new()).unwrap();
+    assert!(id.converged);
+    for (x, k) in id.estimate.iter().zip(truth()) {
+        assert!(scaled_error(*x, k) < 1e-8, "{x} vs {k}");
+    }
+}
