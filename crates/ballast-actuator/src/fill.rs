@@ -4,6 +4,7 @@
 //! `f_s` follows `f(t) = f_s + sign(c - f_s) r min(t - t_s, |c - f_s| / r)`. The kinks are the
 //! stage starts and the arrival times `t_s + |c - f_s| / r` that fall inside the stage.
 use crate::{ActuatorError, Schedule, Stage};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Knot of the piecewise-linear fill: time [s], fore and aft fills [kg].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,6 +17,24 @@ struct Knot {
 #[derive(Debug, Clone, PartialEq)]
 pub struct FillTrajectory {
     knots: Vec<Knot>,
+    hint: Hint,
+}
+
+/// The segment of the last lookup: integrators ask for nearby times in turn, so the search
+/// starts there. Shared between threads without locking (a stale hint only costs a search).
+#[derive(Debug, Default)]
+struct Hint(AtomicUsize);
+
+impl Clone for Hint {
+    fn clone(&self) -> Self {
+        Hint(AtomicUsize::new(self.0.load(Ordering::Relaxed)))
+    }
+}
+
+impl PartialEq for Hint {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl FillTrajectory {
@@ -92,12 +111,15 @@ impl FillTrajectory {
             }
             fill = [at(0, t_e), at(1, t_e)];
         }
-        Ok(Self { knots })
+        Ok(Self { knots, hint: Hint::default() })
     }
 
     /// A constant fill pair held over `[0, end]` (no schedule).
     pub fn constant(fill: (f64, f64), end: f64) -> Self {
-        Self { knots: vec![Knot { t: 0.0, fill: [fill.0, fill.1] }, Knot { t: end, fill: [fill.0, fill.1] }] }
+        Self {
+            knots: vec![Knot { t: 0.0, fill: [fill.0, fill.1] }, Knot { t: end, fill: [fill.0, fill.1] }],
+            hint: Hint::default(),
+        }
     }
 
     /// Start of the trajectory [s].
@@ -116,8 +138,15 @@ impl FillTrajectory {
     }
 
     fn segment(&self, t: f64) -> usize {
+        let h = self.hint.0.load(Ordering::Relaxed);
+        let n = self.knots.len();
+        if h + 1 < n && self.knots[h].t <= t && (t < self.knots[h + 1].t || h + 2 == n) {
+            return h;
+        }
         let i = self.knots.partition_point(|k| k.t <= t);
-        i.clamp(1, self.knots.len() - 1) - 1
+        let seg = i.clamp(1, n - 1) - 1;
+        self.hint.0.store(seg, Ordering::Relaxed);
+        seg
     }
 
     /// Fore and aft fills at time `t` [kg] (held constant outside `[0, end]`).

@@ -128,7 +128,7 @@ pub struct ConventionalConfig {
 
 impl Default for ConventionalConfig {
     fn default() -> Self {
-        Self { half_periods: 4, rate_g_per_s: 6.0 }
+        Self { half_periods: 2, rate_g_per_s: 6.0 }
     }
 }
 
