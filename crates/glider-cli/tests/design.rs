@@ -1,0 +1,79 @@
+//! `glider design` end to end: the schedules it writes reproduce its costs in `glider fisher`
+//! and keep the constraints when re-simulated by `glider simulate`.
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn glider(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_glider")).args(args).output().expect("run glider")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("glider-design-test-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    assert!(out.status.success(), "stderr: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("one JSON object")
+}
+
+#[test]
+fn written_schedules_reproduce_the_costs_and_keep_the_constraints() {
+    // A reduced grid keeps the test quick; the default grid is exercised by the xtask.
+    let cfg = tmp("design.toml");
+    std::fs::write(
+        &cfg,
+        "[grid]\nstages = 3\nrates_g_per_s = [4.0, 6.0]\namplitudes_kg = [0.1, 0.2]\ndurations_s = [40.0, 60.0]\n\
+         [search]\nbeam_width = 4\nrefine_iterations = 2\n[constraints]\nmax_depth_m = 40.0\n",
+    )
+    .unwrap();
+    let (opt, conv) = (tmp("opt.csv"), tmp("conv.csv"));
+    let d = json(&glider(&[
+        "design",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out-optimal",
+        opt.to_str().unwrap(),
+        "--out-conventional",
+        conv.to_str().unwrap(),
+        "--json",
+    ]));
+    for k in ["criterion", "optimal", "conventional", "constraints_ok", "max_abs_alpha_deg"] {
+        assert!(d.get(k).is_some(), "missing {k}");
+    }
+    assert_eq!(d["criterion"], "a_optimal");
+    assert_eq!(d["constraints_ok"], true);
+    for (which, path) in [("optimal", &opt), ("conventional", &conv)] {
+        let duration = d[which]["duration"].as_f64().unwrap().to_string();
+        let f = json(&glider(&["fisher", "--schedule", path.to_str().unwrap(), "--duration", &duration, "--json"]));
+        let (a, b) = (f["criteria"]["a_optimal"].as_f64().unwrap(), d[which]["cost"].as_f64().unwrap());
+        // Same integrator, tolerances, samples and noise: equal up to the last bits.
+        assert!((a - b).abs() <= 1e-10 * b, "{which}: fisher {a} vs design {b}");
+    }
+    assert!(d["optimal"]["cost"].as_f64().unwrap() < d["conventional"]["cost"].as_f64().unwrap());
+    // Re-simulated on a grid 10x finer than the search's monitor, the constraints hold.
+    let duration = d["optimal"]["duration"].as_f64().unwrap().to_string();
+    let s = json(&glider(&[
+        "simulate",
+        "--schedule",
+        opt.to_str().unwrap(),
+        "--duration",
+        &duration,
+        "--output-interval",
+        "0.005",
+        "--json",
+    ]));
+    assert!(s["max_abs_alpha_deg"].as_f64().unwrap() < 20.0);
+    assert!(s["depth_range"][1].as_f64().unwrap() <= 40.0);
+}
+
+#[test]
+fn bad_design_config_names_the_key() {
+    let cfg = tmp("bad.toml");
+    std::fs::write(&cfg, "[search]\nbeam_width = 0\n").unwrap();
+    let o = glider(&["design", "--config", cfg.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("bad.toml") && e.contains("search.beam_width"), "{e}");
+}
