@@ -1,0 +1,76 @@
+//! The regression fixture: the study's numbers and the tolerances used to compare them.
+use serde_json::Value;
+
+/// Relative tolerance of the comparison.
+pub const RELATIVE: f64 = 1e-6;
+/// Absolute tolerance of the comparison (for values near zero).
+pub const ABSOLUTE: f64 = 1e-9;
+
+/// Why the tolerance can be tight: written into the fixture.
+pub const WHY: &str = "The study is deterministic: seeded portable noise (ChaCha8, one seed per experiment), \
+results independent of the thread count, integration tolerances of 1e-8 or tighter. A change of \
+the code that moves any number by more than 1e-6 relative is a change of the results, not noise; \
+review it and rerun with --bless.";
+
+/// The flattened numeric leaves `path = value` of a JSON value.
+pub fn flatten(v: &Value, path: &str, out: &mut Vec<(String, f64)>) {
+    match v {
+        Value::Number(n) => out.push((path.to_string(), n.as_f64().unwrap_or(f64::NAN))),
+        Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                flatten(x, &format!("{path}[{i}]"), out);
+            }
+        }
+        Value::Object(o) => {
+            for (k, x) in o {
+                if k != "tolerance" {
+                    flatten(x, &if path.is_empty() { k.clone() } else { format!("{path}.{k}") }, out);
+                }
+            }
+        }
+        _ => {}
+    }
+}
+
+/// The entries of `new` that left the tolerance of `old` (or appeared or vanished).
+pub fn moved(old: &Value, new: &Value) -> Vec<String> {
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    flatten(old, "", &mut a);
+    flatten(new, "", &mut b);
+    let rel = old["tolerance"]["relative"].as_f64().unwrap_or(RELATIVE);
+    let abs = old["tolerance"]["absolute"].as_f64().unwrap_or(ABSOLUTE);
+    let mut out = Vec::new();
+    for (k, x) in &b {
+        match a.iter().find(|(j, _)| j == k) {
+            None => out.push(format!("{k}: new entry {x}")),
+            Some((_, y)) => {
+                if !((x - y).abs() <= abs + rel * y.abs()) {
+                    out.push(format!("{k}: {y} -> {x}"));
+                }
+            }
+        }
+    }
+    for (k, y) in &a {
+        if !b.iter().any(|(j, _)| j == k) {
+            out.push(format!("{k}: entry {y} vanished"));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn moved_entries_are_named() {
+        let old = json!({"tolerance": {"relative": 1e-6, "absolute": 1e-9}, "cost": {"optimal": 1.0, "conventional": 2.0}});
+        let same = json!({"cost": {"optimal": 1.0 + 1e-8, "conventional": 2.0}});
+        assert!(moved(&old, &same).is_empty());
+        let off = json!({"cost": {"optimal": 1.001, "conventional": 2.0, "extra": 3.0}});
+        let m = moved(&old, &off);
+        assert_eq!(m.len(), 2, "{m:?}");
+        assert!(m[0].starts_with("cost.optimal"));
+    }
+}
