@@ -70,7 +70,11 @@ pub fn write_all(dir: &Path, opt: &InputRun, conv: &InputRun, names: &[String]) 
             .collect();
         let stem = format!("sensitivity-{}", output.to_lowercase());
         let figs = format!("{}-{}", 9 + 6 * r, 14 + 6 * r);
-        figure(&dir.join(&stem), &format!("Sensitivities of {output} to the coefficients (report Figs. {figs})"), &panels)?;
+        figure(
+            &dir.join(&stem),
+            &format!("Sensitivities of {output} to the coefficients (report Figs. {figs})"),
+            &panels,
+        )?;
         out.push((stem, format!("Output sensitivities of {output} to the six coefficients (report Figs. {figs})")));
     }
     let traj = |run: &InputRun, f: &dyn Fn(&glider_model::simulate::Sample) -> f64| {

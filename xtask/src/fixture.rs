@@ -65,12 +65,14 @@ mod tests {
 
     #[test]
     fn moved_entries_are_named() {
-        let old = json!({"tolerance": {"relative": 1e-6, "absolute": 1e-9}, "cost": {"optimal": 1.0, "conventional": 2.0}});
+        let old =
+            json!({"tolerance": {"relative": 1e-6, "absolute": 1e-9}, "cost": {"optimal": 1.0, "conventional": 2.0}});
         let same = json!({"cost": {"optimal": 1.0 + 1e-8, "conventional": 2.0}});
         assert!(moved(&old, &same).is_empty());
         let off = json!({"cost": {"optimal": 1.001, "conventional": 2.0, "extra": 3.0}});
         let m = moved(&old, &off);
         assert_eq!(m.len(), 2, "{m:?}");
-        assert!(m[0].starts_with("cost.optimal"));
+        assert!(m.iter().any(|e| e.starts_with("cost.optimal: 1 -> 1.001")), "{m:?}");
+        assert!(m.iter().any(|e| e.starts_with("cost.extra: new entry")), "{m:?}");
     }
 }

@@ -23,8 +23,15 @@ pub fn summaries(
     tick: &mut dyn FnMut(usize),
 ) -> Result<(MethodSummary, MethodSummary)> {
     let engines = file.require_engines()?;
-    let problem =
-        IdentProblem::new(file.vehicle, file.hydrodynamics, engines, input.schedule.clone(), *y0, trim, input.duration)?;
+    let problem = IdentProblem::new(
+        file.vehicle,
+        file.hydrodynamics,
+        engines,
+        input.schedule.clone(),
+        *y0,
+        trim,
+        input.duration,
+    )?;
     let times: Vec<f64> = (1..=(input.duration.floor() as usize)).map(|k| k as f64).collect();
     let (clean, _) = problem.simulate(&file.hydrodynamics, &times, 1e-12, 1e-14)?;
     let noise = NoiseModel::default();
@@ -49,14 +56,17 @@ pub fn summaries(
     }
     let truth = file.hydrodynamics.six().to_vec();
     let pick = |f: &dyn Fn(&(lsq_ident::Identification, lsq_ident::Identification)) -> &lsq_ident::Identification,
-                g: &dyn Fn(&lsq_ident::Identification) -> Vec<f64>| results.iter().map(|r| g(f(r))).collect::<Vec<_>>();
-    let summary = |f: &dyn Fn(&(lsq_ident::Identification, lsq_ident::Identification)) -> &lsq_ident::Identification| {
-        MethodSummary::new(
-            &pick(f, &|i| i.estimate.clone()),
-            &pick(f, &|i| i.std_error.clone()),
-            &pick(f, &|i| i.std_error_corrected.clone()),
-            &truth,
-        )
+                g: &dyn Fn(&lsq_ident::Identification) -> Vec<f64>| {
+        results.iter().map(|r| g(f(r))).collect::<Vec<_>>()
     };
+    let summary =
+        |f: &dyn Fn(&(lsq_ident::Identification, lsq_ident::Identification)) -> &lsq_ident::Identification| {
+            MethodSummary::new(
+                &pick(f, &|i| i.estimate.clone()),
+                &pick(f, &|i| i.std_error.clone()),
+                &pick(f, &|i| i.std_error_corrected.clone()),
+                &truth,
+            )
+        };
     Ok((summary(&|r| &r.0), summary(&|r| &r.1)))
 }

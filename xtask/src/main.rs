@@ -63,7 +63,11 @@ fn run() -> Result<()> {
                     "--check" => check = true,
                     "--bless" => bless = true,
                     "--runs" => {
-                        runs = it.next().context("--runs needs a number")?.parse().context("--runs N: N must be a positive integer")?;
+                        runs = it
+                            .next()
+                            .context("--runs needs a number")?
+                            .parse()
+                            .context("--runs N: N must be a positive integer")?;
                         if runs < 2 {
                             bail!("--runs {runs}: at least 2 runs are needed for a standard deviation");
                         }
@@ -87,15 +91,20 @@ fn run() -> Result<()> {
 fn reproduce(check: bool, bless: bool, runs: usize) -> Result<()> {
     let root = root();
     let bar = ProgressBar::with_draw_target(Some(100), ProgressDrawTarget::stderr());
-    bar.set_style(ProgressStyle::with_template("{msg:>28} [{bar:40}] {percent:>3}% {elapsed}").expect("template").progress_chars("=> "));
+    bar.set_style(
+        ProgressStyle::with_template("{msg:>28} [{bar:40}] {percent:>3}% {elapsed}")
+            .expect("template")
+            .progress_chars("=> "),
+    );
     let started = std::time::Instant::now();
     let study = study::Study::run(runs, &bar)?;
     let fixture_path = root.join("tests/fixtures/table1.json");
     let fresh = study.fixture();
     if check {
         bar.finish_and_clear();
-        let text = std::fs::read_to_string(&fixture_path)
-            .with_context(|| format!("{}: no committed fixture; run `cargo xtask reproduce-table1` and commit", fixture_path.display()))?;
+        let text = std::fs::read_to_string(&fixture_path).with_context(|| {
+            format!("{}: no committed fixture; run `cargo xtask reproduce-table1` and commit", fixture_path.display())
+        })?;
         let old: serde_json::Value = serde_json::from_str(&text).with_context(|| fixture_path.display().to_string())?;
         if old["runs"].as_u64() != Some(runs as u64) {
             bail!("the fixture was made with {} runs, this check used {runs}", old["runs"]);
@@ -112,7 +121,12 @@ fn reproduce(check: bool, bless: bool, runs: usize) -> Result<()> {
         return Ok(());
     }
     bar.set_message("figures");
-    let figs = figures::write_all(&root.join("docs/figures"), &study.designs.optimal, &study.designs.conventional, &study.names)?;
+    let figs = figures::write_all(
+        &root.join("docs/figures"),
+        &study.designs.optimal,
+        &study.designs.conventional,
+        &study.names,
+    )?;
     write(&root.join("docs/table1.md"), &table::render(&study, &figs))?;
     bar.finish_and_clear();
     let exists = fixture_path.exists();

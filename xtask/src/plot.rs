@@ -91,7 +91,8 @@ where
             .draw()
             .map_err(|e| anyhow::anyhow!("{e:?}"))?;
         for s in &panel.series {
-            let style = ShapeStyle { color: s.color.to_rgba(), filled: false, stroke_width: if s.dashed { 1 } else { 2 } };
+            let style =
+                ShapeStyle { color: s.color.to_rgba(), filled: false, stroke_width: if s.dashed { 1 } else { 2 } };
             let c = s.color;
             chart
                 .draw_series(LineSeries::new(s.points.iter().copied(), style))
@@ -124,6 +125,7 @@ pub fn figure(stem: &Path, title: &str, panels: &[Panel]) -> Result<()> {
     let svg = stem.with_extension("svg");
     draw(SVGBackend::new(&svg, size).into_drawing_area(), title, panels).with_context(|| svg.display().to_string())?;
     let png = stem.with_extension("png");
-    draw(BitMapBackend::new(&png, size).into_drawing_area(), title, panels).with_context(|| png.display().to_string())?;
+    draw(BitMapBackend::new(&png, size).into_drawing_area(), title, panels)
+        .with_context(|| png.display().to_string())?;
     Ok(())
 }

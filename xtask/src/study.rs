@@ -41,7 +41,12 @@ pub struct Designs {
     pub design_seconds: f64,
 }
 
-fn input_run(file: &VehicleFile, d: &DesignResult, trim: (f64, f64), y0: &nalgebra::SVector<f64, 6>) -> Result<InputRun> {
+fn input_run(
+    file: &VehicleFile,
+    d: &DesignResult,
+    trim: (f64, f64),
+    y0: &nalgebra::SVector<f64, 6>,
+) -> Result<InputRun> {
     let engines = file.require_engines()?;
     let fills = FillTrajectory::new(&d.schedule, trim, d.duration)?;
     let glider = TwinEngineGlider { vehicle: file.vehicle, engines, hydro: file.hydrodynamics };
@@ -165,7 +170,8 @@ impl Study {
             done += k;
             bar.set_position(50 + (45 * done / total) as u64);
         };
-        let (ee_opt, oe_opt) = crate::identify::summaries(&file, &designs.optimal, designs.trim, &y0, runs, 1_000, &mut tick)?;
+        let (ee_opt, oe_opt) =
+            crate::identify::summaries(&file, &designs.optimal, designs.trim, &y0, runs, 1_000, &mut tick)?;
         let (ee_conv, oe_conv) =
             crate::identify::summaries(&file, &designs.conventional, designs.trim, &y0, runs, 2_000, &mut tick)?;
         Ok(Self { runs, truth, names, designs, ee: (ee_opt, ee_conv), oe: (oe_opt, oe_conv) })
@@ -191,20 +197,24 @@ impl Study {
     fn agreement(&self, ratio: f64) -> String {
         let (ee, oe) = (&self.ee, &self.oe);
         let cost = if ratio < 1.0 {
-            format!("As in the report, the optimal input has the lower cost: {ratio:.4} of the conventional input's (report: 21.0126 / 87.1188 = 0.2412).")
+            format!(
+                "As in the report, the optimal input has the lower cost: {ratio:.4} of the conventional input's (report: 21.0126 / 87.1188 = 0.2412)."
+            )
         } else {
-            format!("Unlike the report, the optimal input does not have the lower cost ({ratio:.4} of the conventional input's).")
+            format!(
+                "Unlike the report, the optimal input does not have the lower cost ({ratio:.4} of the conventional input's)."
+            )
         };
         let err = |name: &str, m: &(MethodSummary, MethodSummary)| {
             let (o, c) = (m.0.avg_error, m.1.avg_error);
             if o < c {
-                format!("with {name} its average error is lower, {o:.4} against {c:.4} ({:.1}x)", c / o)
+                format!("with {name} its average error is lower, {o:.4} against {c:.4} ({:.2}x)", c / o)
             } else {
                 format!("with {name} its average error is NOT lower, {o:.4} against {c:.4}")
             }
         };
         format!(
-            "**What agrees.** {cost} {}; {} (report, equation error: 4.5878 against 6.2318, 1.4x).",
+            "**What agrees.** {cost} Also as in the report, {}; {} (report, equation error: 4.5878 against 6.2318, 1.36x).",
             err("equation error", ee),
             err("output error", oe)
         )

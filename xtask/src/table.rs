@@ -18,13 +18,21 @@ fn g(v: f64) -> String {
     if v == 0.0 {
         "0".into()
     } else if v.abs() >= 1e-3 && v.abs() < 1e4 {
-        format!("{v:.5}")
+        let s = format!("{v:.5}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {
         format!("{v:.4e}")
     }
 }
 
-fn method_table(out: &mut String, title: &str, truth: &[f64], opt: &MethodSummary, conv: &MethodSummary, costs: (f64, f64)) {
+fn method_table(
+    out: &mut String,
+    title: &str,
+    truth: &[f64],
+    opt: &MethodSummary,
+    conv: &MethodSummary,
+    costs: (f64, f64),
+) {
     let _ = writeln!(out, "### {title}\n");
     let _ = writeln!(
         out,
@@ -72,19 +80,34 @@ pub fn render(s: &Study, figures: &[(String, String)]) -> String {
     );
     let _ = writeln!(out, "|---|---|---|---|---|---|---|---|");
     for (i, (t, o, c)) in REPORT.iter().enumerate() {
-        let _ = writeln!(out, "| {} | {} | {} | {} | {} | {} | {} | {} |", NAMES[i], t, o[0], o[1], o[2], c[0], c[1], c[2]);
+        let _ =
+            writeln!(out, "| {} | {} | {} | {} | {} | {} | {} | {} |", NAMES[i], t, o[0], o[1], o[2], c[0], c[1], c[2]);
     }
     let _ = writeln!(out, "| avg. error | | | | 4.587835 | | | 6.231842 |");
     let _ = writeln!(out, "| cost function | | 21.0126 | | | 87.1188 | | |\n");
     let _ = writeln!(out, "## This project\n");
     let (o, c) = (&s.designs.optimal, &s.designs.conventional);
-    let _ = writeln!(out, "| input | duration [s] | max abs(alpha) [deg] | A-optimal cost | Cramer-Rao sd of K_L0, K_L, K_D0, K_D, K_M0, K_M |");
+    let _ = writeln!(
+        out,
+        "| input | duration [s] | max abs(alpha) [deg] | A-optimal cost | Cramer-Rao sd of K_L0, K_L, K_D0, K_D, K_M0, K_M |"
+    );
     let _ = writeln!(out, "|---|---|---|---|---|");
     for (name, r) in [("optimal", o), ("conventional", c)] {
         let crb: Vec<String> = r.crb_sd.iter().map(|v| g(*v)).collect();
-        let _ = writeln!(out, "| {name} | {} | {:.3} | {} | {} |", g(r.duration), r.max_abs_alpha_deg, g(r.cost), crb.join(", "));
+        let _ = writeln!(
+            out,
+            "| {name} | {} | {:.3} | {} | {} |",
+            g(r.duration),
+            r.max_abs_alpha_deg,
+            g(r.cost),
+            crb.join(", ")
+        );
     }
-    let _ = writeln!(out, "\nThe design (dynamic programming over the report's grid and gradient refinement) took {:.1} s.\n", s.designs.design_seconds);
+    let _ = writeln!(
+        out,
+        "\nThe design (dynamic programming over the report's grid and gradient refinement) took {:.1} s.\n",
+        s.designs.design_seconds
+    );
     let costs = (s.designs.optimal.cost, s.designs.conventional.cost);
     method_table(&mut out, "Equation error (the report's method)", &s.truth, &s.ee.0, &s.ee.1, costs);
     method_table(&mut out, "Output error (maximum likelihood)", &s.truth, &s.oe.0, &s.oe.1, costs);
@@ -92,7 +115,10 @@ pub fn render(s: &Study, figures: &[(String, String)]) -> String {
     let _ = writeln!(out, "{}\n", s.paragraph());
     let _ = writeln!(out, "## Figures\n");
     for (stem, caption) in figures {
-        let _ = writeln!(out, "- {caption}: [SVG](figures/{stem}.svg), [PNG](figures/{stem}.png)\n\n  ![{caption}](figures/{stem}.svg)\n");
+        let _ = writeln!(
+            out,
+            "- {caption}: [SVG](figures/{stem}.svg), [PNG](figures/{stem}.png)\n\n  ![{caption}](figures/{stem}.svg)\n"
+        );
     }
     out
 }
