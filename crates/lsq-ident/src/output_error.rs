@@ -112,7 +112,15 @@ impl OutputError {
                 reason: format!("{np} parameters need at least {} samples", np.div_ceil(3)),
             });
         }
-        let integrator = Dop853::new(self.rtol, self.atol)?;
+        // Far from the optimum the steps need no 1e-10 accuracy: iterate at a tolerance 1e3
+        // looser (about 2.4x fewer steps for this 8th-order method) until the relative step
+        // falls below 1e-3, then switch to the full tolerance; convergence is only declared
+        // at the full tolerance.
+        let fine = Dop853::new(self.rtol, self.atol)?;
+        let coarse =
+            Dop853::new((self.rtol * 1e3).min(1e-7).max(self.rtol), (self.atol * 1e3).min(1e-9).max(self.atol))?;
+        let mut fine_mode = coarse == fine;
+        let mut integrator = if fine_mode { fine } else { coarse };
         let mut k: Vec<f64> = params.iter().map(|p| p.get(&problem.vehicle, &problem.hydro)).collect();
         let scale: Vec<f64> = k.iter().map(|v| v.abs().max(1.0)).collect();
         let floor = noise_floor(data);
@@ -138,6 +146,16 @@ impl OutputError {
                     lambda = if lambda > 1e-6 { lambda / 10.0 } else { 0.0 };
                     r = self.covariance(&ev.resid, &floor);
                     cost = cost_of(&ev.resid, &r);
+                    if !fine_mode {
+                        if rel_step < 1e-3 {
+                            fine_mode = true;
+                            integrator = fine;
+                            ev = self.evaluate(problem, data, &k, &integrator)?;
+                            r = self.covariance(&ev.resid, &floor);
+                            cost = cost_of(&ev.resid, &r);
+                        }
+                        break;
+                    }
                     if rel_step < self.step_tol || (gauss_newton && rel_cost < self.cost_tol) {
                         converged = true;
                         break 'outer;
@@ -149,6 +167,12 @@ impl OutputError {
                     break 'outer;
                 }
             }
+        }
+        if !fine_mode {
+            // Stopped before reaching the full tolerance: the statistics use it all the same.
+            ev = self.evaluate(problem, data, &k, &fine)?;
+            r = self.covariance(&ev.resid, &floor);
+            cost = cost_of(&ev.resid, &r);
         }
         // Statistics at the estimate.
         let (a, _) = weighted_system(&ev, &r);
