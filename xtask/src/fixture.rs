@@ -68,8 +68,7 @@ mod tests {
 
     #[test]
     fn moved_entries_are_named() {
-        let old =
-            json!({"tolerance": {"relative": 1e-6, "absolute": 1e-9}, "cost": {"optimal": 1.0, "conventional": 2.0}});
+        let old = json!({"tolerance": {"relative": RELATIVE, "absolute": ABSOLUTE}, "cost": {"optimal": 1.0, "conventional": 2.0}});
         let same = json!({"cost": {"optimal": 1.0 + 5e-6, "conventional": 2.0}});
         assert!(moved(&old, &same).is_empty());
         let off = json!({"cost": {"optimal": 1.001, "conventional": 2.0, "extra": 3.0}});
