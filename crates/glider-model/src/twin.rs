@@ -26,9 +26,10 @@ pub struct TwinEngineGlider<T, H> {
 }
 
 impl<T: Scalar, H: HydrodynamicModel<T>> TwinEngineGlider<T, H> {
-    /// The right-hand side for the fills `(m_bf, m_ba)` [kg] (of the scalar type, so that the
-    /// fills themselves may carry derivatives with respect to design variables).
-    pub fn rhs(&self, y: &SVector<T, NS>, fills: (T, T)) -> SVector<T, NS> {
+    /// The terms of `A [Omega2', v1', v3'] = b` at a state, `b` without its hydrodynamic part
+    /// (MODEL.md section 4), shared by the forward and the inverse dynamics.
+    #[inline]
+    fn balance(&self, y: &SVector<T, NS>, fills: (T, T)) -> Balance<T> {
         let p = &self.vehicle;
         let (theta, om, v1, v3) = (y[2], y[3], y[4], y[5]);
         let mbar = p.movable_mass;
@@ -43,26 +44,41 @@ impl<T: Scalar, H: HydrodynamicModel<T>> TwinEngineGlider<T, H> {
         let pp3 = mbar * (v3 - rp1 * om);
         let (s, c) = theta.sin_cos();
         let v_sq = v1 * v1 + v3 * v3;
-        let v = v_sq.sqrt();
-        let alpha = v3.atan2(v1);
-        let f = self.hydro.forces(alpha, v_sq, om);
-        // sin(alpha) = v3 / V, cos(alpha) = v1 / V; reciprocals once (divisions of dual
-        // numbers are the expensive operation here).
-        let inv_v = v.recip();
-        let (sa, ca) = (v3 * inv_v, v1 * inv_v);
-        let b1 = (m3 - m1) * v1 * v3 - (rp1 * pp1 + rp3 * pp3) * om - mbar * g * (rp1 * c + rp3 * s) + f.moment;
-        let b2 = -m3 * v3 * om - pp3 * om - m0 * g * s + f.lift * sa - f.drag * ca;
-        let b3 = m1 * v1 * om + pp1 * om + m0 * g * c - f.lift * ca - f.drag * sa;
-        let a11 = p.pitch_inertia + mbar * (rp1 * rp1 + rp3 * rp3);
-        let a12 = mbar * rp3;
-        let a13 = -mbar * rp1;
-        let i22 = (m1 + mbar).recip();
-        let i33 = (m3 + mbar).recip();
-        let (c12, c13) = (a12 * i22, a13 * i33);
-        let om_dot = (b1 - c12 * b2 - c13 * b3) / (a11 - c12 * a12 - c13 * a13);
-        let v1_dot = (b2 - a12 * om_dot) * i22;
-        let v3_dot = (b3 - a13 * om_dot) * i33;
-        SVector::<T, NS>::from([v1 * c + v3 * s, -v1 * s + v3 * c, om, om_dot, v1_dot, v3_dot])
+        // sin(alpha) = v3 / V, cos(alpha) = v1 / V; one reciprocal (divisions of dual numbers
+        // are the expensive operation here).
+        let inv_v = v_sq.sqrt().recip();
+        Balance {
+            a11: p.pitch_inertia + mbar * (rp1 * rp1 + rp3 * rp3),
+            a12: mbar * rp3,
+            a13: -mbar * rp1,
+            a22: m1 + mbar,
+            a33: m3 + mbar,
+            b1: (m3 - m1) * v1 * v3 - (rp1 * pp1 + rp3 * pp3) * om - mbar * g * (rp1 * c + rp3 * s),
+            b2: -m3 * v3 * om - pp3 * om - m0 * g * s,
+            b3: m1 * v1 * om + pp1 * om + m0 * g * c,
+            sa: v3 * inv_v,
+            ca: v1 * inv_v,
+            v_sq,
+            kinematics: [v1 * c + v3 * s, -v1 * s + v3 * c, om],
+        }
+    }
+
+    /// The right-hand side for the fills `(m_bf, m_ba)` [kg] (of the scalar type, so that the
+    /// fills themselves may carry derivatives with respect to design variables).
+    pub fn rhs(&self, y: &SVector<T, NS>, fills: (T, T)) -> SVector<T, NS> {
+        let q = self.balance(y, fills);
+        let f = self.hydro.forces(y[5].atan2(y[4]), q.v_sq, y[3]);
+        let b1 = q.b1 + f.moment;
+        let b2 = q.b2 + f.lift * q.sa - f.drag * q.ca;
+        let b3 = q.b3 - f.lift * q.ca - f.drag * q.sa;
+        // Schur complement of the block diag(a22, a33).
+        let (i22, i33) = (q.a22.recip(), q.a33.recip());
+        let (c12, c13) = (q.a12 * i22, q.a13 * i33);
+        let om_dot = (b1 - c12 * b2 - c13 * b3) / (q.a11 - c12 * q.a12 - c13 * q.a13);
+        let v1_dot = (b2 - q.a12 * om_dot) * i22;
+        let v3_dot = (b3 - q.a13 * om_dot) * i33;
+        let [x_dot, z_dot, theta_dot] = q.kinematics;
+        SVector::<T, NS>::from([x_dot, z_dot, theta_dot, om_dot, v1_dot, v3_dot])
     }
 
     /// The inverse dynamics of the equation-error method (report eqs. 13-14): the lift, drag
@@ -76,37 +92,35 @@ impl<T: Scalar, H: HydrodynamicModel<T>> TwinEngineGlider<T, H> {
     /// The hydrodynamic model of `self` is not used (the moment returned is the whole M_DL,
     /// including any K_Omega2 term).
     pub fn inverse_hydro(&self, y: &SVector<T, NS>, fills: (T, T), accel: [T; 3]) -> HydroForces<T> {
-        let p = &self.vehicle;
-        let (theta, om, v1, v3) = (y[2], y[3], y[4], y[5]);
-        let mbar = p.movable_mass;
-        let eq = self.engines.equivalent(fills.0, fills.1, mbar);
-        let (mb, rp1, rp3) = (eq.ballast, eq.rp1, p.movable_mass_z);
-        let ms = p.hull_mass + mb;
-        let m1 = ms + p.added_mass_axial;
-        let m3 = ms + p.added_mass_normal;
-        let m0 = ms + mbar - p.displaced_mass;
-        let g = p.gravity;
-        let pp1 = mbar * (v1 + rp3 * om);
-        let pp3 = mbar * (v3 - rp1 * om);
-        let (s, c) = theta.sin_cos();
-        let inv_v = (v1 * v1 + v3 * v3).sqrt().recip();
-        let (sa, ca) = (v3 * inv_v, v1 * inv_v);
-        let b1 = (m3 - m1) * v1 * v3 - (rp1 * pp1 + rp3 * pp3) * om - mbar * g * (rp1 * c + rp3 * s);
-        let b2 = -m3 * v3 * om - pp3 * om - m0 * g * s;
-        let b3 = m1 * v1 * om + pp1 * om + m0 * g * c;
-        let a11 = p.pitch_inertia + mbar * (rp1 * rp1 + rp3 * rp3);
-        let (a12, a13) = (mbar * rp3, -mbar * rp1);
+        let q = self.balance(y, fills);
         let [om_dot, v1_dot, v3_dot] = accel;
-        let r1 = a11 * om_dot + a12 * v1_dot + a13 * v3_dot - b1;
-        let r2 = a12 * om_dot + (m1 + mbar) * v1_dot - b2;
-        let r3 = a13 * om_dot + (m3 + mbar) * v3_dot - b3;
-        HydroForces { lift: r2 * sa - r3 * ca, drag: -r2 * ca - r3 * sa, moment: r1 }
+        let r1 = q.a11 * om_dot + q.a12 * v1_dot + q.a13 * v3_dot - q.b1;
+        let r2 = q.a12 * om_dot + q.a22 * v1_dot - q.b2;
+        let r3 = q.a13 * om_dot + q.a33 * v3_dot - q.b3;
+        HydroForces { lift: r2 * q.sa - r3 * q.ca, drag: -r2 * q.ca - r3 * q.sa, moment: r1 }
     }
 
     /// The ODE system of this glider driven by a source of fills.
     pub fn system<'a, F: FillSource<T>>(&'a self, fills: &'a F) -> TwinSystem<'a, T, H, F> {
         TwinSystem { glider: self, fills }
     }
+}
+
+/// The symmetric system `A [Omega2', v1', v3'] = b` at one state, `b` without hydrodynamics.
+struct Balance<T> {
+    a11: T,
+    a12: T,
+    a13: T,
+    a22: T,
+    a33: T,
+    b1: T,
+    b2: T,
+    b3: T,
+    sa: T,
+    ca: T,
+    v_sq: T,
+    /// x', z', theta'.
+    kinematics: [T; 3],
 }
 
 /// Engine fills as functions of time, with the kinks the integrators must stop at.
