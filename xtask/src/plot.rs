@@ -17,7 +17,8 @@ fn register_font() {
 /// A tick label: plain decimals for moderate magnitudes, scientific otherwise.
 fn tick(v: f64) -> String {
     let a = v.abs();
-    if a == 0.0 {
+    // Tick positions that should be 0 come out as round-off (1e-17).
+    if a < 1e-12 {
         "0".into()
     } else if (1e-2..1e4).contains(&a) {
         let s = format!("{v:.3}");

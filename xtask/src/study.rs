@@ -37,8 +37,6 @@ pub struct Designs {
     pub result: DesignResult,
     /// Trim fills (initial steady glide).
     pub trim: (f64, f64),
-    /// Wall time of the design [s].
-    pub design_seconds: f64,
 }
 
 fn input_run(
@@ -68,9 +66,7 @@ fn input_run(
 /// Runs the design of the report's glider with the default configuration.
 pub fn designs(file: &VehicleFile, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Designs> {
     let cfg = DesignConfig::default();
-    let clock = std::time::Instant::now();
     let (opt, conv) = design(file, &cfg, progress)?;
-    let design_seconds = clock.elapsed().as_secs_f64();
     let engines = file.require_engines()?;
     let glide = glider_model::steady::steady_glide(
         &file.vehicle,
@@ -85,7 +81,6 @@ pub fn designs(file: &VehicleFile, progress: &(dyn Fn(usize, usize) + Sync)) -> 
         conventional: input_run(file, &conv, trim, &y0)?,
         result: opt,
         trim,
-        design_seconds,
     })
 }
 
