@@ -7,7 +7,7 @@
 //! Stage numbering follows the code: stages 1 to 12 make the step, stage 13 is `f(t + h, y1)`
 //! (the first stage of the next step), and stages 14 to 16 are only evaluated when an output
 //! time falls inside the step, for the dense output.
-use super::{Integrator, OdeSystem, Stats, check_finite, check_span, segments};
+use super::{Control, Integrator, OdeSystem, Stats, check_finite, check_span, segments};
 use crate::{ModelError, Scalar};
 use nalgebra::SVector;
 
@@ -200,10 +200,7 @@ const FAC_MAX: f64 = 6.0;
 /// Adaptive Dormand-Prince 8(5,3).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Dop853 {
-    rtol: f64,
-    atol: f64,
-    max_steps: usize,
-    h_max: f64,
+    c: Control,
 }
 
 /// `sum_i w_i k_i` over the given (weight, stage) pairs, component by component with
@@ -236,33 +233,25 @@ fn stage<T: Scalar, const N: usize>(y: &SVector<T, N>, h: f64, terms: &[(f64, &S
 impl Dop853 {
     /// Relative and absolute tolerances per component (derivative parts included).
     pub fn new(rtol: f64, atol: f64) -> Result<Self, ModelError> {
-        for (field, v) in [("rtol", rtol), ("atol", atol)] {
-            if !(v.is_finite() && v > 0.0 && v < 1.0) {
-                return Err(ModelError::Infeasible { field, value: v, reason: "tolerance must be in (0, 1)".into() });
-            }
-        }
-        Ok(Self { rtol, atol, max_steps: 1_000_000, h_max: f64::INFINITY })
+        Ok(Self { c: Control::new(rtol, atol)? })
     }
 
     /// The largest step allowed [s].
     pub fn with_max_step(mut self, h_max: f64) -> Result<Self, ModelError> {
-        if h_max.is_nan() || h_max <= 0.0 {
-            return Err(ModelError::Infeasible { field: "h_max", value: h_max, reason: "must be positive".into() });
-        }
-        self.h_max = h_max;
+        self.c = self.c.with_max_step(h_max)?;
         Ok(self)
     }
 
     /// The maximum number of steps before giving up.
     pub fn with_max_steps(mut self, n: usize) -> Self {
-        self.max_steps = n.max(1);
+        self.c = self.c.with_max_steps(n);
         self
     }
 
     /// The error scale `atol + rtol max(|a|, |b|)` of one component or derivative part.
     #[inline]
     fn scale(&self, a: f64, b: f64) -> f64 {
-        self.atol + self.rtol * a.abs().max(b.abs())
+        self.c.atol + self.c.rtol * a.abs().max(b.abs())
     }
 
     /// Weighted RMS norm of `e` with the scales of `y0` and `y1`, derivative parts included.
@@ -324,7 +313,7 @@ impl Dop853 {
         let f1 = sys.rhs(t + h0, &y1);
         let d2 = self.norm(&(f1 - f0), y, y) / h0;
         let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(EXPO) };
-        (100.0 * h0).min(h1).min(span).min(self.h_max)
+        (100.0 * h0).min(h1).min(span).min(self.c.h_max)
     }
 }
 
@@ -364,7 +353,7 @@ impl Integrator for Dop853 {
                 }
             };
             let mut h = match h_prev {
-                Some(h) => h.min(span).min(self.h_max),
+                Some(h) => h.min(span).min(self.c.h_max),
                 None => {
                     stats.rhs_evals += 1;
                     self.initial_step(sys, t, &y, &k1, span)
@@ -372,12 +361,12 @@ impl Integrator for Dop853 {
             };
             let mut last_rejected = false;
             loop {
-                if stats.steps + stats.rejected >= self.max_steps {
+                if stats.steps + stats.rejected >= self.c.max_steps {
                     return Err(ModelError::Integration {
                         t,
                         reason: format!(
                             "more than {} steps (tolerance too tight or the motion is stiff)",
-                            self.max_steps
+                            self.c.max_steps
                         ),
                     });
                 }
@@ -577,7 +566,7 @@ impl Integrator for Dop853 {
                     }
                     let fac = if err == 0.0 { FAC_MAX } else { (SAFE * err.powf(-EXPO)).clamp(FAC_MIN, FAC_MAX) };
                     let fac = if last_rejected { fac.min(1.0) } else { fac };
-                    let h_new = (h_step * fac).min(self.h_max);
+                    let h_new = (h_step * fac).min(self.c.h_max);
                     y = y1;
                     t = t1;
                     last_rejected = false;

@@ -2,7 +2,7 @@
 //! (Hairer, Norsett & Wanner, *Solving ODEs I*, sec. II.5 and II.6; the coefficients of
 //! `dopri5.f`). The error test covers the derivative parts of dual-number states too, so
 //! sensitivities are controlled like the states.
-use super::{Integrator, OdeSystem, Stats, check_finite, check_span, segments};
+use super::{Control, Integrator, OdeSystem, Stats, check_finite, check_span, segments};
 use crate::{ModelError, Scalar};
 use nalgebra::SVector;
 
@@ -66,35 +66,24 @@ pub(crate) fn lincomb<T: Scalar, const N: usize>(
 /// Adaptive Dormand-Prince 5(4).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Dopri5 {
-    rtol: f64,
-    atol: f64,
-    max_steps: usize,
-    h_max: f64,
+    c: Control,
 }
 
 impl Dopri5 {
     /// Relative and absolute tolerances per component (derivative parts included).
     pub fn new(rtol: f64, atol: f64) -> Result<Self, ModelError> {
-        for (field, v) in [("rtol", rtol), ("atol", atol)] {
-            if !(v.is_finite() && v > 0.0 && v < 1.0) {
-                return Err(ModelError::Infeasible { field, value: v, reason: "tolerance must be in (0, 1)".into() });
-            }
-        }
-        Ok(Self { rtol, atol, max_steps: 1_000_000, h_max: f64::INFINITY })
+        Ok(Self { c: Control::new(rtol, atol)? })
     }
 
     /// The largest step allowed [s].
     pub fn with_max_step(mut self, h_max: f64) -> Result<Self, ModelError> {
-        if h_max.is_nan() || h_max <= 0.0 {
-            return Err(ModelError::Infeasible { field: "h_max", value: h_max, reason: "must be positive".into() });
-        }
-        self.h_max = h_max;
+        self.c = self.c.with_max_step(h_max)?;
         Ok(self)
     }
 
     /// The maximum number of steps before giving up.
     pub fn with_max_steps(mut self, n: usize) -> Self {
-        self.max_steps = n.max(1);
+        self.c = self.c.with_max_steps(n);
         self
     }
 
@@ -103,10 +92,10 @@ impl Dopri5 {
         let mut sum = 0.0;
         let parts = T::n_parts();
         for i in 0..N {
-            let sc = self.atol + self.rtol * y0[i].value().abs().max(y1[i].value().abs());
+            let sc = self.c.atol + self.c.rtol * y0[i].value().abs().max(y1[i].value().abs());
             sum += (e[i].value() / sc).powi(2);
             for j in 0..parts {
-                let sc = self.atol + self.rtol * y0[i].part(j).abs().max(y1[i].part(j).abs());
+                let sc = self.c.atol + self.c.rtol * y0[i].part(j).abs().max(y1[i].part(j).abs());
                 sum += (e[i].part(j) / sc).powi(2);
             }
         }
@@ -130,7 +119,7 @@ impl Dopri5 {
         let f1 = sys.rhs(t + h0, &y1);
         let d2 = self.norm(&(f1 - f0), y, y) / h0;
         let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
-        (100.0 * h0).min(h1).min(span).min(self.h_max)
+        (100.0 * h0).min(h1).min(span).min(self.c.h_max)
     }
 }
 
@@ -163,7 +152,7 @@ impl Integrator for Dopri5 {
             let mut k1 = sys.rhs(t, &y);
             stats.rhs_evals += 1;
             let mut h = match h_prev {
-                Some(h) => h.min(span).min(self.h_max),
+                Some(h) => h.min(span).min(self.c.h_max),
                 None => {
                     stats.rhs_evals += 1;
                     self.initial_step(sys, t, &y, &k1, span)
@@ -171,12 +160,12 @@ impl Integrator for Dopri5 {
             };
             let mut last_rejected = false;
             loop {
-                if stats.steps + stats.rejected >= self.max_steps {
+                if stats.steps + stats.rejected >= self.c.max_steps {
                     return Err(ModelError::Integration {
                         t,
                         reason: format!(
                             "more than {} steps (tolerance too tight or the motion is stiff)",
-                            self.max_steps
+                            self.c.max_steps
                         ),
                     });
                 }
@@ -248,7 +237,7 @@ impl Integrator for Dopri5 {
                     }
                     let fac = if err == 0.0 { 10.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 10.0) };
                     let fac = if last_rejected { fac.min(1.0) } else { fac };
-                    let h_new = (h_step * fac).min(self.h_max);
+                    let h_new = (h_step * fac).min(self.c.h_max);
                     y = y1;
                     k1 = k7;
                     t = t1;

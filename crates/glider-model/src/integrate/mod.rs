@@ -67,6 +67,46 @@ pub trait Integrator {
     ) -> Result<(SVector<T, N>, Stats), ModelError>;
 }
 
+/// Tolerances and limits shared by the adaptive integrators.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Control {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// Steps (accepted and rejected) before giving up.
+    pub max_steps: usize,
+    /// Largest step [s].
+    pub h_max: f64,
+}
+
+impl Control {
+    /// Tolerances in (0, 1), no step limit, a million steps at most.
+    pub(crate) fn new(rtol: f64, atol: f64) -> Result<Self, ModelError> {
+        for (field, v) in [("rtol", rtol), ("atol", atol)] {
+            if !(v.is_finite() && v > 0.0 && v < 1.0) {
+                return Err(ModelError::Infeasible { field, value: v, reason: "tolerance must be in (0, 1)".into() });
+            }
+        }
+        Ok(Self { rtol, atol, max_steps: 1_000_000, h_max: f64::INFINITY })
+    }
+
+    /// With a largest step [s].
+    pub(crate) fn with_max_step(mut self, h_max: f64) -> Result<Self, ModelError> {
+        if h_max.is_nan() || h_max <= 0.0 {
+            return Err(ModelError::Infeasible { field: "h_max", value: h_max, reason: "must be positive".into() });
+        }
+        self.h_max = h_max;
+        Ok(self)
+    }
+
+    /// With a step budget.
+    pub(crate) fn with_max_steps(mut self, n: usize) -> Self {
+        self.max_steps = n.max(1);
+        self
+    }
+}
+
 /// The segments `[a, b]` between `t0`, the breakpoints strictly inside, and `t_end`.
 pub(crate) fn segments(t0: f64, t_end: f64, breakpoints: &[f64]) -> Vec<(f64, f64)> {
     let tiny = 1e-12 * t_end.abs().max(1.0);
