@@ -48,8 +48,10 @@ proptest! {
     fn tail_ends_at_zero_radius_with_slope_minus_tan_theta((a, b, c, d, n, th) in params()) {
         let h = Myring::new(a, b, c, d, n, th).unwrap();
         let l = h.length();
-        // Rounding of the cubic's terms (each <= 3D/2) at s = c.
-        prop_assert!(h.radius(l).abs() <= 1e-14 * d);
+        // Rounding of the cubic's terms (each <= 3D/2) at s = c, plus the rounding of
+        // s = L - a - b itself (a few ulps of L), which the tail's slope tan(theta_t) turns into
+        // a radius: the tail is short and thin next to a long nose and body in some cases.
+        prop_assert!(h.radius(l).abs() <= 1e-14 * d + 8.0 * f64::EPSILON * l * th.tan());
         let scale = 3.0 * d / c + 3.0 * th.tan();
         prop_assert!((h.slope(l) + th.tan()).abs() <= 1e-13 * scale);
     }
