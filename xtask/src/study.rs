@@ -248,8 +248,10 @@ impl Study {
              **What does not, and why.** The absolute costs and errors cannot match: they scale with the noise \
              variance, the sample rate and the differentiator, none of which the report states, and its design \
              grid was searched by its own DP. The report's equation-error estimates are biased by several percent \
-             (K_L 113.6 against 132.5), which points to noisy numerical derivatives; this project's equation error \
-             uses a smoothing local-polynomial differentiator, whose bias is real and shows in the error column, \
+             (K_L 113.6 against 132.5), which points to noisy numerical derivatives; equation error has two \
+             sources of bias, the differentiated noise and the noise in its regressors (alpha and V come from the \
+             noisy v1, v3: an errors-in-variables bias that shrinks the slopes). This project's equation error \
+             uses a smoothing local-polynomial differentiator; its bias is real and shows in the error column, \
              while output error, the maximum-likelihood method, is unbiased to within its Monte Carlo standard \
              error and its reported standard errors match the Cramer-Rao bounds (both checked over 200 runs in the \
              test suite). The report's standard errors (e.g. 3.21e-6 for K_D0, with an error of 8.2e-3) are far \
