@@ -7,7 +7,7 @@
 //! Stage numbering follows the code: stages 1 to 12 make the step, stage 13 is `f(t + h, y1)`
 //! (the first stage of the next step), and stages 14 to 16 are only evaluated when an output
 //! time falls inside the step, for the dense output.
-use super::{Control, Integrator, OdeSystem, Stats, check_finite, check_span, segments};
+use super::{Control, Integrator, OdeSystem, Stats, check_finite, check_span, observe_until, segments};
 use crate::{ModelError, Scalar};
 use nalgebra::SVector;
 
@@ -331,11 +331,7 @@ impl Integrator for Dop853 {
         check_span(t0, t_end, outputs)?;
         let mut stats = Stats::default();
         let mut y = *y0;
-        let mut next_out = 0;
-        while next_out < outputs.len() && outputs[next_out] <= t0 {
-            observe(next_out, outputs[next_out], &y);
-            next_out += 1;
-        }
+        let mut next_out = observe_until(outputs, 0, t0, &y, &mut observe);
         let mut h_prev: Option<f64> = None;
         // f(b, y(b)) when the last step of the previous segment already evaluated it.
         let mut f_carry: Option<SVector<T, N>> = None;
@@ -588,10 +584,7 @@ impl Integrator for Dop853 {
                 }
             }
         }
-        while next_out < outputs.len() {
-            observe(next_out, outputs[next_out], &y);
-            next_out += 1;
-        }
+        observe_until(outputs, next_out, f64::INFINITY, &y, &mut observe);
         Ok((y, stats))
     }
 }

@@ -2,7 +2,7 @@
 //! (Hairer, Norsett & Wanner, *Solving ODEs I*, sec. II.5 and II.6; the coefficients of
 //! `dopri5.f`). The error test covers the derivative parts of dual-number states too, so
 //! sensitivities are controlled like the states.
-use super::{Control, Integrator, OdeSystem, Stats, check_finite, check_span, segments};
+use super::{Control, Integrator, OdeSystem, Stats, check_finite, check_span, observe_until, segments};
 use crate::{ModelError, Scalar};
 use nalgebra::SVector;
 
@@ -137,11 +137,7 @@ impl Integrator for Dopri5 {
         check_span(t0, t_end, outputs)?;
         let mut stats = Stats::default();
         let mut y = *y0;
-        let mut next_out = 0;
-        while next_out < outputs.len() && outputs[next_out] <= t0 {
-            observe(next_out, outputs[next_out], &y);
-            next_out += 1;
-        }
+        let mut next_out = observe_until(outputs, 0, t0, &y, &mut observe);
         let mut h_prev: Option<f64> = None;
         for (a, b) in segments(t0, t_end, breakpoints) {
             let span = b - a;
@@ -258,10 +254,7 @@ impl Integrator for Dopri5 {
                 }
             }
         }
-        while next_out < outputs.len() {
-            observe(next_out, outputs[next_out], &y);
-            next_out += 1;
-        }
+        observe_until(outputs, next_out, f64::INFINITY, &y, &mut observe);
         Ok((y, stats))
     }
 }

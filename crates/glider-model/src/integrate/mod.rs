@@ -144,6 +144,22 @@ pub(crate) fn check_span(t0: f64, t_end: f64, outputs: &[f64]) -> Result<(), Mod
     Ok(())
 }
 
+/// Observes the state `y` at the output times from index `next` up to and including `until`;
+/// returns the index of the first output not observed.
+pub(crate) fn observe_until<T: Scalar, const N: usize>(
+    outputs: &[f64],
+    mut next: usize,
+    until: f64,
+    y: &SVector<T, N>,
+    observe: &mut impl FnMut(usize, f64, &SVector<T, N>),
+) -> usize {
+    while next < outputs.len() && outputs[next] <= until {
+        observe(next, outputs[next], y);
+        next += 1;
+    }
+    next
+}
+
 /// Fails on a non-finite state.
 pub(crate) fn check_finite<T: Scalar, const N: usize>(t: f64, y: &SVector<T, N>) -> Result<(), ModelError> {
     if y.iter().all(|v| v.value().is_finite()) {

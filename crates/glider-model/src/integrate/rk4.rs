@@ -1,6 +1,6 @@
 //! Classic fourth-order Runge-Kutta with a fixed step, adjusted in each segment between
 //! breakpoints so that it lands on them exactly; outputs by cubic Hermite interpolation.
-use super::{Integrator, OdeSystem, Stats, check_finite, check_span, segments};
+use super::{Integrator, OdeSystem, Stats, check_finite, check_span, observe_until, segments};
 use crate::{ModelError, Scalar};
 use nalgebra::SVector;
 
@@ -40,11 +40,7 @@ impl Integrator for Rk4 {
         check_span(t0, t_end, outputs)?;
         let mut stats = Stats::default();
         let mut y = *y0;
-        let mut next_out = 0;
-        while next_out < outputs.len() && outputs[next_out] <= t0 {
-            observe(next_out, outputs[next_out], &y);
-            next_out += 1;
-        }
+        let mut next_out = observe_until(outputs, 0, t0, &y, &mut observe);
         for (a, b) in segments(t0, t_end, breakpoints) {
             let n = ((b - a) / self.h - 1e-9).ceil().max(1.0) as usize;
             let h = (b - a) / n as f64;
@@ -77,10 +73,7 @@ impl Integrator for Rk4 {
                 f0 = f1;
             }
         }
-        while next_out < outputs.len() {
-            observe(next_out, outputs[next_out], &y);
-            next_out += 1;
-        }
+        observe_until(outputs, next_out, f64::INFINITY, &y, &mut observe);
         Ok((y, stats))
     }
 }
