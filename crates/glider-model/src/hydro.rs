@@ -5,7 +5,7 @@
 //! D    = (K_D0 + K_D alpha^2) V^2
 //! M_DL = (K_M0 + K_M alpha) V^2 + K_Omega2 Omega2
 //! ```
-use crate::Scalar;
+use crate::{Parameter, Scalar};
 use serde::{Deserialize, Serialize};
 
 /// Lift, drag and pitching moment acting on the glider [N, N, N m].
@@ -90,5 +90,52 @@ impl<T: Scalar> HydrodynamicModel<T> for QuadraticHydro<T> {
             drag: (self.k_d0 + self.k_d * alpha * alpha) * speed_sq,
             moment: (self.k_m0 + self.k_m * alpha) * speed_sq + self.k_omega2 * omega2,
         }
+    }
+}
+
+/// A hydrodynamic model that knows its partial derivatives in closed form, for the variational
+/// (tangent-linear) equations of [`crate::tangent`].
+pub trait HydroPartials<T: Scalar>: HydrodynamicModel<T> {
+    /// The forces and their partial derivatives at `(alpha, speed_sq, omega2)`:
+    /// `[F, dF/dalpha, dF/d(V^2), dF/dOmega2]`.
+    fn partials(&self, alpha: T, speed_sq: T, omega2: T) -> [HydroForces<T>; 4];
+
+    /// The partial derivative of the forces with respect to the model coefficient `p`, or
+    /// `None` when `p` is not a coefficient of this model.
+    fn coefficient_partial(&self, p: Parameter, alpha: T, speed_sq: T, omega2: T) -> Option<HydroForces<T>>;
+}
+
+impl<T: Scalar> HydroPartials<T> for QuadraticHydro<T> {
+    #[inline]
+    fn partials(&self, alpha: T, speed_sq: T, omega2: T) -> [HydroForces<T>; 4] {
+        let zero = T::from(0.0);
+        let (cl, cd, cm) =
+            (self.k_l0 + self.k_l * alpha, self.k_d0 + self.k_d * alpha * alpha, self.k_m0 + self.k_m * alpha);
+        [
+            HydroForces { lift: cl * speed_sq, drag: cd * speed_sq, moment: cm * speed_sq + self.k_omega2 * omega2 },
+            HydroForces {
+                lift: self.k_l * speed_sq,
+                drag: self.k_d * alpha * speed_sq * 2.0,
+                moment: self.k_m * speed_sq,
+            },
+            HydroForces { lift: cl, drag: cd, moment: cm },
+            HydroForces { lift: zero, drag: zero, moment: self.k_omega2 },
+        ]
+    }
+
+    #[inline]
+    fn coefficient_partial(&self, p: Parameter, alpha: T, speed_sq: T, omega2: T) -> Option<HydroForces<T>> {
+        let zero = T::from(0.0);
+        let (lift, drag, moment) = match p {
+            Parameter::KL0 => (speed_sq, zero, zero),
+            Parameter::KL => (alpha * speed_sq, zero, zero),
+            Parameter::KD0 => (zero, speed_sq, zero),
+            Parameter::KD => (zero, alpha * alpha * speed_sq, zero),
+            Parameter::KM0 => (zero, zero, speed_sq),
+            Parameter::KM => (zero, zero, alpha * speed_sq),
+            Parameter::KOmega2 => (zero, zero, omega2),
+            _ => return None,
+        };
+        Some(HydroForces { lift, drag, moment })
     }
 }

@@ -7,8 +7,10 @@
 //! * [`general`]: the 11-state Leonard-Graver model with controls `u1, u3, u4`.
 //! * [`twin`]: the report's glider, 6 states driven by the two engine fills.
 //! * [`steady`]: steady glides from `(xi, V)` or `(xi, m0)`.
-//! * [`integrate`]: fixed-step RK4 and adaptive Dormand-Prince 5(4) with dense output, both
-//!   stopping exactly at the input's breakpoints.
+//! * [`tangent`]: the twin-engine glider's variational equations in closed form, for fast
+//!   sensitivities to the hydrodynamic coefficients.
+//! * [`integrate`]: fixed-step RK4 and adaptive Dormand-Prince 8(5,3) and 5(4) with dense
+//!   output, all stopping exactly at the input's breakpoints.
 //! * [`simulate`]: runs of the twin-engine glider sampled on an output grid.
 //!
 //! Every right-hand side is written once, generic over the [`Scalar`] type: `f64` for
@@ -25,10 +27,11 @@ mod scalar;
 pub mod simulate;
 pub mod six_dof;
 pub mod steady;
+pub mod tangent;
 pub mod twin;
 
 pub use error::ModelError;
-pub use hydro::{HydroForces, HydrodynamicModel, QuadraticHydro};
+pub use hydro::{HydroForces, HydroPartials, HydrodynamicModel, QuadraticHydro};
 pub use parameter::Parameter;
 pub use params::{Vehicle, VehicleFile};
 pub use scalar::Scalar;

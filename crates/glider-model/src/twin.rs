@@ -27,9 +27,9 @@ pub struct TwinEngineGlider<T, H> {
 
 impl<T: Scalar, H: HydrodynamicModel<T>> TwinEngineGlider<T, H> {
     /// The terms of `A [Omega2', v1', v3'] = b` at a state, `b` without its hydrodynamic part
-    /// (MODEL.md section 4), shared by the forward and the inverse dynamics.
+    /// (MODEL.md section 4), shared by the forward, the inverse and the linearised dynamics.
     #[inline]
-    fn balance(&self, y: &SVector<T, NS>, fills: (T, T)) -> Balance<T> {
+    pub(crate) fn balance(&self, y: &SVector<T, NS>, fills: (T, T)) -> Balance<T> {
         let p = &self.vehicle;
         let (theta, om, v1, v3) = (y[2], y[3], y[4], y[5]);
         let mbar = p.movable_mass;
@@ -59,7 +59,10 @@ impl<T: Scalar, H: HydrodynamicModel<T>> TwinEngineGlider<T, H> {
             sa: v3 * inv_v,
             ca: v1 * inv_v,
             v_sq,
+            inv_v,
             kinematics: [v1 * c + v3 * s, -v1 * s + v3 * c, om],
+            sin_cos_theta: (s, c),
+            masses: Masses { mbar, rp1, rp3, m1, m3, m0, g, pp1, pp3 },
         }
     }
 
@@ -68,15 +71,7 @@ impl<T: Scalar, H: HydrodynamicModel<T>> TwinEngineGlider<T, H> {
     pub fn rhs(&self, y: &SVector<T, NS>, fills: (T, T)) -> SVector<T, NS> {
         let q = self.balance(y, fills);
         let f = self.hydro.forces(y[5].atan2(y[4]), q.v_sq, y[3]);
-        let b1 = q.b1 + f.moment;
-        let b2 = q.b2 + f.lift * q.sa - f.drag * q.ca;
-        let b3 = q.b3 - f.lift * q.ca - f.drag * q.sa;
-        // Schur complement of the block diag(a22, a33).
-        let (i22, i33) = (q.a22.recip(), q.a33.recip());
-        let (c12, c13) = (q.a12 * i22, q.a13 * i33);
-        let om_dot = (b1 - c12 * b2 - c13 * b3) / (q.a11 - c12 * q.a12 - c13 * q.a13);
-        let v1_dot = (b2 - q.a12 * om_dot) * i22;
-        let v3_dot = (b3 - q.a13 * om_dot) * i33;
+        let [om_dot, v1_dot, v3_dot] = q.accelerations(&f);
         let [x_dot, z_dot, theta_dot] = q.kinematics;
         SVector::<T, NS>::from([x_dot, z_dot, theta_dot, om_dot, v1_dot, v3_dot])
     }
@@ -107,20 +102,82 @@ impl<T: Scalar, H: HydrodynamicModel<T>> TwinEngineGlider<T, H> {
 }
 
 /// The symmetric system `A [Omega2', v1', v3'] = b` at one state, `b` without hydrodynamics.
-struct Balance<T> {
-    a11: T,
+pub(crate) struct Balance<T> {
+    pub a11: T,
+    pub a12: T,
+    pub a13: T,
+    pub a22: T,
+    pub a33: T,
+    pub b1: T,
+    pub b2: T,
+    pub b3: T,
+    /// sin(alpha), cos(alpha).
+    pub sa: T,
+    pub ca: T,
+    /// V^2 and 1 / V.
+    pub v_sq: T,
+    pub inv_v: T,
+    /// x', z', theta'.
+    pub kinematics: [T; 3],
+    /// sin(theta), cos(theta).
+    pub sin_cos_theta: (T, T),
+    pub masses: Masses<T>,
+}
+
+/// `A x = r` solved by the Schur complement of the block diag(a22, a33).
+pub(crate) struct Schur<T> {
     a12: T,
     a13: T,
-    a22: T,
-    a33: T,
-    b1: T,
-    b2: T,
-    b3: T,
-    sa: T,
-    ca: T,
-    v_sq: T,
-    /// x', z', theta'.
-    kinematics: [T; 3],
+    i22: T,
+    i33: T,
+    c12: T,
+    c13: T,
+    den: T,
+}
+
+impl<T: Scalar> Schur<T> {
+    /// `A^-1 r`.
+    #[inline]
+    pub fn solve(&self, r: [T; 3]) -> [T; 3] {
+        let om_dot = (r[0] - self.c12 * r[1] - self.c13 * r[2]) / self.den;
+        [om_dot, (r[1] - self.a12 * om_dot) * self.i22, (r[2] - self.a13 * om_dot) * self.i33]
+    }
+}
+
+/// The mass terms of one state: `mbar`, `r_P1`, `r_P3`, `m1`, `m3`, `m0`, `g`, `P_P1`, `P_P3`.
+pub(crate) struct Masses<T> {
+    pub mbar: T,
+    pub rp1: T,
+    pub rp3: T,
+    pub m1: T,
+    pub m3: T,
+    pub m0: T,
+    pub g: T,
+    pub pp1: T,
+    pub pp3: T,
+}
+
+impl<T: Scalar> Balance<T> {
+    /// The hydrodynamic terms of `b`: `[M, L sin(alpha) - D cos(alpha), -L cos(alpha) - D sin(alpha)]`.
+    #[inline]
+    pub fn hydro_terms(&self, f: &HydroForces<T>) -> [T; 3] {
+        [f.moment, f.lift * self.sa - f.drag * self.ca, -f.lift * self.ca - f.drag * self.sa]
+    }
+
+    /// The solver of `A x = r`.
+    #[inline]
+    pub fn schur(&self) -> Schur<T> {
+        let (i22, i33) = (self.a22.recip(), self.a33.recip());
+        let (c12, c13) = (self.a12 * i22, self.a13 * i33);
+        Schur { a12: self.a12, a13: self.a13, i22, i33, c12, c13, den: self.a11 - c12 * self.a12 - c13 * self.a13 }
+    }
+
+    /// `[Omega2', v1', v3']` under the forces `f`.
+    #[inline]
+    pub fn accelerations(&self, f: &HydroForces<T>) -> [T; 3] {
+        let h = self.hydro_terms(f);
+        self.schur().solve([self.b1 + h[0], self.b2 + h[1], self.b3 + h[2]])
+    }
 }
 
 /// Engine fills as functions of time, with the kinks the integrators must stop at.

@@ -137,8 +137,12 @@ impl OutputError {
                 let trial: Vec<f64> = k.iter().zip(step.iter()).map(|(x, s)| x + s).collect();
                 let next = self.evaluate(problem, data, &trial, &integrator).ok();
                 let trial_cost = next.as_ref().map_or(f64::INFINITY, |e| cost_of(&e.resid, &r));
-                if trial_cost.is_finite() && trial_cost <= cost {
-                    let rel_step = step.iter().zip(&scale).map(|(s, c)| (s / c).abs()).fold(0.0, f64::max);
+                let rel_step = step.iter().zip(&scale).map(|(s, c)| (s / c).abs()).fold(0.0, f64::max);
+                // A Gauss-Newton step below the step tolerance changes the cost by less than its
+                // rounding: accept it whichever way the rounding went (otherwise the damping
+                // would grow on noise, and two solvers agreeing to 1e-12 could stop apart).
+                let negligible = lambda == 0.0 && rel_step < self.step_tol;
+                if trial_cost.is_finite() && (trial_cost <= cost || negligible) {
                     let rel_cost = if cost > 0.0 { (cost - trial_cost) / cost } else { 0.0 };
                     let gauss_newton = lambda == 0.0;
                     k = trial;

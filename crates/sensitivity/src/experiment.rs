@@ -24,7 +24,21 @@ pub struct Experiment<I = Dop853> {
     noise: NoiseModel,
     sample_interval: f64,
     monitor_interval: Option<f64>,
+    method: SensitivityMethod,
     integrator: I,
+}
+
+/// How the sensitivities are propagated. Both are exact (no finite differences); they differ
+/// in cost and in reach.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SensitivityMethod {
+    /// The variational equations in closed form (`glider_model::tangent`) when every
+    /// parameter is a hydrodynamic coefficient, dual numbers otherwise. About 3 times faster
+    /// than dual numbers for the six K's.
+    #[default]
+    Auto,
+    /// Forward-mode dual numbers through the generic right-hand side, for any parameter set.
+    DualNumbers,
 }
 
 /// The state of an experiment after a prefix of its schedule: everything needed to evaluate
@@ -72,6 +86,7 @@ impl Experiment<Dop853> {
             noise: NoiseModel::default(),
             sample_interval: 1.0,
             monitor_interval: None,
+            method: SensitivityMethod::Auto,
             integrator: Dop853::new(1e-8, 1e-9).expect("valid tolerances"),
         }
     }
@@ -103,6 +118,17 @@ impl<I: Integrator> Experiment<I> {
         }
         self.params = params.to_vec();
         Ok(self)
+    }
+
+    /// Chooses how the sensitivities are propagated.
+    pub fn with_method(mut self, method: SensitivityMethod) -> Self {
+        self.method = method;
+        self
+    }
+
+    /// Whether the propagation uses the closed-form variational equations.
+    pub(crate) fn uses_closed_form(&self) -> bool {
+        self.method == SensitivityMethod::Auto && self.params.iter().all(|p| p.is_hydrodynamic())
     }
 
     /// Sets the noise model.
@@ -150,6 +176,7 @@ impl<I: Integrator> Experiment<I> {
             noise: self.noise,
             sample_interval: self.sample_interval,
             monitor_interval: self.monitor_interval,
+            method: self.method,
             integrator,
         }
     }

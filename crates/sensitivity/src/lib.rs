@@ -3,10 +3,13 @@
 //! `docs/model.md`).
 //!
 //! The sensitivities `S(t) = dy/dp` of the outputs `y = (Omega2, v1, v3)` to any set of model
-//! parameters are exact: the state is carried as forward-mode dual numbers
-//! (`num_dual::DualSVec64<N>`) through the same generic right-hand side and the same adaptive
-//! integrator that simulate, whose error test covers the derivative parts. This is the
-//! variational equation integrated with the state, with no finite differences anywhere.
+//! parameters are exact: the variational equation `S' = (df/dy) S + df/dp` is integrated with
+//! the state by the same adaptive integrator that simulates, whose error test covers every
+//! sensitivity as it covers the state; no finite differences anywhere. Two propagations
+//! ([`SensitivityMethod`]): for hydrodynamic coefficients, the variational equations in closed
+//! form (`glider_model::tangent`); for any parameter set, forward-mode dual numbers
+//! (`num_dual::DualSVec64<N>`) through the same generic right-hand side that simulates. The
+//! tests hold the two against each other and against finite differences.
 //!
 //! * [`Experiment`]: the vehicle, the parameter set, the noise model and the sampling.
 //! * [`Checkpoint`]: (time, state, sensitivity, information) after a prefix of the schedule,
@@ -25,7 +28,7 @@ mod propagate;
 
 pub use criteria::{AOptimal, DOptimal, DesignCriterion, EOptimal, check_identifiable};
 pub use error::SensitivityError;
-pub use experiment::{Checkpoint, Experiment, SensitivitySample};
+pub use experiment::{Checkpoint, Experiment, SensitivityMethod, SensitivitySample};
 pub use fisher::FisherInfo;
 pub use glider_model::Parameter;
 pub use noise::NoiseModel;

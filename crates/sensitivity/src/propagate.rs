@@ -7,9 +7,9 @@
 //! space of design variables (the fills then carry that derivative).
 use crate::{Checkpoint, Experiment, SensitivityError, SensitivitySample};
 use ballast_actuator::FillTrajectory;
-use glider_model::integrate::Integrator;
+use glider_model::integrate::{Integrator, OdeSystem};
 use glider_model::twin::FillSource;
-use glider_model::{Scalar, TwinEngineGlider};
+use glider_model::{HydroForces, HydroPartials, Parameter, QuadraticHydro, Scalar, TwinEngineGlider};
 use nalgebra::{Const, DMatrix, SVector};
 use num_dual::{Derivative, Dual64, DualVec};
 
@@ -116,21 +116,22 @@ where
     DualVec<B, Const<14>>: Scalar,
 {
     let a = (t0, state, sens, start_alpha, start_depth, fills, history);
+    // The flat state holds 6 values and 6 N derivative parts: D = 6 (N + 1).
     match exp.params().len() {
-        1 => run_n::<B, 1, F, I>(exp, a),
-        2 => run_n::<B, 2, F, I>(exp, a),
-        3 => run_n::<B, 3, F, I>(exp, a),
-        4 => run_n::<B, 4, F, I>(exp, a),
-        5 => run_n::<B, 5, F, I>(exp, a),
-        6 => run_n::<B, 6, F, I>(exp, a),
-        7 | 8 => run_n::<B, 8, F, I>(exp, a),
-        _ => run_n::<B, 14, F, I>(exp, a),
+        1 => run_n::<B, 1, 12, F, I>(exp, a),
+        2 => run_n::<B, 2, 18, F, I>(exp, a),
+        3 => run_n::<B, 3, 24, F, I>(exp, a),
+        4 => run_n::<B, 4, 30, F, I>(exp, a),
+        5 => run_n::<B, 5, 36, F, I>(exp, a),
+        6 => run_n::<B, 6, 42, F, I>(exp, a),
+        7 | 8 => run_n::<B, 8, 54, F, I>(exp, a),
+        _ => run_n::<B, 14, 90, F, I>(exp, a),
     }
 }
 
 type RunArgs<'a, B, F> = (f64, &'a [B; 6], &'a [B], f64, (f64, f64), &'a F, Option<&'a [f64]>);
 
-fn run_n<B, const N: usize, F, I: Integrator>(
+fn run_n<B, const N: usize, const D: usize, F, I: Integrator>(
     exp: &Experiment<I>,
     args: RunArgs<'_, B, F>,
 ) -> Result<Run<B>, SensitivityError>
@@ -140,70 +141,60 @@ where
     DualVec<B, Const<N>>: Scalar,
 {
     let (t0, state, sens, start_alpha, start_depth, fills, history) = args;
-    let p = exp.params().len();
+    let params = exp.params();
+    let p = params.len();
     let zero = B::from(0.0);
-    // Parameters as duals: the j-th carries the unit derivative e_j.
-    let (mut vehicle, mut hydro) =
-        (exp.vehicle.cast::<DualVec<B, Const<N>>>(), exp.hydro.cast::<DualVec<B, Const<N>>>());
-    for (j, par) in exp.params().iter().enumerate() {
-        let slot = par.slot(&mut vehicle, &mut hydro);
-        *slot = DualVec::new(slot.re, Derivative::derivative_generic(Const::<N>, nalgebra::U1, j));
-    }
-    let glider = TwinEngineGlider { vehicle, engines: exp.engines, hydro };
     // The state carries its sensitivities from the checkpoint.
-    let y0: SVector<DualVec<B, Const<N>>, 6> = SVector::from_fn(|i, _| {
-        let eps = SVector::<B, N>::from_fn(|j, _| if j < p { sens[i * p + j] } else { zero });
-        DualVec::new(state[i], Derivative::some(eps))
+    let y0 = SVector::<B, D>::from_fn(|k, _| {
+        let (i, slot) = (k / (N + 1), k % (N + 1));
+        match slot {
+            0 => state[i],
+            s if s <= p => sens[i * p + s - 1],
+            _ => zero,
+        }
     });
     let t_end = fills.end();
     let (times, obs) = observation_times(exp, t0, t_end, history);
-    let w = exp.noise().weights();
-    let mut info = vec![zero; p * p];
-    let mut samples = 0usize;
-    let mut max_alpha = start_alpha;
-    let mut depth = start_depth;
-    let mut hist = vec![None; history.map_or(0, |h| h.len())];
-    let lifted = Lift(fills);
-    let sys = glider.system(&lifted);
-    let (y1, _) = exp.integrator().integrate(&sys, t0, &y0, t_end, &fills.kinks(), &times, |k, t, y| {
-        let o = obs[k];
-        max_alpha = max_alpha.max(y[5].value().atan2(y[4].value()).abs());
-        depth = (depth.0.min(y[1].value()), depth.1.max(y[1].value()));
-        if o.sample || o.history.is_some() {
-            let rows = [part(&y[3], zero), part(&y[4], zero), part(&y[5], zero)];
-            if o.sample {
-                for (r, wr) in rows.iter().zip(w) {
-                    for a in 0..p {
-                        let ra = r[a] * wr;
-                        for b in a..p {
-                            info[a * p + b] += ra * r[b];
-                        }
-                    }
-                }
-                samples += 1;
-            }
-            if let Some(i) = o.history {
-                hist[i] = Some(SensitivitySample {
-                    t,
-                    state: std::array::from_fn(|s| y[s].value()),
-                    sens: DMatrix::from_fn(3, p, |r, c| rows[r][c].value()),
-                });
-            }
+    let mut acc = Accumulator {
+        obs: &obs,
+        weights: exp.noise().weights(),
+        p,
+        info: vec![zero; p * p],
+        samples: 0,
+        max_alpha: start_alpha,
+        depth: start_depth,
+        history: vec![None; history.map_or(0, |h| h.len())],
+    };
+    let kinks = fills.kinks();
+    let observe = |k: usize, t: f64, y: &SVector<B, D>| acc.observe::<N, D>(k, t, y);
+    let y1 = if exp.uses_closed_form() {
+        let (vehicle, hydro) = (exp.vehicle.cast::<B>(), exp.hydro.cast::<B>());
+        let sys =
+            Tangent::<_, _, N> { glider: TwinEngineGlider { vehicle, engines: exp.engines, hydro }, params, fills };
+        exp.integrator().integrate(&sys, t0, &y0, t_end, &kinks, &times, observe)?.0
+    } else {
+        // Parameters as duals: the j-th carries the unit derivative e_j.
+        let (mut vehicle, mut hydro) =
+            (exp.vehicle.cast::<DualVec<B, Const<N>>>(), exp.hydro.cast::<DualVec<B, Const<N>>>());
+        for (j, par) in params.iter().enumerate() {
+            let slot = par.slot(&mut vehicle, &mut hydro);
+            *slot = DualVec::new(slot.re, Derivative::derivative_generic(Const::<N>, nalgebra::U1, j));
         }
-    })?;
+        let glider = TwinEngineGlider { vehicle, engines: exp.engines, hydro };
+        let lifted = Lift(fills);
+        let sys = Dual::<_, N>(glider.system(&lifted));
+        exp.integrator().integrate(&sys, t0, &y0, t_end, &kinks, &times, observe)?.0
+    };
+    let Accumulator { mut info, samples, max_alpha, depth, history: hist, .. } = acc;
     for a in 0..p {
         for b in 0..a {
             info[a * p + b] = info[b * p + a];
         }
     }
-    let mut sens1 = Vec::with_capacity(6 * p);
-    for i in 0..6 {
-        let r = part(&y1[i], zero);
-        sens1.extend_from_slice(&r[..p]);
-    }
+    let sens1 = (0..6).flat_map(|i| (1..=p).map(move |j| y1[i * (N + 1) + j])).collect();
     Ok(Run {
         info,
-        state: std::array::from_fn(|s| y1[s].re),
+        state: std::array::from_fn(|i| y1[i * (N + 1)]),
         sens: sens1,
         samples,
         max_abs_alpha: max_alpha,
@@ -212,9 +203,127 @@ where
     })
 }
 
-#[inline]
-fn part<B: Scalar, const N: usize>(x: &DualVec<B, Const<N>>, zero: B) -> [B; N] {
-    x.eps.0.as_ref().map_or([zero; N], |e| std::array::from_fn(|j| e[j]))
+/// What the observations collect: the information of the samples, the history and the
+/// constraint monitors.
+struct Accumulator<'a, B> {
+    obs: &'a [Obs],
+    weights: [f64; 3],
+    p: usize,
+    info: Vec<B>,
+    samples: usize,
+    max_alpha: f64,
+    depth: (f64, f64),
+    history: Vec<Option<SensitivitySample>>,
+}
+
+impl<B: Scalar> Accumulator<'_, B> {
+    /// Observation `k` at `t` of the flat state `y` (the layout of [`Dual`]).
+    #[inline]
+    fn observe<const N: usize, const D: usize>(&mut self, k: usize, t: f64, y: &SVector<B, D>) {
+        let (o, p) = (self.obs[k], self.p);
+        let value = |i: usize| y[i * (N + 1)].value();
+        self.max_alpha = self.max_alpha.max(value(5).atan2(value(4)).abs());
+        self.depth = (self.depth.0.min(value(1)), self.depth.1.max(value(1)));
+        if !(o.sample || o.history.is_some()) {
+            return;
+        }
+        let row = |i: usize| &y.as_slice()[i * (N + 1) + 1..i * (N + 1) + 1 + p];
+        let rows = [row(3), row(4), row(5)];
+        if o.sample {
+            for (r, wr) in rows.iter().zip(self.weights) {
+                for a in 0..p {
+                    let ra = r[a] * wr;
+                    for b in a..p {
+                        self.info[a * p + b] += ra * r[b];
+                    }
+                }
+            }
+            self.samples += 1;
+        }
+        if let Some(i) = o.history {
+            self.history[i] = Some(SensitivitySample {
+                t,
+                state: std::array::from_fn(value),
+                sens: DMatrix::from_fn(3, p, |r, c| rows[r][c].value()),
+            });
+        }
+    }
+}
+
+/// A system in dual numbers seen by the integrator as the flat vector of its values and
+/// derivative parts, `[y_i, dy_i/dp_1, ..., dy_i/dp_N]` for each of the 6 states
+/// (`D = 6 (N + 1)`): the integrator's linear combinations are then plain arithmetic on the
+/// base scalar, and its error test covers the parts exactly as it covers the values.
+struct Dual<S, const N: usize>(S);
+
+impl<B, S, const N: usize, const D: usize> OdeSystem<B, D> for Dual<S, N>
+where
+    B: Scalar,
+    DualVec<B, Const<N>>: Scalar,
+    S: OdeSystem<DualVec<B, Const<N>>, 6>,
+{
+    #[inline]
+    fn rhs(&self, t: f64, y: &SVector<B, D>) -> SVector<B, D> {
+        const { assert!(D == 6 * (N + 1), "the flat state holds 6 (N + 1) numbers") };
+        let dual = SVector::<DualVec<B, Const<N>>, 6>::from_fn(|i, _| {
+            let k = i * (N + 1);
+            DualVec::new(y[k], Derivative::some(SVector::from_fn(|j, _| y[k + 1 + j])))
+        });
+        let f = self.0.rhs(t, &dual);
+        let mut out = SVector::<B, D>::from_element(B::from(0.0));
+        for i in 0..6 {
+            let k = i * (N + 1);
+            out[k] = f[i].re;
+            if let Some(e) = f[i].eps.0.as_ref() {
+                out.as_mut_slice()[k + 1..k + 1 + N].copy_from_slice(e.as_slice());
+            }
+        }
+        out
+    }
+}
+
+/// The same flat state propagated by the variational equations in closed form
+/// ([`glider_model::tangent`]): one linearisation per evaluation, then a few multiply-adds per
+/// parameter. For hydrodynamic coefficients only (their partials are the model's).
+struct Tangent<'a, B, F, const N: usize> {
+    glider: TwinEngineGlider<B, QuadraticHydro<B>>,
+    params: &'a [Parameter],
+    fills: &'a F,
+}
+
+impl<B, F, const N: usize, const D: usize> OdeSystem<B, D> for Tangent<'_, B, F, N>
+where
+    B: Scalar,
+    F: BaseFills<B>,
+{
+    #[inline]
+    fn rhs(&self, t: f64, y: &SVector<B, D>) -> SVector<B, D> {
+        const { assert!(D == 6 * (N + 1), "the flat state holds 6 (N + 1) numbers") };
+        let x = SVector::<B, 6>::from_fn(|i, _| y[i * (N + 1)]);
+        let lin = self.glider.linearize(&x, self.fills.fills_at(t));
+        let zero = B::from(0.0);
+        let none = HydroForces { lift: zero, drag: zero, moment: zero };
+        let mut d_forces = [none; N];
+        for (d, &par) in d_forces.iter_mut().zip(self.params) {
+            *d = self
+                .glider
+                .hydro
+                .coefficient_partial(par, lin.alpha, lin.speed_sq, lin.omega2)
+                .expect("the closed form is used for hydrodynamic coefficients only");
+        }
+        let mut dy = [[zero; N]; 6];
+        for (i, d) in dy.iter_mut().enumerate() {
+            d.copy_from_slice(&y.as_slice()[i * (N + 1) + 1..i * (N + 1) + 1 + N]);
+        }
+        let d = lin.tangents(&dy, &d_forces);
+        let mut out = SVector::<B, D>::from_element(zero);
+        for i in 0..6 {
+            let k = i * (N + 1);
+            out[k] = lin.rhs[i];
+            out.as_mut_slice()[k + 1..k + 1 + N].copy_from_slice(&d[i]);
+        }
+        out
+    }
 }
 
 /// Advances a checkpoint along real-valued fills.

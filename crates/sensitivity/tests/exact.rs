@@ -2,12 +2,12 @@
 //! differences of independent f64 runs), the information is additive over stages, and a
 //! constant input is reported as unidentifiable.
 use ballast_actuator::{FillTrajectory, Schedule, Stage, TwinEngines};
-use glider_model::integrate::{Dopri5, Integrator};
+use glider_model::integrate::{Dop853, Dopri5, Integrator};
 use glider_model::steady::{steady_glide, twin_fills};
 use glider_model::{GlideSpec, Parameter, QuadraticHydro, TwinEngineGlider, Vehicle};
 use nalgebra::SVector;
 use proptest::prelude::*;
-use sensitivity::{AOptimal, DesignCriterion, Experiment, SensitivityError};
+use sensitivity::{AOptimal, DesignCriterion, Experiment, SensitivityError, SensitivityMethod};
 
 fn initial(v: &Vehicle, h: &QuadraticHydro, engines: &TwinEngines) -> (SVector<f64, 6>, (f64, f64)) {
     let s = steady_glide(v, h, (-30f64).to_radians(), GlideSpec::Speed(0.4)).unwrap();
@@ -60,6 +60,11 @@ proptest! {
     /// integrated at rtol 1e-10 with their derivative parts in the error test. The worst
     /// deviation observed over these cases is about 4e-7 (for J2, whose step is the largest);
     /// a wrong or missing term in the model's derivatives gives deviations of order one.
+    ///
+    /// J2 and m_f3 make this run use dual numbers; the six K's alone use the closed-form
+    /// variational equations, checked here against the same finite differences and against
+    /// the dual numbers' columns to 1e-7 of the column (both are exact; they differ by the
+    /// integration error of runs whose error tests cover different parts, ~1e-9).
     #[test]
     fn sensitivities_match_finite_differences(
         stages in prop::collection::vec((20.0f64..50.0, -0.3f64..0.3, -0.3f64..0.3, 0.003f64..0.006), 1..4),
@@ -85,6 +90,7 @@ proptest! {
             .with_integrator(Dopri5::new(1e-10, 1e-12).unwrap());
         let times: Vec<f64> = (1..=(t_end as usize)).map(|k| k as f64).collect();
         let hist = exp.history(&sched, &y0, f0, t_end, &times).unwrap();
+        let closed = exp.clone().with_parameters(&params[..6]).unwrap().history(&sched, &y0, f0, t_end, &times).unwrap();
         let fills = FillTrajectory::new(&sched, f0, t_end).unwrap();
         for (j, p) in params.iter().enumerate() {
             let step = 1e-4 * p.get(&v, &h).abs().max(1.0);
@@ -101,6 +107,13 @@ proptest! {
                     let ad = s.sens[(r, j)];
                     prop_assert!((ad - fd).abs() <= 5e-6 * col_max + 1e-12,
                         "{p} output {r} t = {}: exact {ad:e}, finite difference {fd:e}, column max {col_max:e}", s.t);
+                    if j < 6 {
+                        let cf = closed[k].sens[(r, j)];
+                        prop_assert!((cf - fd).abs() <= 5e-6 * col_max + 1e-12,
+                            "{p} output {r} t = {}: closed form {cf:e}, finite difference {fd:e}", s.t);
+                        prop_assert!((cf - ad).abs() <= 1e-7 * col_max + 1e-12,
+                            "{p} output {r} t = {}: closed form {cf:e}, dual numbers {ad:e}", s.t);
+                    }
                 }
             }
         }
@@ -116,6 +129,34 @@ fn report_experiment() -> (Experiment, Schedule, SVector<f64, 6>, (f64, f64)) {
         &[(60.0, -0.3, 0.3, 0.004), (50.0, 0.2, -0.2, 0.006), (60.0, -0.1, 0.1, 0.003), (80.0, 0.1, 0.1, 0.005)],
     );
     (Experiment::new(v, h, engines), sched, y0, f0)
+}
+
+/// The default experiment (Dop853 at rtol 1e-8, atol 1e-9, closed-form variational equations)
+/// gives the information of the report's four-stage schedule to 1e-6 of
+/// `sqrt(F_ii F_jj)` per entry, against a reference at rtol 1e-12 (observed 2.5e-7); the dual
+/// numbers at the same tolerances give the same matrix to 1e-11 (the same step sequence, so
+/// only rounding differs; observed 4e-14).
+#[test]
+fn default_information_is_accurate_to_1e_6() {
+    let (exp, sched, y0, f0) = report_experiment();
+    let f = exp.information(&sched, &y0, f0, 250.0).unwrap().matrix;
+    let dual =
+        exp.clone().with_method(SensitivityMethod::DualNumbers).information(&sched, &y0, f0, 250.0).unwrap().matrix;
+    let reference = exp
+        .clone()
+        .with_integrator(Dop853::new(1e-12, 1e-14).unwrap())
+        .information(&sched, &y0, f0, 250.0)
+        .unwrap()
+        .matrix;
+    for i in 0..6 {
+        for j in 0..6 {
+            let scale = (reference[(i, i)] * reference[(j, j)]).sqrt();
+            let err = (f[(i, j)] - reference[(i, j)]).abs() / scale;
+            assert!(err <= 1e-6, "F[{i}][{j}]: {} vs reference {}, error {err:e}", f[(i, j)], reference[(i, j)]);
+            let diff = (f[(i, j)] - dual[(i, j)]).abs() / scale;
+            assert!(diff <= 1e-11, "F[{i}][{j}]: closed form {} vs dual numbers {}", f[(i, j)], dual[(i, j)]);
+        }
+    }
 }
 
 /// F is symmetric and positive semi-definite.
