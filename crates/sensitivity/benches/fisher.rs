@@ -3,7 +3,7 @@ use ballast_actuator::{Schedule, Stage, TwinEngines};
 use criterion::{Criterion, criterion_group, criterion_main};
 use glider_model::steady::{steady_glide, twin_fills};
 use glider_model::{GlideSpec, QuadraticHydro, Vehicle};
-use sensitivity::{AOptimal, DesignCriterion, Experiment};
+use sensitivity::{AOptimal, DesignCriterion, Experiment, SensitivityMethod};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
@@ -23,6 +23,14 @@ fn bench(c: &mut Criterion) {
     c.bench_function("fisher_250s_6params_1s_samples", |b| {
         b.iter(|| {
             let f = exp.information(&sched, black_box(&y0), f0, 250.0).unwrap();
+            AOptimal.cost(&f).unwrap()
+        })
+    });
+    // The same by dual numbers (the propagation used for mass and inertia parameters).
+    let dual = exp.clone().with_method(SensitivityMethod::DualNumbers);
+    c.bench_function("fisher_250s_6params_1s_samples_dual_numbers", |b| {
+        b.iter(|| {
+            let f = dual.information(&sched, black_box(&y0), f0, 250.0).unwrap();
             AOptimal.cost(&f).unwrap()
         })
     });

@@ -165,8 +165,9 @@ impl<I: Integrator> Experiment<I> {
         Ok(self)
     }
 
-    /// Sets the integrator (its error test must cover the derivative parts, as both of the
-    /// model crate's adaptive integrators do).
+    /// Sets the integrator. The sensitivities are integrated as components of the state
+    /// (a flat vector of the 6 states and their 6 P sensitivities), so an adaptive
+    /// integrator's error test covers them as it covers the states.
     pub fn with_integrator<J: Integrator>(self, integrator: J) -> Experiment<J> {
         Experiment {
             vehicle: self.vehicle,
