@@ -6,8 +6,11 @@ use glider_model::integrate::{Dop853, Dopri5, Integrator};
 use glider_model::steady::{steady_glide, twin_fills};
 use glider_model::{GlideSpec, Parameter, QuadraticHydro, TwinEngineGlider, Vehicle};
 use nalgebra::SVector;
+use num_dual::Dual64;
 use proptest::prelude::*;
-use sensitivity::{AOptimal, DesignCriterion, Experiment, SensitivityError, SensitivityMethod};
+use sensitivity::{
+    AOptimal, BaseFills, DesignCriterion, Experiment, SensitivityError, SensitivityMethod, information_directional,
+};
 
 fn initial(v: &Vehicle, h: &QuadraticHydro, engines: &TwinEngines) -> (SVector<f64, 6>, (f64, f64)) {
     let s = steady_glide(v, h, (-30f64).to_radians(), GlideSpec::Speed(0.4)).unwrap();
@@ -237,5 +240,58 @@ fn constant_input_is_unidentifiable() {
             }
         }
         other => panic!("expected a singular matrix, got {other:?}"),
+    }
+}
+
+/// Fills `f0 + (1 + eta) (u(t) - f0)`: the schedule's excursions scaled, with `eta` carrying a
+/// derivative when `seed` is set.
+struct Scaled {
+    u: FillTrajectory,
+    f0: (f64, f64),
+    eta: f64,
+    seed: bool,
+}
+
+impl BaseFills<Dual64> for Scaled {
+    fn fills_at(&self, t: f64) -> (Dual64, Dual64) {
+        let k = Dual64::new(1.0 + self.eta, if self.seed { 1.0 } else { 0.0 });
+        let (a, b) = self.u.fills(t);
+        (k * (a - self.f0.0) + self.f0.0, k * (b - self.f0.1) + self.f0.1)
+    }
+    fn kinks(&self) -> Vec<f64> {
+        self.u.breakpoints()
+    }
+    fn end(&self) -> f64 {
+        self.u.end()
+    }
+}
+
+/// The derivative of F along a design direction (the design search's gradient) agrees with
+/// central differences of F, and the closed-form and dual-number propagations give the same
+/// F and dF in dual arithmetic.
+///
+/// Tolerance: 1e-5 of the largest |dF| entry. The step 1e-4 leaves a truncation error of about
+/// 1e-8 of dF; the runs at rtol 1e-11 leave integration noise ~1e-11 / 1e-4 = 1e-7 of F in the
+/// difference quotient.
+#[test]
+fn directional_derivative_of_information_matches_finite_differences() {
+    let (exp, sched, y0, f0) = report_experiment();
+    let exp = exp.with_integrator(Dop853::new(1e-11, 1e-13).unwrap());
+    let u = FillTrajectory::new(&sched, f0, 250.0).unwrap();
+    let at = |eta: f64, seed: bool, e: &Experiment<Dop853>| {
+        information_directional(e, &y0, &Scaled { u: u.clone(), f0, eta, seed }).unwrap()
+    };
+    let d = at(0.0, true, &exp);
+    let dual = at(0.0, true, &exp.clone().with_method(SensitivityMethod::DualNumbers));
+    let h = 1e-4;
+    let (plus, minus) = (at(h, false, &exp).info, at(-h, false, &exp).info);
+    let scale = d.d_info.amax();
+    for i in 0..6 {
+        for j in 0..6 {
+            let fd = (plus[(i, j)] - minus[(i, j)]) / (2.0 * h);
+            assert!((d.d_info[(i, j)] - fd).abs() <= 1e-5 * scale, "dF[{i}][{j}] {} vs {fd}", d.d_info[(i, j)]);
+            assert!((d.d_info[(i, j)] - dual.d_info[(i, j)]).abs() <= 1e-11 * scale);
+            assert!((d.info[(i, j)] - dual.info[(i, j)]).abs() <= 1e-11 * d.info.amax());
+        }
     }
 }
