@@ -38,6 +38,7 @@ use crate::{HydroForces, Scalar};
 use nalgebra::SVector;
 
 /// The right-hand side at one state and its linearisation there.
+#[derive(Debug, Clone, Copy)]
 pub struct Linearization<T> {
     /// `f(y)`.
     pub rhs: SVector<T, NS>,

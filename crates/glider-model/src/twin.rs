@@ -102,6 +102,7 @@ impl<T: Scalar, H: HydrodynamicModel<T>> TwinEngineGlider<T, H> {
 }
 
 /// The symmetric system `A [Omega2', v1', v3'] = b` at one state, `b` without hydrodynamics.
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct Balance<T> {
     pub a11: T,
     pub a12: T,
@@ -125,6 +126,7 @@ pub(crate) struct Balance<T> {
 }
 
 /// `A x = r` solved by the Schur complement of the block diag(a22, a33).
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct Schur<T> {
     a12: T,
     a13: T,
@@ -145,6 +147,7 @@ impl<T: Scalar> Schur<T> {
 }
 
 /// The mass terms of one state: `mbar`, `r_P1`, `r_P3`, `m1`, `m3`, `m0`, `g`, `P_P1`, `P_P3`.
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct Masses<T> {
     pub mbar: T,
     pub rp1: T,
