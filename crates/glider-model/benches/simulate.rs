@@ -1,28 +1,16 @@
 //! Simulation of the report's 250-s experiment with the adaptive integrators (Dopri5 and
 //! Dop853) at 1e-8, a Dopri5-Dop853 comparison at (rtol, atol) = (1e-8, 1e-9) and (1e-9, 1e-9),
 //! and RK4.
-use ballast_actuator::{FillTrajectory, Schedule, Stage, TwinEngines};
+use ballast_actuator::FillTrajectory;
 use criterion::{Criterion, criterion_group, criterion_main};
 use glider_model::integrate::{Dop853, Dopri5, Integrator, Rk4};
 use glider_model::simulate::{Sample, output_grid, run};
-use glider_model::steady::{steady_glide, twin_fills};
-use glider_model::{GlideSpec, QuadraticHydro, TwinEngineGlider, Vehicle};
+use glider_model::{QuadraticHydro, TwinEngineGlider};
 use std::hint::black_box;
 
 fn setup() -> (TwinEngineGlider<f64, QuadraticHydro>, FillTrajectory, nalgebra::SVector<f64, 6>) {
-    let (v, h) = (Vehicle::report(), QuadraticHydro::report());
-    let engines = TwinEngines::new(0.5, -0.5, 1.0).unwrap();
-    let s = steady_glide(&v, &h, (-30f64).to_radians(), GlideSpec::Speed(0.4)).unwrap();
-    let f0 = twin_fills(&v, &engines, &s).unwrap();
-    let stages = vec![
-        Stage { t_start: 0.0, fore_cmd: f0.0 - 0.3, aft_cmd: f0.1 + 0.3, max_rate: 0.004 },
-        Stage { t_start: 60.0, fore_cmd: f0.0 + 0.2, aft_cmd: f0.1 - 0.2, max_rate: 0.006 },
-        Stage { t_start: 110.0, fore_cmd: f0.0 - 0.1, aft_cmd: f0.1 + 0.1, max_rate: 0.003 },
-        Stage { t_start: 170.0, fore_cmd: f0.0 + 0.1, aft_cmd: f0.1 + 0.1, max_rate: 0.005 },
-    ];
-    let sched = Schedule::new(stages, 1.0, "bench").unwrap();
-    let fills = FillTrajectory::new(&sched, f0, 250.0).unwrap();
-    (TwinEngineGlider { vehicle: v, engines, hydro: h }, fills, s.twin_state())
+    let e = glider_model::example::four_stage();
+    (e.glider, e.fills, e.y0)
 }
 
 fn bench(c: &mut Criterion) {

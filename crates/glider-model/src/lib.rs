@@ -12,12 +12,14 @@
 //! * [`integrate`]: fixed-step RK4 and adaptive Dormand-Prince 8(5,3) and 5(4) with dense
 //!   output, all stopping exactly at the input's breakpoints.
 //! * [`simulate`]: runs of the twin-engine glider sampled on an output grid.
+//! * [`example`]: the four-stage 250-s experiment of the docs, tests and benchmarks.
 //!
 //! Every right-hand side is written once, generic over the [`Scalar`] type: `f64` for
 //! simulation and `num_dual` dual numbers for exact sensitivities of exactly the same code.
 #![deny(missing_docs)]
 
 pub mod error;
+pub mod example;
 pub mod general;
 pub mod hydro;
 pub mod integrate;

@@ -1,10 +1,10 @@
 //! Property tests of the model invariants (MODEL.md section 9) that the vertical-plane
 //! model must satisfy.
 use approx::assert_relative_eq;
-use ballast_actuator::{FillTrajectory, Schedule, Stage, TwinEngines};
+use ballast_actuator::{FillTrajectory, TwinEngines};
 use glider_model::general::{GeneralGlider, NS, idx};
 use glider_model::integrate::{Dopri5, Integrator, Rk4};
-use glider_model::steady::{steady_glide, twin_fills};
+use glider_model::steady::steady_glide;
 use glider_model::{GlideSpec, QuadraticHydro, TwinEngineGlider, Vehicle};
 use nalgebra::SVector;
 use num_dual::DualSVec64;
@@ -179,20 +179,10 @@ fn steady_formulas_agree_with_a_numerical_equilibrium() {
     }
 }
 
+/// The four-stage 250-s example experiment.
 fn report_run() -> (TwinEngineGlider<f64, QuadraticHydro>, FillTrajectory, SVector<f64, 6>) {
-    let (v, h) = (Vehicle::report(), QuadraticHydro::report());
-    let engines = TwinEngines::new(0.5, -0.5, 1.0).unwrap();
-    let s = steady_glide(&v, &h, (-30f64).to_radians(), GlideSpec::Speed(0.4)).unwrap();
-    let f0 = twin_fills(&v, &engines, &s).unwrap();
-    let stages = vec![
-        Stage { t_start: 0.0, fore_cmd: f0.0 - 0.3, aft_cmd: f0.1 + 0.3, max_rate: 0.004 },
-        Stage { t_start: 60.0, fore_cmd: f0.0 + 0.2, aft_cmd: f0.1 - 0.2, max_rate: 0.006 },
-        Stage { t_start: 110.0, fore_cmd: f0.0 - 0.1, aft_cmd: f0.1 + 0.1, max_rate: 0.003 },
-        Stage { t_start: 170.0, fore_cmd: f0.0 + 0.1, aft_cmd: f0.1 + 0.1, max_rate: 0.005 },
-    ];
-    let sched = Schedule::new(stages, 1.0, "test").unwrap();
-    let fills = FillTrajectory::new(&sched, f0, 250.0).unwrap();
-    (TwinEngineGlider { vehicle: v, engines, hydro: h }, fills, s.twin_state())
+    let e = glider_model::example::four_stage();
+    (e.glider, e.fills, e.y0)
 }
 
 /// RK4 converges at fourth order to the adaptive solution; the adaptive solution at the default

@@ -1,6 +1,6 @@
 //! Invariants of the 6-DOF model (MODEL.md section 9 and issue 9): rotations, kinematics,
 //! energy of the free 3D glider, exact reduction to the planar model, steady spirals.
-use ballast_actuator::{FillTrajectory, Schedule, Stage, TwinEngines};
+use ballast_actuator::{FillTrajectory, TwinEngines};
 use glider_model::integrate::{Dop853, Dopri5, Integrator};
 use glider_model::six_dof::kinematics::QUATERNION_GAIN;
 use glider_model::six_dof::{
@@ -185,21 +185,10 @@ fn quaternion_glider_handles_a_vertical_dive() {
     assert!(QUATERNION_GAIN > 0.0 && worst < 1e-9, "max | |q|^2 - 1 | = {worst:e}");
 }
 
-/// The report's 250-s experiment (four stages, as in `invariants.rs`).
+/// The four-stage 250-s example experiment.
 fn report_run() -> (TwinEngineGlider<f64, QuadraticHydro>, FillTrajectory, SVector<f64, 6>) {
-    let (v, h) = (Vehicle::report(), QuadraticHydro::report());
-    let engines = TwinEngines::new(0.5, -0.5, 1.0).unwrap();
-    let s = steady_glide(&v, &h, (-30f64).to_radians(), GlideSpec::Speed(0.4)).unwrap();
-    let f0 = twin_fills(&v, &engines, &s).unwrap();
-    let stages = vec![
-        Stage { t_start: 0.0, fore_cmd: f0.0 - 0.3, aft_cmd: f0.1 + 0.3, max_rate: 0.004 },
-        Stage { t_start: 60.0, fore_cmd: f0.0 + 0.2, aft_cmd: f0.1 - 0.2, max_rate: 0.006 },
-        Stage { t_start: 110.0, fore_cmd: f0.0 - 0.1, aft_cmd: f0.1 + 0.1, max_rate: 0.003 },
-        Stage { t_start: 170.0, fore_cmd: f0.0 + 0.1, aft_cmd: f0.1 + 0.1, max_rate: 0.005 },
-    ];
-    let sched = Schedule::new(stages, 1.0, "test").unwrap();
-    let fills = FillTrajectory::new(&sched, f0, 250.0).unwrap();
-    (TwinEngineGlider { vehicle: v, engines, hydro: h }, fills, s.twin_state())
+    let e = glider_model::example::four_stage();
+    (e.glider, e.fills, e.y0)
 }
 
 /// Started in the vertical plane with no lateral input, the 6-DOF glider reproduces the planar

@@ -12,11 +12,6 @@ use sensitivity::{
     AOptimal, BaseFills, DesignCriterion, Experiment, SensitivityError, SensitivityMethod, information_directional,
 };
 
-fn initial(v: &Vehicle, h: &QuadraticHydro, engines: &TwinEngines) -> (SVector<f64, 6>, (f64, f64)) {
-    let s = steady_glide(v, h, (-30f64).to_radians(), GlideSpec::Speed(0.4)).unwrap();
-    (s.twin_state(), twin_fills(v, engines, &s).unwrap())
-}
-
 fn outputs(
     v: &Vehicle,
     h: &QuadraticHydro,
@@ -124,14 +119,9 @@ proptest! {
 }
 
 fn report_experiment() -> (Experiment, Schedule, SVector<f64, 6>, (f64, f64)) {
-    let (v, h) = (Vehicle::report(), QuadraticHydro::report());
-    let engines = TwinEngines::new(0.5, -0.5, 1.0).unwrap();
-    let (y0, f0) = initial(&v, &h, &engines);
-    let (sched, _) = schedule(
-        f0,
-        &[(60.0, -0.3, 0.3, 0.004), (50.0, 0.2, -0.2, 0.006), (60.0, -0.1, 0.1, 0.003), (80.0, 0.1, 0.1, 0.005)],
-    );
-    (Experiment::new(v, h, engines), sched, y0, f0)
+    let e = glider_model::example::four_stage();
+    let g = e.glider;
+    (Experiment::new(g.vehicle, g.hydro, g.engines), e.schedule, e.y0, e.fills0)
 }
 
 /// The default experiment (Dop853 at rtol 1e-8, atol 1e-9, closed-form variational equations)
