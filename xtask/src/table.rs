@@ -106,7 +106,7 @@ pub fn render(s: &Study, figures: &[(String, String)]) -> String {
     let _ = writeln!(
         out,
         "\nThe inputs come from `glider design` with its defaults: dynamic programming over the report's grid, \
-         then gradient refinement (about 2 s; see docs/design.md and docs/performance.md).\n"
+         then gradient refinement (under a second; see docs/design.md and docs/performance.md).\n"
     );
     let costs = (s.designs.optimal.cost, s.designs.conventional.cost);
     method_table(&mut out, "Equation error (the report's method)", &s.truth, &s.ee.0, &s.ee.1, costs);

@@ -1,6 +1,6 @@
 //! The general vertical-plane Leonard-Graver glider: movable mass plus variable ballast at the
 //! centre of buoyancy, controls `u1 = dPP1/dt`, `u3 = dPP3/dt`, `u4 = dm_b/dt`
-//! (Leonard & Graver 2001, vertical-plane equations; MODEL.md section 2).
+//! (Leonard & Graver 2001, vertical-plane equations; docs/model.md, "The general vertical-plane glider").
 //!
 //! State order: `x, z, theta, Omega2, v1, v3, rP1, rP3, PP1, PP3, m_b`. The pitch equation
 //! carries the planar part `-(rP1 PP1 + rP3 PP3) Omega2` of the torque `(Omega x r_P) x P_P`,

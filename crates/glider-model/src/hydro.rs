@@ -53,7 +53,7 @@ fn zero<T: From<f64>>() -> T {
 }
 
 impl QuadraticHydro<f64> {
-    /// The report's true coefficients (MODEL.md section 5).
+    /// The report's true coefficients (docs/model.md, "The report's numbers").
     pub fn report() -> Self {
         Self { k_l0: 0.0, k_l: 132.5, k_d0: 2.15, k_d: 25.0, k_m0: 0.0, k_m: -100.0, k_omega2: 0.0 }
     }

@@ -35,7 +35,7 @@ fn default_gravity<T: From<f64>>() -> T {
 }
 
 impl Vehicle<f64> {
-    /// The report's glider (MODEL.md section 5: the Slocum set of Graver 2005).
+    /// The report's glider (docs/model.md, "The report's numbers": the Slocum set of Graver 2005).
     pub fn report() -> Self {
         Self {
             displaced_mass: 50.0,
@@ -177,7 +177,7 @@ impl VehicleFile {
         Self::from_toml_str(&text, &source)
     }
 
-    /// The report's glider with its engines at +-0.5 m (MODEL.md section 5).
+    /// The report's glider with its engines at +-0.5 m (docs/model.md, "The report's numbers").
     pub fn report() -> Self {
         Self {
             vehicle: Vehicle::report(),

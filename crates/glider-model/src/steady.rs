@@ -1,4 +1,4 @@
-//! Steady wings-level glides (Leonard & Graver 2001, eqs. 39-46; MODEL.md section 3).
+//! Steady wings-level glides (Leonard & Graver 2001, eqs. 39-46; docs/model.md, "Steady glides").
 //!
 //! For a glide-path angle `xi` the angle of attack is the small root of
 //! `K_D alpha^2 + K_L tan(xi) alpha + K_D0 + K_L0 tan(xi) = 0`; then the excess mass

@@ -14,7 +14,7 @@
 //!
 //! so one [`Linearization`] per evaluation serves every parameter direction with a few
 //! multiply-adds each, instead of carrying every direction through every operation of the
-//! right-hand side as dual numbers do. The partials of `b` (MODEL.md section 4, with
+//! right-hand side as dual numbers do. The partials of `b` (docs/model.md, "The report's glider", with
 //! `P_P1 = mbar (v1 + r_P3 Omega2)`, `P_P3 = mbar (v3 - r_P1 Omega2)`) are, at fixed forces,
 //!
 //! ```text

@@ -1,5 +1,5 @@
 //! The report's glider: the movable mass replaced by a fore and an aft buoyancy engine
-//! (report eqs. 10-12; MODEL.md section 4).
+//! (report eqs. 10-12; docs/model.md, "The report's glider").
 //!
 //! The fills `(m_bf, m_ba)` set the ballast `m_b = m_bf + m_ba` and the equivalent movable mass
 //! position `rP1 = (m_bf r_bf + m_ba r_ba) / mbar`. Pumping is slow, so the equivalent mass is
@@ -27,7 +27,7 @@ pub struct TwinEngineGlider<T, H> {
 
 impl<T: Scalar, H: HydrodynamicModel<T>> TwinEngineGlider<T, H> {
     /// The terms of `A [Omega2', v1', v3'] = b` at a state, `b` without its hydrodynamic part
-    /// (MODEL.md section 4), shared by the forward, the inverse and the linearised dynamics.
+    /// (docs/model.md, "The report's glider"), shared by the forward, the inverse and the linearised dynamics.
     #[inline]
     pub(crate) fn balance(&self, y: &SVector<T, NS>, fills: (T, T)) -> Balance<T> {
         let p = &self.vehicle;
@@ -80,7 +80,7 @@ impl<T: Scalar, H: HydrodynamicModel<T>> TwinEngineGlider<T, H> {
     /// and pitching moment `L, D, M_DL` that produce the accelerations
     /// `accel = [Omega2', v1', v3']` at the state `y` with the fills `(m_bf, m_ba)` [kg].
     ///
-    /// It uses the same `A` matrix and `b` vector as [`rhs`](Self::rhs) (MODEL.md section 4):
+    /// It uses the same `A` matrix and `b` vector as [`rhs`](Self::rhs) (docs/model.md, "The report's glider"):
     /// the hydrodynamic terms enter `b` linearly, `b1 += M`, `b2 += L sin(alpha) - D cos(alpha)`,
     /// `b3 += -L cos(alpha) - D sin(alpha)`, so with `r = A accel - b(no hydrodynamics)`,
     /// `M = r1`, `L = r2 sin(alpha) - r3 cos(alpha)` and `D = -r2 cos(alpha) - r3 sin(alpha)`.

@@ -1,9 +1,9 @@
-//! Property tests of the model invariants (MODEL.md section 9) that the vertical-plane
+//! Property tests of the model invariants that the vertical-plane
 //! model must satisfy.
 use approx::assert_relative_eq;
 use ballast_actuator::{FillTrajectory, TwinEngines};
 use glider_model::general::{GeneralGlider, NS, idx};
-use glider_model::integrate::{Dopri5, Integrator, Rk4};
+use glider_model::integrate::{Dop853, Dopri5, Integrator, Rk4};
 use glider_model::steady::steady_glide;
 use glider_model::{GlideSpec, QuadraticHydro, TwinEngineGlider, Vehicle};
 use nalgebra::SVector;
@@ -185,8 +185,9 @@ fn report_run() -> (TwinEngineGlider<f64, QuadraticHydro>, FillTrajectory, SVect
     (e.glider, e.fills, e.y0)
 }
 
-/// RK4 converges at fourth order to the adaptive solution; the adaptive solution at the default
-/// tolerance is within 1e-6 relative of a tight reference on every output.
+/// RK4 converges at fourth order to the adaptive solution; the adaptive solutions (Dopri5 and
+/// Dop853) at the default tolerances are within 1e-6 of each output's range of a tight
+/// reference.
 #[test]
 fn rk4_and_dopri5_converge_to_each_other() {
     let (g, fills, y0) = report_run();
@@ -204,11 +205,16 @@ fn rk4_and_dopri5_converge_to_each_other() {
     let default = collect(&|v| {
         Dopri5::new(1e-8, 1e-9).unwrap().integrate(&sys, 0.0, &y0, 250.0, &bp, &outs, |_, _, y| v.push(*y)).unwrap();
     });
+    let default853 = collect(&|v| {
+        Dop853::new(1e-8, 1e-9).unwrap().integrate(&sys, 0.0, &y0, 250.0, &bp, &outs, |_, _, y| v.push(*y)).unwrap();
+    });
     // Outputs (Omega2, v1, v3) and theta: relative to each output's range over the run.
     for i in 2..6 {
         let range = reference.iter().map(|y| y[i].abs()).fold(0.0, f64::max);
-        let err = reference.iter().zip(&default).map(|(a, b)| (a[i] - b[i]).abs()).fold(0.0, f64::max);
-        assert!(err <= 1e-6 * range, "state {i}: error {err} vs range {range}");
+        for (name, run) in [("dopri5", &default), ("dop853", &default853)] {
+            let err = reference.iter().zip(run).map(|(a, b)| (a[i] - b[i]).abs()).fold(0.0, f64::max);
+            assert!(err <= 1e-6 * range, "{name} state {i}: error {err} vs range {range}");
+        }
     }
     let rk4_err = |h: f64| {
         let mut v = Vec::new();

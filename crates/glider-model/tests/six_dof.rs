@@ -1,4 +1,4 @@
-//! Invariants of the 6-DOF model (MODEL.md section 9 and issue 9): rotations, kinematics,
+//! Invariants of the 6-DOF model: rotations, kinematics,
 //! energy of the free 3D glider, exact reduction to the planar model, steady spirals.
 use ballast_actuator::{FillTrajectory, TwinEngines};
 use glider_model::integrate::{Dop853, Dopri5, Integrator};

@@ -1,4 +1,4 @@
-//! Equation-error identification, as the report does it (eqs. 13-14; MODEL.md section 7).
+//! Equation-error identification, as the report does it (eqs. 13-14; the crate README, "Identification").
 //!
 //! 1. Differentiate the measured `(Omega2, v1, v3)` with the [`SavitzkyGolay`] filter (the
 //!    known initial outputs at t = 0 are the first point of the series).

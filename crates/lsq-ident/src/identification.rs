@@ -1,5 +1,5 @@
 //! The identification problem (vehicle, engines, schedule, known initial state and fills) and
-//! its result, shared by the equation-error and output-error methods (MODEL.md section 7).
+//! its result, shared by the equation-error and output-error methods (the crate README, "Identification").
 use crate::{EquationError, IdentError, LeastSquares, Measurements, OutputError};
 use ballast_actuator::{FillTrajectory, Schedule, TwinEngines};
 use glider_model::integrate::Dop853;

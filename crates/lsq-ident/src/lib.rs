@@ -15,7 +15,7 @@
 //! [`LsqError::RankDeficient`], naming the coefficients that cannot be separately identified;
 //! nothing is ever regularised silently.
 //!
-//! The identification methods built on it (MODEL.md section 7 restated in `docs/model.md`):
+//! The identification methods built on it (the crate README, "Identification"):
 //!
 //! * [`Measurements`]: the `meas.csv` reader (`t,omega2,v1,v3`, extra columns allowed); bad
 //!   lines are errors naming the line.

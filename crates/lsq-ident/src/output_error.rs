@@ -4,8 +4,8 @@
 //!
 //! The cost is `J(K) = 1/2 sum_i v_i^T R^-1 v_i` with the residuals `v_i = z_i - y(t_i; K)` of
 //! the outputs `(Omega2, v1, v3)` at the data times. The outputs and their exact sensitivities
-//! `S_i = dy(t_i)/dK` come from the sensitivity crate's dual-number integration
-//! ([`Experiment::history`]). Each step solves
+//! `S_i = dy(t_i)/dK` come from the sensitivity crate's exact propagation
+//! ([`Experiment::history`]; closed-form variational equations for the K's). Each step solves
 //!
 //! ```text
 //! min | [ R^-1/2 S ; sqrt(lambda) D ] dK - [ R^-1/2 v ; 0 ] |,   D = diag of the column norms

@@ -1,4 +1,4 @@
-//! Property tests over random valid Myring parameters (MODEL.md section 9): continuity at the
+//! Property tests over random valid Myring parameters: continuity at the
 //! joints, the tail end, monotone tail, the analytic tail condition, sphere- and cylinder-like
 //! limits against closed forms, and convergence under refinement.
 mod common;

@@ -1,4 +1,4 @@
-//! Design criteria on the Fisher information (MODEL.md section 6, restated in docs/model.md):
+//! Design criteria on the Fisher information (docs/model.md, "Sensitivities and information"):
 //!
 //! * A-optimal (default): `J_A = sum_i (F^-1)_ii / s_i^2`, `s_i = max(|p_i|, 1)`, the summed
 //!   squared relative Cramer-Rao bounds (absolute for parameters whose value is below 1);

@@ -33,8 +33,8 @@ pub struct Experiment<I = Dop853> {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SensitivityMethod {
     /// The variational equations in closed form (`glider_model::tangent`) when every
-    /// parameter is a hydrodynamic coefficient, dual numbers otherwise. About 3 times faster
-    /// than dual numbers for the six K's.
+    /// parameter is a hydrodynamic coefficient, dual numbers otherwise. About twice as fast
+    /// as dual numbers for the six K's.
     #[default]
     Auto,
     /// Forward-mode dual numbers through the generic right-hand side, for any parameter set.

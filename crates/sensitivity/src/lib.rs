@@ -1,6 +1,6 @@
 //! Exact output sensitivities of the twin-engine glider, the Fisher information of sampled
-//! outputs and the design criteria of optimal input design (MODEL.md section 6 restated in
-//! `docs/model.md`).
+//! outputs and the design criteria of optimal input design (docs/model.md, "Sensitivities and
+//! information").
 //!
 //! The sensitivities `S(t) = dy/dp` of the outputs `y = (Omega2, v1, v3)` to any set of model
 //! parameters are exact: the variational equation `S' = (df/dy) S + df/dp` is integrated with

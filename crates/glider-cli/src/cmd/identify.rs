@@ -1,6 +1,6 @@
 //! `glider identify`: the six hydrodynamic coefficients from measured (Omega2, v1, v3), by the
 //! report's equation error or by output error (maximum likelihood), with conventional and
-//! colored-residual corrected standard errors (MODEL.md section 7).
+//! colored-residual corrected standard errors (the `lsq-ident` README, "Identification").
 use crate::cmd::fisher::parse_list;
 use crate::common::{InitialGlide, ParamsArg, print_json};
 use anyhow::{Context, Result, bail};

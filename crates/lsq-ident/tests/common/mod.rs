@@ -1,6 +1,6 @@
 //! The experiment the identification tests share: the report's glider from the steady glide
 //! at xi = -30 deg, V = 0.4 m/s under the four-stage schedule of `examples/pulses.csv`, 250 s,
-//! samples every second (MODEL.md section 5).
+//! samples every second (docs/model.md, "The report's numbers").
 #![allow(dead_code)]
 use ballast_actuator::{Schedule, TwinEngines};
 use glider_model::steady::{steady_glide, twin_fills};

@@ -36,7 +36,7 @@ pub fn shift(p: &[f64], shift: f64) -> Poly {
     out
 }
 
-/// Tail radius polynomial in s = x - a - b, coefficients from MODEL.md section 8:
+/// Tail radius polynomial in s = x - a - b, coefficients from the `myring-geometry` README, "The Myring profile":
 /// r = D/2 - [3D/(2c^2) - tan/c] s^2 + [D/c^3 - tan/c^2] s^3.
 pub fn tail_poly(c: f64, d: f64, theta_t: f64) -> Poly {
     let t = theta_t.tan();
