@@ -2,6 +2,15 @@
 //! for underwater gliders. Every command explains itself with `--help`.
 use clap::{Parser, Subcommand};
 
+/// `println!` that returns the write error instead of panicking: a reader that closes the pipe
+/// early (`glider ... | head`) then ends the program quietly (see `main`).
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*)
+    }};
+}
+
 mod cmd;
 mod common;
 
@@ -49,6 +58,13 @@ fn main() {
         Command::Identify(a) => cmd::identify::run(a),
     };
     if let Err(e) = result {
+        // A reader that closed the pipe early (`glider ... | head`) has what it wanted.
+        let closed_pipe = e
+            .chain()
+            .any(|c| c.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe));
+        if closed_pipe {
+            std::process::exit(0);
+        }
         eprintln!("error: {}", common::one_line(&e));
         std::process::exit(1);
     }

@@ -192,3 +192,69 @@ fn every_command_has_help() {
         assert!(String::from_utf8_lossy(&o.stdout).contains("Usage"));
     }
 }
+
+/// Output paths are checked before the work and written together: two flags naming the same
+/// file, a missing folder for the second output, a folder or a pipe as output are one-line
+/// errors that leave no file; a symbolic link is written through, not replaced.
+#[test]
+fn outputs_are_checked_first_and_written_together() {
+    let (opt, same) = (tmp("o-opt.csv"), tmp("o-same.csv"));
+    let missing = std::env::temp_dir().join("glider-cli-no-such-folder/c.csv");
+    let o =
+        glider(&["design", "--out-optimal", opt.to_str().unwrap(), "--out-conventional", missing.to_str().unwrap()]);
+    fails_with(&o, &["--out-conventional", "does not exist"]);
+    assert!(!opt.exists(), "the first output must not be written when the second cannot be");
+    let s = same.to_str().unwrap();
+    fails_with(&glider(&["design", "--out-optimal", s, "--out-conventional", s]), &["same file"]);
+    assert!(!same.exists());
+    let folder = tmp("o-folder");
+    std::fs::create_dir_all(&folder).unwrap();
+    fails_with(&glider(&["simulate", "--duration", "5", "--out", folder.to_str().unwrap()]), &["folder"]);
+    #[cfg(unix)]
+    {
+        let (target, link) = (tmp("o-target.csv"), tmp("o-link.csv"));
+        std::fs::write(&target, "old\n").unwrap();
+        let _ = std::fs::remove_file(&link);
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        let o = glider(&["simulate", "--duration", "5", "--out", link.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "the link was replaced");
+        assert!(std::fs::read_to_string(&target).unwrap().starts_with("t,x,z,"), "the target was not written");
+        let fifo = tmp("o-fifo");
+        let _ = std::fs::remove_file(&fifo);
+        if Command::new("mkfifo").arg(&fifo).status().is_ok_and(|s| s.success()) {
+            fails_with(
+                &glider(&["simulate", "--duration", "5", "--out", fifo.to_str().unwrap()]),
+                &["not a regular file"],
+            );
+        }
+    }
+}
+
+/// A reader that closes the pipe early ends the program quietly (exit 0, nothing on stderr).
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    use std::io::{BufRead, BufReader};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_glider"))
+        .args(["simulate", "--duration", "2000"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap()).read_line(&mut first).unwrap();
+    assert!(first.starts_with("t,x,z,"));
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success(), "status {:?}, stderr {}", out.status, String::from_utf8_lossy(&out.stderr));
+    assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+/// Negative numbers reach the range checks instead of being taken for flags.
+#[test]
+fn negative_values_get_range_errors() {
+    fails_with(&glider(&["steady", "--glide-angle-deg", "-30", "--speed", "-0.4"]), &["speed", "-0.4", "positive"]);
+    fails_with(&glider(&["simulate", "--duration", "-5"]), &["--duration", "-5"]);
+    let sched = root().join("examples/pulses.csv");
+    let s = sched.to_str().unwrap();
+    fails_with(&glider(&["fisher", "--schedule", s, "--duration", "250", "--noise", "-1,1,1"]), &["noise", "positive"]);
+}

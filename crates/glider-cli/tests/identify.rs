@@ -181,3 +181,33 @@ fn bad_data_is_one_line_naming_the_line() {
         assert!(err.contains(data) && err.contains(needle), "{err}");
     }
 }
+
+/// Data that do not belong to the run are errors, not silent fits: a --duration past the end
+/// of the data, a schedule other than the one whose fills the data carry, and flags that
+/// contradict the data's t = 0 row.
+#[test]
+fn data_that_do_not_fit_the_run_are_errors() {
+    let (guess, schedule, meas, _) = setup();
+    let one_line = |o: &Output, needles: &[&str]| {
+        assert!(!o.status.success());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        for n in needles {
+            assert!(err.contains(n), "`{n}` not in {err}");
+        }
+    };
+    let text = std::fs::read_to_string(&meas).unwrap();
+    let short = tmp("short.csv");
+    std::fs::write(&short, text.lines().take(1002).collect::<Vec<_>>().join("\n") + "\n").unwrap();
+    let s = short.to_str().unwrap();
+    let base = ["identify", "--params", &guess, "--method", "equation-error"];
+    let run = |extra: &[&str]| glider(&[&base[..], extra].concat());
+    one_line(&run(&["--schedule", &schedule, "--data", s, "--duration", "250"]), &["--duration 250", "100 s"]);
+    let other = tmp("other.csv");
+    std::fs::write(&other, "t_start_s,fore_cmd_kg,aft_cmd_kg,max_rate_kg_per_s\n0,0.5,0.5,0.004\n").unwrap();
+    one_line(&run(&["--schedule", other.to_str().unwrap(), "--data", &meas]), &["line ", "another input"]);
+    one_line(
+        &run(&["--schedule", &schedule, "--data", &meas, "--initial-fills", "0.5,0.5"]),
+        &["--initial-fills", "t = 0 row"],
+    );
+}

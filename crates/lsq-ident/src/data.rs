@@ -37,6 +37,9 @@ pub struct Measurements {
     pub y: Vec<[f64; 3]>,
     /// Measured pitch theta [rad] at each sample time, if the file has a `theta` column.
     pub theta: Option<Vec<f64>>,
+    /// Fore and aft fills [kg] at each sample time, if the file has `fore_fill` and `aft_fill`
+    /// (a `glider simulate` trajectory has them), to check the data against a schedule.
+    pub fills: Option<Vec<(f64, f64)>>,
     /// One-based line of each sample in the file (for messages).
     pub lines: Vec<usize>,
     /// The row at t = 0, if any.
@@ -63,7 +66,7 @@ impl Measurements {
         if t.is_empty() {
             return Err(IdentError::NoSamples { file: source });
         }
-        Ok(Self { source, t, y, theta: None, lines, initial: None })
+        Ok(Self { source, t, y, theta: None, fills: None, lines, initial: None })
     }
 
     /// Reads a measurement file.
@@ -86,15 +89,20 @@ impl Measurements {
         }
         let theta_col = col("theta");
         let fill_cols = col("fore_fill").zip(col("aft_fill"));
-        let mut m = Self { source: file.clone(), t: vec![], y: vec![], theta: None, lines: vec![], initial: None };
+        let mut m =
+            Self { source: file.clone(), t: vec![], y: vec![], theta: None, fills: None, lines: vec![], initial: None };
         let mut theta = Vec::new();
+        let mut fills = Vec::new();
         let mut prev_t: Option<f64> = None;
+        // Lines counted from the byte offsets (line feeds before the record), so that files
+        // with CRLF endings are numbered as an editor shows them.
+        let mut lines = LineCounter { text: text.as_bytes(), offset: 0, line: 1 };
         for rec in rdr.records() {
             let rec = rec.map_err(|e| {
-                let line = e.position().map_or(0, |p| p.line() as usize);
+                let line = e.position().map_or(0, |p| lines.at(p.byte() as usize));
                 line_error(&file, line, &csv_message(&e))
             })?;
-            let line = rec.position().map_or(0, |p| p.line() as usize);
+            let line = rec.position().map_or(0, |p| lines.at(p.byte() as usize));
             let num = |c: usize, name: &str| -> Result<f64, IdentError> {
                 let cell = rec.get(c).unwrap_or("");
                 let v: f64 = cell
@@ -111,13 +119,16 @@ impl Measurements {
             let th = theta_col.map(|c| num(c, "theta")).transpose()?;
             check_row(&file, line, t, &y, prev_t.unwrap_or(0.0), prev_t.is_none())?;
             prev_t = Some(t);
+            let row_fills = match fill_cols {
+                Some((f, a)) => Some((num(f, "fore_fill")?, num(a, "aft_fill")?)),
+                None => None,
+            };
             if t == 0.0 {
-                let fills = match fill_cols {
-                    Some((f, a)) => Some((num(f, "fore_fill")?, num(a, "aft_fill")?)),
-                    None => None,
-                };
-                m.initial = Some(InitialRow { line, y, theta: th, fills });
+                m.initial = Some(InitialRow { line, y, theta: th, fills: row_fills });
                 continue;
+            }
+            if let Some(f) = row_fills {
+                fills.push(f);
             }
             m.t.push(t);
             m.y.push(y);
@@ -132,7 +143,32 @@ impl Measurements {
         if theta_col.is_some() {
             m.theta = Some(theta);
         }
+        if fill_cols.is_some() {
+            m.fills = Some(fills);
+        }
         Ok(m)
+    }
+
+    /// Checks the data's fill columns, if any, against the fills a schedule produces (to
+    /// `tol` kg): data from another schedule, or a schedule started from other fills, fail
+    /// naming the first sample that disagrees.
+    pub fn check_fills(&self, expected: impl Fn(f64) -> (f64, f64), tol: f64, what: &str) -> Result<(), IdentError> {
+        let Some(fills) = &self.fills else { return Ok(()) };
+        for (k, &(f, a)) in fills.iter().enumerate() {
+            let (ef, ea) = expected(self.t[k]);
+            if (f - ef).abs() > tol || (a - ea).abs() > tol {
+                return Err(line_error(
+                    &self.source,
+                    self.lines[k],
+                    &format!(
+                        "fills ({f}, {a}) kg at t = {} s, but {what} gives ({ef:.6}, {ea:.6}) kg: the data come from another \
+                         input",
+                        self.t[k]
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// Number of samples (t > 0).
@@ -181,6 +217,28 @@ fn check_row(file: &str, line: usize, t: f64, y: &[f64; 3], prev: f64, first: bo
         return Err(line_error(file, line, &format!("t = {t} s does not increase (previous row: {prev} s)")));
     }
     Ok(())
+}
+
+/// One-based line numbers of byte offsets, counted forward (offsets only increase).
+struct LineCounter<'a> {
+    text: &'a [u8],
+    offset: usize,
+    line: usize,
+}
+
+impl LineCounter<'_> {
+    fn at(&mut self, byte: usize) -> usize {
+        // A record of a CRLF file can start at the line feed of the line before it.
+        let mut byte = byte.min(self.text.len());
+        while byte < self.text.len() && matches!(self.text[byte], b'\r' | b'\n') {
+            byte += 1;
+        }
+        if byte > self.offset {
+            self.line += self.text[self.offset..byte].iter().filter(|&&b| b == b'\n').count();
+            self.offset = byte;
+        }
+        self.line
+    }
 }
 
 fn line_error(file: &str, line: usize, message: &str) -> IdentError {
@@ -237,5 +295,27 @@ mod tests {
         let e = m.check_span(4.0).unwrap_err().to_string();
         assert!(e.contains("line 3") && e.contains("after the end"), "{e}");
         assert!(m.check_span(5.0).is_ok());
+    }
+
+    /// Files with CRLF endings (spreadsheets, Python's csv module) are numbered as with LF.
+    #[test]
+    fn crlf_files_name_the_same_lines() {
+        let e = err("t,omega2,v1,v3\r\n1,0,0.4,0\r\n2,0,abc,0\r\n");
+        assert!(e.contains("line 3") && e.contains("`abc`"), "{e}");
+        let e = err("t,omega2,v1,v3\r\n1,0,0.4,0\r\n1,0,0.4,0\r\n");
+        assert!(e.contains("line 3") && e.contains("does not increase"), "{e}");
+    }
+
+    /// The fill columns are kept and checked against the fills a schedule gives.
+    #[test]
+    fn fill_columns_are_checked_against_a_schedule() {
+        let text = "t,omega2,v1,v3,fore_fill,aft_fill\n0,0,0.4,0,0.5,0.5\n1,0,0.4,0,0.5,0.5\n2,0,0.4,0,0.6,0.4\n";
+        let m = Measurements::from_csv_str(text, "m.csv").unwrap();
+        assert_eq!(m.fills, Some(vec![(0.5, 0.5), (0.6, 0.4)]));
+        assert!(m.check_fills(|t| if t < 1.5 { (0.5, 0.5) } else { (0.6, 0.4) }, 1e-9, "the schedule").is_ok());
+        let e = m.check_fills(|_| (0.5, 0.5), 1e-9, "the schedule").unwrap_err().to_string();
+        assert!(e.contains("line 4") && e.contains("another input"), "{e}");
+        let plain = Measurements::from_csv_str("t,omega2,v1,v3\n1,0,0.4,0\n", "m.csv").unwrap();
+        assert!(plain.fills.is_none() && plain.check_fills(|_| (0.0, 0.0), 1e-9, "x").is_ok());
     }
 }

@@ -1,6 +1,6 @@
 //! `glider design`: the optimal input by dynamic programming over stages and gradient
 //! refinement, and the conventional yo-yo baseline over the same duration.
-use crate::common::{ParamsArg, print_json, write_atomic};
+use crate::common::{Outputs, ParamsArg, print_json};
 use anyhow::Result;
 use ballast_actuator::Schedule;
 use dp_optimizer::{DesignConfig, DesignResult, design};
@@ -14,6 +14,7 @@ use std::time::Instant;
 /// Flags of `glider design`.
 #[derive(Debug, clap::Args)]
 #[command(
+    allow_negative_numbers = true,
     after_help = "Example:\n  glider design --params params/report-glider.toml --out-optimal opt.csv --out-conventional conv.csv --json\n\n\
 The configuration file (TOML; every key optional, defaults = the report's grid) has the sections\n\
 [grid] stages, rates_g_per_s, amplitudes_kg, durations_s; [constraints] max_abs_alpha_deg,\n\
@@ -66,6 +67,10 @@ fn result_json(r: &DesignResult) -> Value {
 
 /// Runs the command.
 pub fn run(a: Args) -> Result<()> {
+    let mut outputs = Outputs::plan(&[
+        ("--out-optimal", a.out_optimal.as_ref()),
+        ("--out-conventional", a.out_conventional.as_ref()),
+    ])?;
     let file = a.params.load()?;
     let cfg = match &a.config {
         Some(p) => DesignConfig::from_path(p)?,
@@ -97,12 +102,13 @@ pub fn run(a: Args) -> Result<()> {
     };
     let (opt, conv) = design(&file, &cfg, &progress)?;
     bar.finish_and_clear();
-    if let Some(p) = &a.out_optimal {
-        write_atomic(p, opt.schedule.to_csv_string().as_bytes())?;
+    if a.out_optimal.is_some() {
+        outputs.put("--out-optimal", opt.schedule.to_csv_string().into_bytes());
     }
-    if let Some(p) = &a.out_conventional {
-        write_atomic(p, conv.schedule.to_csv_string().as_bytes())?;
+    if a.out_conventional.is_some() {
+        outputs.put("--out-conventional", conv.schedule.to_csv_string().into_bytes());
     }
+    outputs.commit()?;
     let stages: Vec<Value> = opt
         .stages
         .iter()
@@ -129,22 +135,22 @@ pub fn run(a: Args) -> Result<()> {
     if a.json {
         return print_json(&out);
     }
-    println!(
+    outln!(
         "criterion {}: optimal {:.6e}, conventional {:.6e} (ratio {:.4})",
         cfg.search.criterion,
         opt.cost,
         conv.cost,
         opt.cost / conv.cost
-    );
-    println!(
+    )?;
+    outln!(
         "duration {} s, max |alpha| {:.4} deg, constraints {}",
         opt.duration,
         opt.max_abs_alpha_deg,
         if opt.constraints_ok { "ok" } else { "VIOLATED" }
-    );
+    )?;
     for (k, s) in opt.stages.iter().enumerate() {
         let d = &s.decision;
-        println!(
+        outln!(
             "  stage {}: {:.2} s, amplitude {:.4} kg, rate {:.3} g/s, fore {:?}, aft {:?}",
             k + 1,
             d.duration,
@@ -152,8 +158,8 @@ pub fn run(a: Args) -> Result<()> {
             d.rate * 1e3,
             d.fore,
             d.aft
-        );
+        )?;
     }
-    println!("{} candidates evaluated in {:.2} s", opt.evaluations, started.elapsed().as_secs_f64());
+    outln!("{} candidates evaluated in {:.2} s", opt.evaluations, started.elapsed().as_secs_f64())?;
     Ok(())
 }

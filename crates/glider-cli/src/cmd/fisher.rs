@@ -12,6 +12,7 @@ use std::path::PathBuf;
 /// Flags of `glider fisher`.
 #[derive(Debug, clap::Args)]
 #[command(
+    allow_negative_numbers = true,
     after_help = "Example:\n  glider fisher --params params/report-glider.toml --schedule examples/pulses.csv --duration 250 --json\n\n\
 The outputs (Omega2, v1, v3) are sampled at t = dt, 2 dt, ..., T with white Gaussian noise of\n\
 the given standard deviations. The A-optimal cost is sum_i (F^-1)_ii / max(|p_i|, 1)^2."
@@ -29,7 +30,7 @@ pub struct Args {
     #[arg(long, value_name = "DT", default_value_t = 1.0)]
     sample_interval: f64,
     /// Noise standard deviations of Omega2 [rad/s], v1 and v3 [m/s].
-    #[arg(long, value_name = "S1,S2,S3", default_value = "1e-3,5e-3,5e-3")]
+    #[arg(long, value_name = "S1,S2,S3", default_value = "1e-3,5e-3,5e-3", allow_hyphen_values = true)]
     noise: String,
     /// Parameters to compute the information for (comma separated; any of k_l0, k_l, k_d0,
     /// k_d, k_m0, k_m, k_omega2, pitch_inertia, added_mass_axial, added_mass_normal,
@@ -91,12 +92,12 @@ pub fn run(a: Args) -> Result<()> {
             "duration": a.duration,
         }));
     }
-    println!("Fisher information of {} over {} s ({} samples)", a.schedule.display(), a.duration, fim.samples);
-    println!("  {:<18} {:>14} {:>14} {:>12}", "parameter", "nominal", "CRB sd", "CRB sd / s_i");
+    outln!("Fisher information of {} over {} s ({} samples)", a.schedule.display(), a.duration, fim.samples)?;
+    outln!("  {:<18} {:>14} {:>14} {:>12}", "parameter", "nominal", "CRB sd", "CRB sd / s_i")?;
     for (i, n) in names.iter().enumerate() {
         let p = fim.nominal[i];
-        println!("  {n:<18} {p:>14.6} {:>14.6e} {:>12.4e}", crb[i], crb[i] / p.abs().max(1.0));
+        outln!("  {n:<18} {p:>14.6} {:>14.6e} {:>12.4e}", crb[i], crb[i] / p.abs().max(1.0))?;
     }
-    println!("  A-optimal cost {ca:.6e}   D-optimal {cd:.6}   E-optimal {ce:.6e}");
+    outln!("  A-optimal cost {ca:.6e}   D-optimal {cd:.6}   E-optimal {ce:.6e}")?;
     Ok(())
 }

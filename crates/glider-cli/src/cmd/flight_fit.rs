@@ -1,6 +1,6 @@
 //! `glider flight-fit`: steady-state flight-model calibration of a real glider log
 //! (Merckelbach et al. 2019, as gliderflight implements it), its K form and a figure.
-use crate::common::{print_json, write_atomic};
+use crate::common::{Outputs, print_json};
 use anyhow::{Context, Result, bail};
 use lsq_ident::NalgebraSvd;
 use lsq_ident::flight::{FitConfig, FlightFit, FlightLog, FlightParam, FlightParams, KForm, calibrate, trace};
@@ -11,6 +11,7 @@ use std::path::PathBuf;
 /// Flags of `glider flight-fit`.
 #[derive(Debug, clap::Args)]
 #[command(
+    allow_negative_numbers = true,
     after_help = "Example (the published comet reference fit):\n  glider flight-fit --data comet-2016-174.csv --fit cd0,mg --min-depth 10 --max-depth 35 \\\n    --rho0 1004 --set ah=3.8,cd1=10.5 --initial mg=70,vg=0.0697211155,cd0=0.15 --json"
 )]
 pub struct Args {
@@ -34,7 +35,8 @@ pub struct Args {
     /// s [m^2], ar, sweep [deg]); gliderflight's defaults otherwise.
     #[arg(long, value_name = "LIST")]
     set: Option<String>,
-    /// Starting values of the fitted parameters (same syntax; default cd0=0.15, mg=70, vg=70/1004).
+    /// Starting values of the fitted parameters, or values of others as with --set (same syntax;
+    /// default cd0=0.15, mg=70, vg=70/1004).
     #[arg(long, value_name = "LIST")]
     initial: Option<String>,
     /// Also fit the speed through water to the u_adcp_m_s column, with this weight per sample
@@ -55,11 +57,23 @@ pub struct Args {
     json: bool,
 }
 
-fn assignments(flag: &str, text: &str, p: &mut FlightParams) -> Result<()> {
+/// Applies `name=value,...` to `p`. `--set` names constants that are not fitted; `--initial`
+/// gives starting values (and, for constants not fitted, their values, as the documented
+/// `--initial mg=70,vg=0.0697,cd0=0.15` with `--fit cd0,mg` does). A name given twice, or a
+/// fitted constant given to `--set`, is an error.
+fn assignments(flag: &str, text: &str, fit: &[FlightParam], p: &mut FlightParams) -> Result<()> {
+    let mut seen: Vec<FlightParam> = Vec::new();
     for item in text.split(',').filter(|s| !s.trim().is_empty()) {
         let (name, value) = item.split_once('=').with_context(|| format!("{flag}: `{item}` is not name=value"))?;
-        let q: FlightParam = name.parse().with_context(|| flag.to_string())?;
+        let q: FlightParam = name.trim().parse().with_context(|| flag.to_string())?;
         let v: f64 = value.trim().parse().with_context(|| format!("{flag}: `{value}` is not a number"))?;
+        if seen.contains(&q) {
+            bail!("{flag}: {} is given twice", q.name());
+        }
+        seen.push(q);
+        if flag == "--set" && fit.contains(&q) {
+            bail!("--set {}: {} is fitted (--fit); give its starting value with --initial", q.name(), q.name());
+        }
         p.set(q, v).with_context(|| flag.to_string())?;
     }
     Ok(())
@@ -67,16 +81,20 @@ fn assignments(flag: &str, text: &str, p: &mut FlightParams) -> Result<()> {
 
 /// Runs the command.
 pub fn run(a: Args) -> Result<()> {
+    let mut outputs = Outputs::plan(&[("--toml-out", a.toml_out.as_ref()), ("--svg", a.svg.as_ref())])?;
     let log = FlightLog::from_path(&a.data)?;
+    let fit: Vec<FlightParam> =
+        a.fit.split(',').map(|s| s.trim().parse::<FlightParam>().context("--fit")).collect::<Result<_>>()?;
+    if let Some(q) = fit.iter().enumerate().find_map(|(i, q)| fit[..i].contains(q).then_some(q)) {
+        bail!("--fit: {} is listed twice", q.name());
+    }
     let mut initial = FlightParams::default();
     if let Some(s) = &a.set {
-        assignments("--set", s, &mut initial)?;
+        assignments("--set", s, &fit, &mut initial)?;
     }
     if let Some(s) = &a.initial {
-        assignments("--initial", s, &mut initial)?;
+        assignments("--initial", s, &fit, &mut initial)?;
     }
-    let fit: Vec<FlightParam> =
-        a.fit.split(',').map(|s| s.parse::<FlightParam>().context("--fit")).collect::<Result<_>>()?;
     let moment: Vec<f64> = a
         .moment
         .split(',')
@@ -95,13 +113,14 @@ pub fn run(a: Args) -> Result<()> {
     };
     let result = calibrate(&log, &config, &NalgebraSvd::new()).with_context(|| a.data.display().to_string())?;
     let k = KForm::from_params(&result.params, a.rho0);
-    if let Some(path) = &a.toml_out {
-        let origin = format!("glider flight-fit --data {} --fit {}", a.data.display(), a.fit);
-        write_atomic(path, k.to_toml_section(k_m0, k_m, &origin).as_bytes())?;
+    if a.toml_out.is_some() {
+        let origin = std::env::args().skip(1).collect::<Vec<_>>().join(" ").replace(['\n', '\r'], " ");
+        outputs.put("--toml-out", k.to_toml_section(k_m0, k_m, &format!("glider {origin}")).into_bytes());
     }
-    if let Some(path) = &a.svg {
-        write_atomic(path, figure(&log, &result, &config).as_bytes())?;
+    if a.svg.is_some() {
+        outputs.put("--svg", figure(&log, &result, &config).into_bytes());
     }
+    outputs.commit()?;
     let notes = result.identifiability_notes();
     if a.json {
         let mut fitted = Map::new();
@@ -141,23 +160,23 @@ pub fn run(a: Args) -> Result<()> {
             "identifiability": notes,
         }));
     }
-    println!(
+    outln!(
         "flight-fit of {} ({} samples in {}..{} m)",
         a.data.display(),
         result.samples_used,
         a.min_depth,
         a.max_depth
-    );
+    )?;
     for ((q, v), s) in result.names.iter().zip(&result.values).zip(&result.std_error) {
-        println!("  {:<10} {v:>14.6} +- {s:.3e}", q.name());
+        outln!("  {:<10} {v:>14.6} +- {s:.3e}", q.name())?;
     }
-    println!("  rms w misfit {:.6} m/s", result.rms_vertical_speed);
+    outln!("  rms w misfit {:.6} m/s", result.rms_vertical_speed)?;
     if let Some(c) = result.adcp {
-        println!("  U - U_adcp   rms {:.6} m/s, bias {:+.6} m/s ({} samples)", c.rms, c.bias, c.samples);
+        outln!("  U - U_adcp   rms {:.6} m/s, bias {:+.6} m/s ({} samples)", c.rms, c.bias, c.samples)?;
     }
-    println!("  K form at rho0 = {}: k_l = {:.4}, k_d0 = {:.4}, k_d = {:.4}", a.rho0, k.k_l, k.k_d0, k.k_d);
+    outln!("  K form at rho0 = {}: k_l = {:.4}, k_d0 = {:.4}, k_d = {:.4}", a.rho0, k.k_l, k.k_d0, k.k_d)?;
     for n in notes {
-        println!("  note: {n}");
+        outln!("  note: {n}")?;
     }
     Ok(())
 }

@@ -1,13 +1,14 @@
 //! `glider hull`: the Myring hull of a torpedo-shaped glider: dimensions, hydrostatics, added
 //! masses, the ITTC meshing numbers, an STL surface for CFD meshing and an SVG of the profile.
-use crate::common::{print_json, write_atomic};
-use anyhow::{Result, bail};
+use crate::common::{Outputs, print_json};
+use anyhow::{Context, Result, bail};
 use myring_geometry::{FlowConditions, HullReport, Myring, stl, svg};
 use std::path::PathBuf;
 
 /// Flags of `glider hull`.
 #[derive(Debug, clap::Args)]
 #[command(
+    allow_negative_numbers = true,
     after_help = "Example (the CFD paper's \"Hulke\"):\n  glider hull --nose-length 0.042 --body-length 0.688 --tail-length 0.1 --diameter 0.085 \\\n      --nose-index 3 --tail-angle-deg 25 --speed 0.5 --density 1005 --viscosity 1.33e-3 --y-plus 2.4 --json"
 )]
 pub struct Args {
@@ -39,7 +40,7 @@ pub struct Args {
     #[arg(long, value_name = "MU")]
     viscosity: Option<f64>,
     /// Target y+ of the first cell.
-    #[arg(long, value_name = "YP", default_value_t = 1.0)]
+    #[arg(long, value_name = "YP", default_value_t = 1.0, requires = "speed")]
     y_plus: f64,
     /// Write the hull surface as binary STL.
     #[arg(long, value_name = "hull.stl")]
@@ -63,6 +64,7 @@ pub struct Args {
 
 /// Runs the command.
 pub fn run(a: Args) -> Result<()> {
+    let mut outputs = Outputs::plan(&[("--stl", a.stl.as_ref()), ("--svg", a.svg.as_ref())])?;
     let hull = Myring::new(
         a.nose_length,
         a.body_length,
@@ -70,7 +72,8 @@ pub fn run(a: Args) -> Result<()> {
         a.diameter,
         a.nose_index,
         a.tail_angle_deg.to_radians(),
-    )?;
+    )
+    .with_context(|| format!("--tail-angle-deg {} is {:.6} rad", a.tail_angle_deg, a.tail_angle_deg.to_radians()))?;
     let flow = match (a.speed, a.density, a.viscosity) {
         (Some(v), Some(rho), Some(mu)) => Some(FlowConditions::new(v, rho, mu, a.y_plus)?),
         (None, None, None) => None,
@@ -78,30 +81,31 @@ pub fn run(a: Args) -> Result<()> {
         _ => bail!("--speed needs --density and --viscosity"),
     };
     let report = HullReport::new(&hull, flow.as_ref())?;
-    if let Some(path) = &a.stl {
+    if a.stl.is_some() {
         let mut buf = Vec::new();
         if a.ascii {
             stl::write_ascii(&hull, a.stl_axial, a.stl_circumferential, &mut buf)?;
         } else {
             stl::write_binary(&hull, a.stl_axial, a.stl_circumferential, &mut buf)?;
         }
-        write_atomic(path, &buf)?;
+        outputs.put("--stl", buf);
     }
-    if let Some(path) = &a.svg {
-        write_atomic(path, svg::profile_svg(&hull).as_bytes())?;
+    if a.svg.is_some() {
+        outputs.put("--svg", svg::profile_svg(&hull).into_bytes());
     }
+    outputs.commit()?;
     let value = serde_json::to_value(report)?;
     if a.json {
         return print_json(&value);
     }
-    println!("Myring hull");
+    outln!("Myring hull")?;
     if let Some(map) = value.as_object() {
         for (k, v) in map {
             match v {
-                serde_json::Value::Number(n) => println!("  {k:<20} {}", n),
+                serde_json::Value::Number(n) => outln!("  {k:<20} {}", n)?,
                 serde_json::Value::Object(o) => {
                     for (k2, v2) in o {
-                        println!("  {:<20} {}", format!("{k}.{k2}"), v2);
+                        outln!("  {:<20} {}", format!("{k}.{k2}"), v2)?;
                     }
                 }
                 _ => {}

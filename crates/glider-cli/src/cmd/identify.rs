@@ -57,6 +57,7 @@ pub enum SolverArg {
 /// Flags of `glider identify`.
 #[derive(Debug, clap::Args)]
 #[command(
+    allow_negative_numbers = true,
     after_help = "Example:\n  glider simulate --params params/report-glider.toml --schedule examples/pulses.csv --duration 250 --out meas.csv\n  \
 glider identify --params params/report-glider.toml --schedule examples/pulses.csv --data meas.csv --method output-error --json\n\n\
 meas.csv: header with t,omega2,v1,v3 (any order, extra columns allowed), SI units, times increasing;\n\
@@ -87,7 +88,7 @@ pub struct Args {
     #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     initial_theta_deg: Option<f64>,
     /// Initial fore and aft fills [kg], when the data have no t = 0 row with fill columns.
-    #[arg(long, value_name = "F,A")]
+    #[arg(long, value_name = "F,A", allow_hyphen_values = true)]
     initial_fills: Option<String>,
     #[command(flatten)]
     initial: InitialGlide,
@@ -96,7 +97,7 @@ pub struct Args {
     start: StartArg,
     /// Output error: fixed noise standard deviations of Omega2 [rad/s], v1, v3 [m/s] for the
     /// weights (default: estimated from the residuals, maximum likelihood).
-    #[arg(long, value_name = "S1,S2,S3")]
+    #[arg(long, value_name = "S1,S2,S3", allow_hyphen_values = true)]
     noise: Option<String>,
     /// Output error: relative tolerance of the integration of outputs and sensitivities.
     #[arg(long, default_value_t = 1e-10)]
@@ -140,14 +141,30 @@ fn run_with<S: LeastSquares>(a: &Args, solver: &S) -> Result<()> {
     let engines = file.require_engines()?;
     let schedule = Schedule::from_csv_path(&a.schedule, engines.capacity)?;
     let data = Measurements::from_csv_path(&a.data)?;
+    let last = data.last_time();
     let t_end = match a.duration {
         Some(t) if !(t.is_finite() && t > 0.0) => bail!("--duration {t}: must be a positive time in s"),
+        Some(t) if t > last * (1.0 + 1e-12) => bail!(
+            "--duration {t} s runs past the data ({} ends at t = {last} s): what the input does after {last} s \
+             would not be identified from; give --duration {last} or data that cover the run",
+            a.data.display()
+        ),
         Some(t) => t,
-        None => data.last_time(),
+        None => last,
     };
+    if a.theta == ThetaArg::Measured && data.theta.is_none() {
+        bail!("--theta measured: {} has no theta column", a.data.display());
+    }
     let (y0, fills0, source) = initial_state(a, &file, &data)?;
+    if a.initial_fills.is_some() {
+        engines.check_fill("fore", fills0.0).context("--initial-fills")?;
+        engines.check_fill("aft", fills0.1).context("--initial-fills")?;
+    }
     let problem = IdentProblem::new(file.vehicle, file.hydrodynamics, engines, schedule, y0, fills0, t_end)
         .context("identification problem")?;
+    // Data written by `glider simulate` carry the fills: they must be the schedule's.
+    let fills = problem.fills()?;
+    data.check_fills(|t| fills.fills(t), 1e-6, &format!("--schedule {}", a.schedule.display()))?;
     let lags = a.lags.map_or(LagWindow::Auto, LagWindow::Lags);
     let ee = EquationError {
         differentiator: SavitzkyGolay::new(a.sg_half_width, a.sg_degree)?,
@@ -190,6 +207,14 @@ fn run_with<S: LeastSquares>(a: &Args, solver: &S) -> Result<()> {
     if !id.converged {
         eprintln!("warning: output error did not converge in {} iterations", id.iterations);
     }
+    for (name, k) in id.names.iter().zip(&id.estimate) {
+        if (name == "k_d0" || name == "k_d") && *k < 0.0 {
+            eprintln!(
+                "warning: {name} = {k:.6} < 0 is a negative drag: check that the data, the schedule and the vehicle \
+                 file belong together"
+            );
+        }
+    }
     report(a, &id, &problem, source)
 }
 
@@ -210,6 +235,13 @@ fn initial_state(
     };
     let row_theta = row.and_then(|r| r.theta);
     let row_fills = row.and_then(|r| r.fills);
+    // What the t = 0 row gives, the flags may not contradict.
+    if row_theta.is_some() && a.initial_theta_deg.is_some() {
+        bail!("--initial-theta-deg: {} has a t = 0 row with theta, which gives the initial pitch", a.data.display());
+    }
+    if row_fills.is_some() && flag_fills.is_some() {
+        bail!("--initial-fills: {} has a t = 0 row with the fills, which give the initial fills", a.data.display());
+    }
     let theta = row_theta.or(a.initial_theta_deg.map(f64::to_radians));
     let fills = row_fills.or(flag_fills);
     let need_glide = theta.is_none() || fills.is_none() || row.is_none();
@@ -263,22 +295,25 @@ fn report(a: &Args, id: &Identification, p: &IdentProblem, source: &str) -> Resu
             },
         }));
     }
-    println!(
+    outln!(
         "{} identification from {} ({} samples, {} s; initial state: {source})",
         id.method,
         a.data.display(),
         id.samples,
         p.t_end
-    );
-    println!("  {:<8} {:>14} {:>14} {:>14}", "param", "estimate", "std error", "corrected");
+    )?;
+    outln!("  {:<8} {:>14} {:>14} {:>14}", "param", "estimate", "std error", "corrected")?;
     for i in 0..id.names.len() {
-        println!(
+        outln!(
             "  {:<8} {:>14.6} {:>14.6e} {:>14.6e}",
-            id.names[i], id.estimate[i], id.std_error[i], id.std_error_corrected[i]
-        );
+            id.names[i],
+            id.estimate[i],
+            id.std_error[i],
+            id.std_error_corrected[i]
+        )?;
     }
     let rms: Vec<String> = id.residual_names.iter().zip(id.residual_rms).map(|(n, r)| format!("{n} {r:.4e}")).collect();
-    println!("  residual rms: {}", rms.join(", "));
-    println!("  iterations {}, converged {}, correction lags {}", id.iterations, id.converged, id.lags);
+    outln!("  residual rms: {}", rms.join(", "))?;
+    outln!("  iterations {}, converged {}, correction lags {}", id.iterations, id.converged, id.lags)?;
     Ok(())
 }

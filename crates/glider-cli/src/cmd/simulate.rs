@@ -1,6 +1,6 @@
 //! `glider simulate`: the twin-engine glider under a ballast schedule, from the steady glide,
 //! integrated adaptively (default) or by fixed-step RK4, sampled on an output grid.
-use crate::common::{InitialGlide, ParamsArg, print_json, write_atomic};
+use crate::common::{InitialGlide, Outputs, ParamsArg, print_json};
 use anyhow::{Context, Result};
 use ballast_actuator::{FillTrajectory, Schedule};
 use glider_model::integrate::{Dop853, Dopri5, Integrator, Rk4, Stats};
@@ -35,6 +35,7 @@ pub enum Model {
 /// Flags of `glider simulate`.
 #[derive(Debug, clap::Args)]
 #[command(
+    allow_negative_numbers = true,
     after_help = "Example:\n  glider simulate --params params/report-glider.toml --schedule examples/pulses.csv \\\n      --duration 250 --out traj.csv\n\nCSV columns: t [s], x [m], z [m, down], theta [rad], omega2 [rad/s], v1, v3 [m/s],\nalpha [rad], speed [m/s], fore_fill, aft_fill [kg]; with --model six-dof also y [m],\nphi, psi [rad], v2 [m/s], omega1, omega3 [rad/s]."
 )]
 pub struct Args {
@@ -64,7 +65,7 @@ pub struct Args {
     /// Interval between output rows [s].
     #[arg(long, value_name = "DT", default_value_t = 0.1)]
     output_interval: f64,
-    /// Trajectory CSV to write (stdout if not given).
+    /// Trajectory CSV to write (without it the CSV goes to stdout, unless --json is given).
     #[arg(long, value_name = "traj.csv")]
     out: Option<PathBuf>,
     /// Print a JSON summary (final state, extremes, integrator work) on stdout.
@@ -105,6 +106,7 @@ fn to_csv(samples: &[Sample]) -> String {
 
 /// Runs the command.
 pub fn run(a: Args) -> Result<()> {
+    let mut outputs = Outputs::plan(&[("--out", a.out.as_ref()), ("--svg", a.svg.as_ref())])?;
     let file = a.params.load()?;
     let engines = file.require_engines()?;
     let (glide, fills0) = a.initial.solve(&file)?;
@@ -122,7 +124,7 @@ pub fn run(a: Args) -> Result<()> {
         }
     };
     if a.model == Model::SixDof {
-        return six_dof::run(&a, &file, engines, &glide, &fills);
+        return six_dof::run(&a, &file, engines, &glide, &fills, outputs);
     }
     for (flag, given) in
         [("--rp2", a.rp2.is_some()), ("--heading-deg", a.heading_deg.is_some()), ("--svg", a.svg.is_some())]
@@ -134,31 +136,13 @@ pub fn run(a: Args) -> Result<()> {
     let glider = TwinEngineGlider { vehicle: file.vehicle, engines, hydro: file.hydrodynamics };
     let grid = output_grid(a.duration, a.output_interval)?;
     let y0 = glide.twin_state();
-    let (samples, stats): (Vec<Sample>, Stats) = match a.integrator {
-        Method::Adaptive | Method::Dop853 => {
-            let mut d = Dop853::new(a.rtol, a.atol)?;
-            if let Some(h) = a.dt {
-                d = d.with_max_step(h)?;
-            }
-            run_with(&glider, &fills, &y0, &grid, &d)?
-        }
-        Method::Dopri5 => {
-            let mut d = Dopri5::new(a.rtol, a.atol)?;
-            if let Some(h) = a.dt {
-                d = d.with_max_step(h)?;
-            }
-            run_with(&glider, &fills, &y0, &grid, &d)?
-        }
-        Method::Rk4 => {
-            let h = a.dt.context("--integrator rk4 needs --dt H (the fixed step in s)")?;
-            run_with(&glider, &fills, &y0, &grid, &Rk4::new(h)?)?
-        }
-    };
+    let (samples, stats) = with_integrator(&a, Planar { glider: &glider, fills: &fills, y0: &y0, grid: &grid })?;
     let csv = to_csv(&samples);
-    match &a.out {
-        Some(path) => write_atomic(path, csv.as_bytes())?,
-        None if !a.json => print!("{csv}"),
-        None => {}
+    if a.out.is_some() {
+        outputs.put("--out", csv.into_bytes());
+        outputs.commit()?;
+    } else if !a.json {
+        crate::common::print_stdout(&csv)?;
     }
     if a.json {
         let last = samples.last().context("no output samples")?;
@@ -185,24 +169,60 @@ pub fn run(a: Args) -> Result<()> {
     Ok(())
 }
 
-fn run_with<I: Integrator>(
-    g: &TwinEngineGlider<f64, QuadraticHydro>,
-    fills: &FillTrajectory,
-    y0: &nalgebra::SVector<f64, 6>,
-    grid: &[f64],
-    integ: &I,
-) -> Result<(Vec<Sample>, Stats)> {
-    Ok(simulate(g, fills, y0, grid, integ)?)
+/// Runs `job` with the integrator the flags choose.
+fn with_integrator<J: IntegratorJob>(a: &Args, job: J) -> Result<J::Out> {
+    match a.integrator {
+        Method::Adaptive | Method::Dop853 => {
+            let mut d = Dop853::new(a.rtol, a.atol)?;
+            if let Some(h) = a.dt {
+                d = d.with_max_step(h)?;
+            }
+            job.run(&d)
+        }
+        Method::Dopri5 => {
+            let mut d = Dopri5::new(a.rtol, a.atol)?;
+            if let Some(h) = a.dt {
+                d = d.with_max_step(h)?;
+            }
+            job.run(&d)
+        }
+        Method::Rk4 => {
+            let h = a.dt.context("--integrator rk4 needs --dt H (the fixed step in s)")?;
+            job.run(&Rk4::new(h)?)
+        }
+    }
+}
+
+/// A run generic over the integrator (`Integrator::integrate` is generic, so each method is its
+/// own monomorphised call of the same job).
+trait IntegratorJob {
+    type Out;
+    fn run<I: Integrator>(self, integ: &I) -> Result<Self::Out>;
+}
+
+/// The planar run.
+struct Planar<'a> {
+    glider: &'a TwinEngineGlider<f64, QuadraticHydro>,
+    fills: &'a FillTrajectory,
+    y0: &'a nalgebra::SVector<f64, 6>,
+    grid: &'a [f64],
+}
+
+impl IntegratorJob for Planar<'_> {
+    type Out = (Vec<Sample>, Stats);
+    fn run<I: Integrator>(self, integ: &I) -> Result<Self::Out> {
+        Ok(simulate(self.glider, self.fills, self.y0, self.grid, integ)?)
+    }
 }
 
 /// `--model six-dof`: the same vehicle, schedule and initial glide in the 6-DOF model.
 mod six_dof {
-    use super::{Args, Method};
-    use crate::common::{print_json, write_atomic};
+    use super::{Args, IntegratorJob, with_integrator};
+    use crate::common::{Outputs, print_json};
     use anyhow::{Context, Result};
     use ballast_actuator::{FillTrajectory, TwinEngines};
     use glider_model::VehicleFile;
-    use glider_model::integrate::{Dop853, Dopri5, Integrator, Rk4, Stats};
+    use glider_model::integrate::{Integrator, Stats};
     use glider_model::simulate::output_grid;
     use glider_model::six_dof::trajectory::{HEADER_3D, Sample3d, run as simulate3d, spiral_svg};
     use glider_model::six_dof::{QuadraticHydro3d, SixDofSection, TwinGlider3d, from_planar};
@@ -231,6 +251,7 @@ mod six_dof {
         engines: TwinEngines,
         glide: &SteadyGlide,
         fills: &FillTrajectory,
+        mut outputs: Outputs,
     ) -> Result<()> {
         let rp2 = a.rp2.unwrap_or(0.0);
         if !rp2.is_finite() {
@@ -244,37 +265,19 @@ mod six_dof {
         let glider = TwinGlider3d { vehicle, engines, hydro, rp2 };
         let grid = output_grid(a.duration, a.output_interval)?;
         let y0 = from_planar(&glide.twin_state(), heading.to_radians());
-        let (samples, stats) = match a.integrator {
-            Method::Adaptive | Method::Dop853 => {
-                let mut d = Dop853::new(a.rtol, a.atol)?;
-                if let Some(h) = a.dt {
-                    d = d.with_max_step(h)?;
-                }
-                run_with(&glider, fills, &y0, &grid, &d)?
-            }
-            Method::Dopri5 => {
-                let mut d = Dopri5::new(a.rtol, a.atol)?;
-                if let Some(h) = a.dt {
-                    d = d.with_max_step(h)?;
-                }
-                run_with(&glider, fills, &y0, &grid, &d)?
-            }
-            Method::Rk4 => {
-                let h = a.dt.context("--integrator rk4 needs --dt H (the fixed step in s)")?;
-                run_with(&glider, fills, &y0, &grid, &Rk4::new(h)?)?
-            }
-        };
+        let (samples, stats) = with_integrator(a, Spatial { glider: &glider, fills, y0: &y0, grid: &grid })?;
         let csv = to_csv(&samples);
         let svg =
             a.svg.as_ref().map(|_| spiral_svg(&samples, &format!("6-DOF glide, rP2 = {rp2} m, {} s", a.duration)));
-        match &a.out {
-            Some(path) => write_atomic(path, csv.as_bytes())?,
-            None if !a.json => print!("{csv}"),
-            None => {}
+        if a.out.is_some() {
+            outputs.put("--out", csv.into_bytes());
+        } else if !a.json {
+            crate::common::print_stdout(&csv)?;
         }
-        if let (Some(path), Some(svg)) = (&a.svg, svg) {
-            write_atomic(path, svg.as_bytes())?;
+        if let Some(svg) = svg {
+            outputs.put("--svg", svg.into_bytes());
         }
+        outputs.commit()?;
         if a.json {
             let last = samples.last().context("no output samples")?;
             let max_alpha = samples.iter().map(|s| s.alpha.abs()).fold(0.0, f64::max);
@@ -308,13 +311,18 @@ mod six_dof {
         Ok(())
     }
 
-    fn run_with<I: Integrator>(
-        g: &TwinGlider3d<f64, QuadraticHydro3d>,
-        fills: &FillTrajectory,
-        y0: &nalgebra::SVector<f64, 12>,
-        grid: &[f64],
-        integ: &I,
-    ) -> Result<(Vec<Sample3d>, Stats)> {
-        Ok(simulate3d(g, fills, y0, grid, integ)?)
+    /// The 6-DOF run.
+    struct Spatial<'a> {
+        glider: &'a TwinGlider3d<f64, QuadraticHydro3d>,
+        fills: &'a FillTrajectory,
+        y0: &'a nalgebra::SVector<f64, 12>,
+        grid: &'a [f64],
+    }
+
+    impl IntegratorJob for Spatial<'_> {
+        type Out = (Vec<Sample3d>, Stats);
+        fn run<I: Integrator>(self, integ: &I) -> Result<Self::Out> {
+            Ok(simulate3d(self.glider, self.fills, self.y0, self.grid, integ)?)
+        }
     }
 }

@@ -9,6 +9,7 @@ use serde_json::json;
 /// Flags of `glider steady`.
 #[derive(Debug, clap::Args)]
 #[command(
+    allow_negative_numbers = true,
     after_help = "Example:\n  glider steady --params params/report-glider.toml --glide-angle-deg -30 --speed 0.4 --json"
 )]
 pub struct Args {
@@ -63,7 +64,7 @@ pub fn run(a: Args) -> Result<()> {
     if a.json {
         return print_json(&out);
     }
-    println!("steady glide of {}", file.source);
+    outln!("steady glide of {}", file.source)?;
     for (key, unit) in [
         ("xi_deg", "deg"),
         ("alpha_deg", "deg"),
@@ -82,7 +83,7 @@ pub fn run(a: Args) -> Result<()> {
         ("min_glide_angle_deg", "deg"),
     ] {
         if let Some(v) = out.get(key).and_then(|v| v.as_f64()) {
-            println!("  {key:<20} {v:>14.6} {unit}");
+            outln!("  {key:<20} {v:>14.6} {unit}")?;
         }
     }
     Ok(())
