@@ -144,7 +144,7 @@ pub fn run(a: Args) -> Result<()> {
     )?;
     outln!(
         "duration {} s, max |alpha| {:.4} deg, constraints {}",
-        opt.duration,
+        (opt.duration * 1e6).round() / 1e6,
         opt.max_abs_alpha_deg,
         if opt.constraints_ok { "ok" } else { "VIOLATED" }
     )?;

@@ -33,7 +33,8 @@ pub struct Args {
     /// Flow speed V [m/s] (with --density and --viscosity: the ITTC numbers).
     #[arg(long, value_name = "V", requires_all = ["density", "viscosity"])]
     speed: Option<f64>,
-    /// Water density rho [kg/m^3].
+    /// Water density rho [kg/m^3] (with --speed and --viscosity; without the flow flags the
+    /// displaced mass uses 1025 kg/m^3, sea water).
     #[arg(long, value_name = "RHO")]
     density: Option<f64>,
     /// Dynamic viscosity mu [kg/(m s)].
@@ -99,18 +100,21 @@ pub fn run(a: Args) -> Result<()> {
         return print_json(&value);
     }
     outln!("Myring hull")?;
-    if let Some(map) = value.as_object() {
-        for (k, v) in map {
-            match v {
-                serde_json::Value::Number(n) => outln!("  {k:<20} {}", n)?,
-                serde_json::Value::Object(o) => {
-                    for (k2, v2) in o {
-                        outln!("  {:<20} {}", format!("{k}.{k2}"), v2)?;
-                    }
-                }
-                _ => {}
+    table("", &value)
+}
+
+/// The JSON report as `key.sub value` lines, nested objects flattened.
+fn table(prefix: &str, value: &serde_json::Value) -> Result<()> {
+    match value {
+        serde_json::Value::Object(map) => {
+            for (k, v) in map {
+                let key = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                table(&key, v)?;
             }
         }
+        serde_json::Value::String(s) => outln!("  {prefix:<34} {s}")?,
+        serde_json::Value::Null => {}
+        v => outln!("  {prefix:<34} {v}")?,
     }
     Ok(())
 }
