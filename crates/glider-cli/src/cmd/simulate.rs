@@ -55,8 +55,7 @@ pub struct Args {
     integrator: Method,
     /// Step [s]: the fixed step of RK4 (no error control: the accuracy is yours to check, e.g.
     /// against the adaptive run; at 0.1 s the two agree to about 1e-6 of each output's range on
-    /// the report's glider), or
-    /// the largest step of the adaptive method.
+    /// the report's glider), or the largest step of the adaptive method.
     #[arg(long, value_name = "H")]
     dt: Option<f64>,
     /// Relative tolerance of the adaptive method.
