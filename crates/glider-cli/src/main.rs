@@ -42,7 +42,8 @@ enum Command {
     /// Myring hull: dimensions, hydrostatics, added mass, ITTC meshing numbers, STL and SVG.
     Hull(cmd::hull::Args),
     /// Identify the hydrodynamic coefficients from measured (Omega2, v1, v3): the report's
-    /// equation error or output error (maximum likelihood), with honest standard errors.
+    /// equation error (biased under noise) or output error (maximum likelihood), with
+    /// conventional and colored-residual standard errors.
     Identify(cmd::identify::Args),
 }
 
