@@ -70,6 +70,20 @@ pub enum ModelError {
         /// The movable-mass position needed.
         rp1: f64,
     },
+    /// An output grid with more rows than the limit.
+    #[error(
+        "duration = {duration} s at output_interval = {interval} s gives {rows} output rows, more than the limit of {limit}: use a longer output interval or a shorter duration"
+    )]
+    TooManyRows {
+        /// The duration [s].
+        duration: f64,
+        /// The output interval [s].
+        interval: f64,
+        /// The rows the grid would have.
+        rows: f64,
+        /// The most rows allowed.
+        limit: usize,
+    },
     /// The vehicle has no `[ballast]` section but the operation needs one.
     #[error("{file}: this operation needs a [ballast] section (twin buoyancy engines)")]
     NoBallast {

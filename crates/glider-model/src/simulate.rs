@@ -20,7 +20,11 @@ pub struct Sample {
     pub fills: (f64, f64),
 }
 
-/// The times `0, h, 2h, ...` up to `t_end`, with `t_end` itself always last.
+/// The most rows [`output_grid`] builds (about 1 GB of samples in memory, several in CSV).
+pub const MAX_OUTPUT_ROWS: usize = 10_000_000;
+
+/// The times `0, h, 2h, ...` up to `t_end`, with `t_end` itself always last. At most
+/// [`MAX_OUTPUT_ROWS`] times.
 pub fn output_grid(t_end: f64, interval: f64) -> Result<Vec<f64>, ModelError> {
     if !(interval.is_finite() && interval > 0.0) {
         return Err(ModelError::Infeasible {
@@ -36,7 +40,12 @@ pub fn output_grid(t_end: f64, interval: f64) -> Result<Vec<f64>, ModelError> {
             reason: "must be a positive time in s".into(),
         });
     }
-    let n = (t_end / interval + 1e-9).floor() as usize;
+    // Checked in floating point before anything is allocated (t_end / interval may overflow).
+    let steps = (t_end / interval + 1e-9).floor();
+    if !(steps < MAX_OUTPUT_ROWS as f64) {
+        return Err(ModelError::TooManyRows { duration: t_end, interval, rows: steps + 1.0, limit: MAX_OUTPUT_ROWS });
+    }
+    let n = steps as usize;
     let mut grid: Vec<f64> = (0..=n).map(|k| k as f64 * interval).collect();
     if t_end - grid[n] > 1e-9 * t_end {
         grid.push(t_end);
@@ -82,5 +91,24 @@ mod tests {
         assert_eq!(g.len(), 2501);
         assert_eq!(*g.last().unwrap(), 250.0);
         assert!(output_grid(10.0, 0.0).is_err());
+    }
+
+    /// A huge but finite grid is refused before anything is allocated, naming the duration,
+    /// the interval, the row count and the limit.
+    #[test]
+    fn huge_grids_are_refused() {
+        let e = output_grid(1e9, 1e-3).unwrap_err();
+        assert_eq!(
+            e,
+            ModelError::TooManyRows { duration: 1e9, interval: 1e-3, rows: 1e12 + 1.0, limit: MAX_OUTPUT_ROWS }
+        );
+        let text = e.to_string();
+        for part in ["duration = 1000000000 s", "output_interval = 0.001 s", "1000000000001", "10000000"] {
+            assert!(text.contains(part), "{text}");
+        }
+        assert!(matches!(output_grid(1.0, 1e-300), Err(ModelError::TooManyRows { .. })));
+        assert!(matches!(output_grid(1e300, 1e-300), Err(ModelError::TooManyRows { .. })));
+        // The limit itself is allowed.
+        assert_eq!(output_grid((MAX_OUTPUT_ROWS - 1) as f64, 1.0).unwrap().len(), MAX_OUTPUT_ROWS);
     }
 }
