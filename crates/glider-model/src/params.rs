@@ -108,7 +108,12 @@ fn check(file: &str, field: &'static str, value: f64, ok: bool, range: &str) -> 
     }
 }
 
-/// Checks the quadratic coefficients: all finite, K_L > 0, K_D0 > 0, K_D >= 0.
+/// Checks the quadratic coefficients: all finite, K_L > 0, K_D0 > 0, K_D >= 0, K_Omega2 <= 0.
+///
+/// K_M is not restricted: K_M > 0 is a statically unstable hull, which is physically possible.
+/// K_Omega2 > 0 is not: the moment K_Omega2 Omega2 then accelerates the pitch rate it comes from
+/// (the pitch equation reads J Omega2' = ... + K_Omega2 Omega2), anti-damping that makes the
+/// glider diverge.
 pub fn validate_hydro(h: &QuadraticHydro, file: &str) -> Result<(), ModelError> {
     for (field, value) in [
         ("hydrodynamics.k_l0", h.k_l0),
@@ -120,7 +125,14 @@ pub fn validate_hydro(h: &QuadraticHydro, file: &str) -> Result<(), ModelError> 
     }
     check(file, "hydrodynamics.k_l", h.k_l, h.k_l > 0.0, "must be > 0 (lift grows with the angle of attack)")?;
     check(file, "hydrodynamics.k_d0", h.k_d0, h.k_d0 > 0.0, "must be > 0 (drag at zero lift)")?;
-    check(file, "hydrodynamics.k_d", h.k_d, h.k_d >= 0.0, "must be >= 0")
+    check(file, "hydrodynamics.k_d", h.k_d, h.k_d >= 0.0, "must be >= 0")?;
+    check(
+        file,
+        "hydrodynamics.k_omega2",
+        h.k_omega2,
+        h.k_omega2 <= 0.0,
+        "must be <= 0 (rotational damping: the moment K_Omega2 Omega2 must oppose the pitch rate; a positive value feeds it and the glider diverges)",
+    )
 }
 
 /// The `[ballast]` section: twin buoyancy engines (report Fig. 5).
@@ -273,6 +285,26 @@ mod tests {
         assert!(e.contains("hull_mass"), "{e}");
         let e = err(&REPORT.replace("[hydrodynamics]", "[hydro]"));
         assert!(e.contains("v.toml"), "{e}");
+    }
+
+    /// A positive K_Omega2 is anti-damping and refused with the reason; zero and negative values
+    /// pass, and so does a positive K_M (a statically unstable hull).
+    #[test]
+    fn rotational_damping_must_not_feed_the_pitch_rate() {
+        assert!(REPORT.contains("k_omega2 = 0.0"));
+        let e = err(&REPORT.replace("k_omega2 = 0.0", "k_omega2 = 0.5"));
+        assert!(
+            e.contains("v.toml")
+                && e.contains("hydrodynamics.k_omega2 = 0.5")
+                && e.contains("must be <= 0")
+                && e.contains("diverges"),
+            "{e}"
+        );
+        for ok in ["k_omega2 = -3.0", "k_omega2 = 0.0", "k_omega2 = -0.0"] {
+            VehicleFile::from_toml_str(&REPORT.replace("k_omega2 = 0.0", ok), "v.toml").unwrap();
+        }
+        let f = VehicleFile::from_toml_str(&REPORT.replace("k_m = -100.0", "k_m = 40.0"), "v.toml").unwrap();
+        assert_eq!(f.hydrodynamics.k_m, 40.0);
     }
 
     #[test]
