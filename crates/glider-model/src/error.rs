@@ -56,7 +56,7 @@ pub enum ModelError {
     },
     /// The engine fills that would hold a steady glide leave the engines' range.
     #[error(
-        "the steady glide needs a {engine} fill of {fill:.6} kg, outside 0..={capacity} kg (ballast {ballast:.6} kg, r_P1 {rp1:.6} m): choose another glide angle or speed"
+        "the steady glide needs the {engine} engine to hold {fill:.6} kg, outside 0..={capacity} kg (ballast {ballast:.6} kg, r_P1 {rp1:.6} m): choose another glide angle or {spec}"
     )]
     FillOutOfRange {
         /// `fore` or `aft`.
@@ -69,6 +69,9 @@ pub enum ModelError {
         ballast: f64,
         /// The movable-mass position needed.
         rp1: f64,
+        /// What the glide was specified by besides its angle (`speed` or `excess mass`): the
+        /// other thing to change.
+        spec: &'static str,
     },
     /// An output grid with more rows than the limit.
     #[error(

@@ -93,7 +93,7 @@ impl Vehicle<f64> {
             self.displaced_mass,
             neutral >= 0.0,
             &format!(
-                "must be at least hull_mass + movable_mass = {} kg (a lighter hull could never be neutrally buoyant)",
+                "must be at least hull_mass + movable_mass = {} kg (neutral buoyancy needs the ballast m - m_h - mbar >= 0: displacing less, the glider is heavier than the water it displaces even with no ballast and can never be neutrally buoyant)",
                 self.hull_mass + self.movable_mass
             ),
         )
@@ -305,6 +305,20 @@ mod tests {
         }
         let f = VehicleFile::from_toml_str(&REPORT.replace("k_m = -100.0", "k_m = 40.0"), "v.toml").unwrap();
         assert_eq!(f.hydrodynamics.k_m, 40.0);
+    }
+
+    /// Too little displacement for the hull and the movable mass: the reason is that the glider
+    /// would be heavy even with no ballast.
+    #[test]
+    fn too_little_displacement_says_why() {
+        let e = err(&REPORT.replace("hull_mass = 40.0", "hull_mass = 45.0"));
+        assert!(
+            e.contains("vehicle.displaced_mass = 50")
+                && e.contains("at least hull_mass + movable_mass = 54 kg")
+                && e.contains("heavier than the water it displaces even with no ballast"),
+            "{e}"
+        );
+        assert!(!e.contains("lighter hull"), "{e}");
     }
 
     #[test]

@@ -41,6 +41,8 @@ pub struct SteadyGlide {
     pub pp1: f64,
     /// Movable-mass momentum PP3 = mbar v3 [kg m/s].
     pub pp3: f64,
+    /// How the glide was specified besides its angle.
+    pub spec: GlideSpec,
 }
 
 /// The shallowest feasible glide angle [rad] in the direction of `sign` (-1 descending,
@@ -131,6 +133,7 @@ pub fn steady_glide(v: &Vehicle, h: &QuadraticHydro, xi: f64, spec: GlideSpec) -
         rp1,
         pp1: mbar * v1,
         pp3: mbar * v3,
+        spec,
     })
 }
 
@@ -146,6 +149,10 @@ pub fn twin_fills(v: &Vehicle, engines: &TwinEngines, glide: &SteadyGlide) -> Re
                 capacity: engines.capacity,
                 ballast: glide.ballast_mass,
                 rp1: glide.rp1,
+                spec: match glide.spec {
+                    GlideSpec::Speed(_) => "speed",
+                    GlideSpec::ExcessMass(_) => "excess mass",
+                },
             });
         }
     }
@@ -173,5 +180,34 @@ impl SteadyGlide {
             self.pp3,
             self.ballast_mass,
         ])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Fills outside the engines name the engine and advise changing what the glide was given
+    /// by: its speed, or its excess mass.
+    #[test]
+    fn out_of_range_fills_advise_changing_what_the_glide_was_given_by() {
+        let (v, h) = (Vehicle::report(), QuadraticHydro::report());
+        let engines = TwinEngines::new(0.5, -0.5, 1.0).unwrap();
+        let xi = (-30f64).to_radians();
+        let fast = steady_glide(&v, &h, xi, GlideSpec::Speed(3.0)).unwrap();
+        let e = twin_fills(&v, &engines, &fast).unwrap_err();
+        assert!(matches!(e, ModelError::FillOutOfRange { spec: "speed", .. }), "{e:?}");
+        let text = e.to_string();
+        assert!(text.ends_with("choose another glide angle or speed"), "{text}");
+        assert!(text.contains("needs the fore engine") || text.contains("needs the aft engine"), "{text}");
+        let heavy = steady_glide(&v, &h, xi, GlideSpec::ExcessMass(1.5)).unwrap();
+        let text = twin_fills(&v, &engines, &heavy).unwrap_err().to_string();
+        assert!(text.ends_with("choose another glide angle or excess mass"), "{text}");
+        assert!(!text.contains("speed"), "{text}");
+        // A glide the engines can hold, given either way, has the same fills.
+        let slow = steady_glide(&v, &h, xi, GlideSpec::Speed(0.4)).unwrap();
+        let same = steady_glide(&v, &h, xi, GlideSpec::ExcessMass(slow.excess_mass)).unwrap();
+        let (a, b) = (twin_fills(&v, &engines, &slow).unwrap(), twin_fills(&v, &engines, &same).unwrap());
+        assert!((a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-12, "{a:?} {b:?}");
     }
 }
