@@ -9,6 +9,11 @@ use nalgebra::{DMatrix, SVector};
 /// The most parameters whose sensitivities are propagated at once.
 pub const MAX_PARAMETERS: usize = 14;
 
+/// The most samples (and, separately, the most monitoring points) of one propagation: the
+/// observation times are held in memory, so a huge duration over a tiny interval is refused
+/// before anything is allocated.
+pub const MAX_SAMPLES: usize = 10_000_000;
+
 /// A sensitivity experiment on the twin-engine glider, integrated by `I` (by default the
 /// eighth-order Dormand-Prince method, whose high order pays at the tight tolerances exact
 /// information needs).
@@ -215,12 +220,36 @@ impl<I: Integrator> Experiment<I> {
         &self.integrator
     }
 
-    /// The sample times in `(t0, t_end]`: the multiples of the sample interval.
-    pub fn sample_times(&self, t0: f64, t_end: f64) -> Vec<f64> {
+    /// The sample times in `(t0, t_end]`: the multiples of the sample interval. An error when
+    /// there would be more than [`MAX_SAMPLES`].
+    pub fn sample_times(&self, t0: f64, t_end: f64) -> Result<Vec<f64>, SensitivityError> {
         let dt = self.sample_interval;
-        let first = (t0 / dt + 1e-9).floor() as i64 + 1;
-        let last = (t_end / dt + 1e-9).floor() as i64;
-        (first..=last).map(|k| k as f64 * dt).collect()
+        // Counted in floating point before anything is allocated (t_end / dt may be huge).
+        let first = (t0 / dt + 1e-9).floor() + 1.0;
+        let last = (t_end / dt + 1e-9).floor();
+        let count = last - first + 1.0;
+        if !(count <= MAX_SAMPLES as f64) {
+            return Err(SensitivityError::Invalid {
+                field: "sample_interval",
+                value: dt.to_string(),
+                reason: format!(
+                    "with duration {t_end} s this gives {count} samples in ({t0}, {t_end}] s, more than the limit of {MAX_SAMPLES}: use a sample interval of at least {} s or a shorter duration",
+                    (t_end - t0) / MAX_SAMPLES as f64
+                ),
+            });
+        }
+        Ok((first as i64..=last as i64).map(|k| k as f64 * dt).collect())
+    }
+
+    /// Checks that a run of `duration` seconds has at least one sample in `(0, duration]`.
+    pub fn check_samples(&self, duration: f64) -> Result<(), SensitivityError> {
+        let dt = self.sample_interval;
+        // The count of sample_times(0, duration); a duration that is not a positive number is
+        // left to the fills' own check.
+        if duration.is_finite() && duration > 0.0 && (duration / dt + 1e-9).floor() < 1.0 {
+            return Err(SensitivityError::NoSamples { sample_interval: dt, duration });
+        }
+        Ok(())
     }
 
     /// The checkpoint at t = 0: state `y0`, fills `fills0`, zero sensitivity and information.
@@ -246,7 +275,8 @@ impl<I: Integrator> Experiment<I> {
         Ok(next)
     }
 
-    /// The information of a whole schedule from the steady state `y0` with fills `fills0`.
+    /// The information of a whole schedule from the steady state `y0` with fills `fills0`; an
+    /// error ([`SensitivityError::NoSamples`]) when `t_end` is shorter than the sample interval.
     pub fn information(
         &self,
         schedule: &Schedule,
@@ -254,6 +284,7 @@ impl<I: Integrator> Experiment<I> {
         fills0: (f64, f64),
         t_end: f64,
     ) -> Result<FisherInfo, SensitivityError> {
+        self.check_samples(t_end)?;
         let cp = self.advance(&self.start(y0, fills0), schedule.stages(), t_end)?;
         Ok(FisherInfo::new(self.names(), self.nominal(), cp.info, cp.samples))
     }

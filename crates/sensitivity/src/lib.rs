@@ -28,7 +28,7 @@ mod propagate;
 
 pub use criteria::{AOptimal, DOptimal, DesignCriterion, EOptimal, check_identifiable};
 pub use error::SensitivityError;
-pub use experiment::{Checkpoint, Experiment, SensitivityMethod, SensitivitySample};
+pub use experiment::{Checkpoint, Experiment, MAX_SAMPLES, SensitivityMethod, SensitivitySample};
 pub use fisher::FisherInfo;
 pub use glider_model::Parameter;
 pub use noise::NoiseModel;

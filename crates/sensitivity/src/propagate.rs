@@ -5,7 +5,7 @@
 //! dispatched onto a monomorphised size. The base scalar `B` of the duals is `f64` for
 //! information and `Dual64` for information *and* its derivative along a direction in the
 //! space of design variables (the fills then carry that derivative).
-use crate::{Checkpoint, Experiment, SensitivityError, SensitivitySample};
+use crate::{Checkpoint, Experiment, MAX_SAMPLES, SensitivityError, SensitivitySample};
 use ballast_actuator::FillTrajectory;
 use glider_model::integrate::{Integrator, OdeSystem};
 use glider_model::twin::FillSource;
@@ -73,23 +73,41 @@ struct Obs {
     history: Option<usize>,
 }
 
+/// The samples, history points and monitoring points in `(t0, t_end]`, sorted; at most
+/// [`MAX_SAMPLES`] samples and as many monitoring points, checked before allocating.
 fn observation_times<I: Integrator>(
     exp: &Experiment<I>,
     t0: f64,
     t_end: f64,
     history: Option<&[f64]>,
-) -> (Vec<f64>, Vec<Obs>) {
+) -> Result<(Vec<f64>, Vec<Obs>), SensitivityError> {
+    let monitors = match exp.monitor_interval_value() {
+        Some(dt) => {
+            let n = ((t_end - t0) / dt).floor();
+            if !(n <= MAX_SAMPLES as f64) {
+                return Err(SensitivityError::Invalid {
+                    field: "monitor_interval",
+                    value: dt.to_string(),
+                    reason: format!(
+                        "with duration {t_end} s this gives {n} monitoring points in ({t0}, {t_end}] s, more than the limit of {MAX_SAMPLES}: use a monitor interval of at least {} s or a shorter duration",
+                        (t_end - t0) / MAX_SAMPLES as f64
+                    ),
+                });
+            }
+            Some((dt, n.max(0.0) as usize))
+        }
+        None => None,
+    };
     let mut obs: Vec<(f64, Obs)> =
-        exp.sample_times(t0, t_end).into_iter().map(|t| (t, Obs { sample: true, history: None })).collect();
+        exp.sample_times(t0, t_end)?.into_iter().map(|t| (t, Obs { sample: true, history: None })).collect();
     if let Some(h) = history {
         obs.extend(h.iter().enumerate().map(|(i, &t)| (t, Obs { sample: false, history: Some(i) })));
     }
-    if let Some(dt) = exp.monitor_interval_value() {
-        let n = ((t_end - t0) / dt).floor() as usize;
+    if let Some((dt, n)) = monitors {
         obs.extend((1..=n).map(|k| (t0 + k as f64 * dt, Obs { sample: false, history: None })));
     }
     obs.sort_by(|a, b| a.0.total_cmp(&b.0));
-    obs.into_iter().unzip()
+    Ok(obs.into_iter().unzip())
 }
 
 /// Propagates from `(t0, state, sens)` along `fills` to `fills.end()`.
@@ -154,7 +172,7 @@ where
         }
     });
     let t_end = fills.end();
-    let (times, obs) = observation_times(exp, t0, t_end, history);
+    let (times, obs) = observation_times(exp, t0, t_end, history)?;
     let mut acc = Accumulator {
         obs: &obs,
         weights: exp.noise().weights(),
@@ -365,12 +383,14 @@ pub struct DirectionalInfo {
     pub depth_range: (f64, f64),
 }
 
-/// See [`DirectionalInfo`].
+/// See [`DirectionalInfo`]. An error ([`SensitivityError::NoSamples`]) when the run ends before
+/// its first sample.
 pub fn information_directional<F: BaseFills<Dual64>, I: Integrator>(
     exp: &Experiment<I>,
     y0: &SVector<f64, 6>,
     fills: &F,
 ) -> Result<DirectionalInfo, SensitivityError> {
+    exp.check_samples(fills.end())?;
     let p = exp.params().len();
     let state: [Dual64; 6] = std::array::from_fn(|i| Dual64::from(y0[i]));
     let sens = vec![Dual64::from(0.0); 6 * p];

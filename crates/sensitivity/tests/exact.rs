@@ -285,3 +285,58 @@ fn directional_derivative_of_information_matches_finite_differences() {
         }
     }
 }
+
+/// A run with no sample in (0, T] is its own error, naming the sample interval and the
+/// duration, not a singular information matrix; likewise for the directional information.
+#[test]
+fn a_run_without_samples_is_named() {
+    let (exp, sched, y0, f0) = report_experiment();
+    let long = exp.clone().with_sample_interval(300.0).unwrap();
+    let e = long.information(&sched, &y0, f0, 250.0).unwrap_err();
+    assert_eq!(e, SensitivityError::NoSamples { sample_interval: 300.0, duration: 250.0 });
+    let text = e.to_string();
+    assert!(
+        text.contains("sample_interval = 300 s")
+            && text.contains("duration = 250 s")
+            && text.contains("no samples in (0, 250] s"),
+        "{text}"
+    );
+    // A run shorter than one (default, 1-s) interval.
+    let short = FillTrajectory::constant(f0, 0.5);
+    let e = exp.information(&sched, &y0, f0, 0.5).unwrap_err();
+    assert_eq!(e, SensitivityError::NoSamples { sample_interval: 1.0, duration: 0.5 });
+    let e = information_directional(&exp, &y0, &Scaled { u: short, f0, eta: 0.0, seed: false }).unwrap_err();
+    assert_eq!(e, SensitivityError::NoSamples { sample_interval: 1.0, duration: 0.5 });
+    // Exactly one interval has one sample.
+    let f = exp.information(&sched, &y0, f0, 1.0).unwrap();
+    assert_eq!(f.samples, 1);
+}
+
+/// Huge but finite sample and monitoring counts are refused before anything is allocated,
+/// naming the interval, the duration and the limit.
+#[test]
+fn huge_sample_counts_are_refused() {
+    let (exp, sched, y0, f0) = report_experiment();
+    let fine = exp.clone().with_sample_interval(1e-6).unwrap();
+    let text = fine.information(&sched, &y0, f0, 250.0).unwrap_err().to_string();
+    assert!(
+        text.starts_with("sample_interval = 0.000001:")
+            && text.contains("duration 250 s")
+            && text.contains(" samples in (0, 250] s")
+            && text.contains(&format!("limit of {}", sensitivity::MAX_SAMPLES)),
+        "{text}"
+    );
+    assert!(fine.sample_times(0.0, 1e300).is_err());
+    let monitored = exp.clone().with_monitor_interval(Some(1e-7)).unwrap();
+    let text = monitored.information(&sched, &y0, f0, 250.0).unwrap_err().to_string();
+    assert!(
+        text.starts_with("monitor_interval = 0.0000001:")
+            && text.contains("duration 250 s")
+            && text.contains("monitoring points"),
+        "{text}"
+    );
+    // The limit itself is allowed.
+    let limit = sensitivity::MAX_SAMPLES as f64;
+    assert_eq!(exp.sample_times(0.0, limit).unwrap().len(), sensitivity::MAX_SAMPLES);
+    assert!(exp.sample_times(0.0, limit + 1.0).is_err());
+}
