@@ -123,7 +123,8 @@ pub fn check_identifiable(f: &DMatrix<f64>, names: &[String]) -> Result<(), Sens
     let norm = DMatrix::from_fn(n, n, |i, j| f[(i, j)] / (d[i] * d[j]));
     let eig = norm.symmetric_eigen();
     let max = eig.eigenvalues.max();
-    let ratio = eig.eigenvalues.min() / max;
+    // Rounding can leave the smallest eigenvalue of a singular matrix slightly negative.
+    let ratio = (eig.eigenvalues.min() / max).max(0.0);
     if ratio < SINGULAR_RATIO {
         let mut involved = Vec::new();
         for k in 0..n {
@@ -208,5 +209,23 @@ mod tests {
         let f = fim(&[4.0, 0.0, 0.0, 0.0], &[1.0, 1.0]);
         let e = DOptimal.cost(&f).unwrap_err().to_string();
         assert!(e.contains("p1 cannot be identified"), "{e}");
+    }
+
+    /// A singular matrix whose smallest eigenvalue rounds below 0 reports the ratio as 0, never
+    /// as a negative number.
+    #[test]
+    fn a_rounded_negative_eigenvalue_ratio_is_printed_as_zero() {
+        // Rank 1 (rows a, 3a, 7a): two eigenvalues are 0 up to rounding, which may fall either side.
+        let a = [0.1, 0.3, 0.7];
+        let m: Vec<f64> = (0..9).map(|k| a[k / 3] * a[k % 3]).collect();
+        let f = fim(&m, &[1.0, 1.0, 1.0]);
+        match check_identifiable(&f.matrix, &f.names).unwrap_err() {
+            SensitivityError::Singular { ratio, .. } => assert!(ratio >= 0.0, "{ratio}"),
+            other => panic!("{other:?}"),
+        }
+        let e = SensitivityError::Singular { ratio: 0.0, threshold: SINGULAR_RATIO, involved: vec!["p0".into()] };
+        assert!(e.to_string().contains("eigenvalue ratio 0 (to rounding) below 1.0e-12"), "{e}");
+        let e = SensitivityError::Singular { ratio: 3.25e-15, threshold: SINGULAR_RATIO, involved: vec!["p0".into()] };
+        assert!(e.to_string().contains("eigenvalue ratio 3.250e-15 below"), "{e}");
     }
 }

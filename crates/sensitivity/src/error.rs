@@ -33,17 +33,24 @@ pub enum SensitivityError {
     },
     /// The information matrix is singular or numerically rank deficient.
     #[error(
-        "the information matrix is singular (normalised eigenvalue ratio {ratio:.3e} below {threshold:.1e}): {} cannot be identified from this input",
+        "the information matrix is singular (normalised eigenvalue ratio {} below {threshold:.1e}): {} cannot be identified from this input",
+        show_ratio(*.ratio),
         describe(.involved)
     )]
     Singular {
-        /// Smallest over largest eigenvalue of the normalised information matrix.
+        /// Smallest over largest eigenvalue of the normalised information matrix, clamped at 0
+        /// (rounding can make the smallest eigenvalue of a singular matrix slightly negative).
         ratio: f64,
         /// The threshold below which the matrix is declared singular.
         threshold: f64,
         /// The parameters that take part in the unidentifiable directions.
         involved: Vec<String>,
     },
+}
+
+/// The eigenvalue ratio as printed: `0` when rounding left it at or below 0.
+fn show_ratio(r: f64) -> String {
+    if r > 0.0 { format!("{r:.3e}") } else { "0 (to rounding)".to_string() }
 }
 
 fn describe(v: &[String]) -> String {
