@@ -215,14 +215,18 @@ mod tests {
     /// as a negative number.
     #[test]
     fn a_rounded_negative_eigenvalue_ratio_is_printed_as_zero() {
-        // Rank 1 (rows a, 3a, 7a): two eigenvalues are 0 up to rounding, which may fall either side.
-        let a = [0.1, 0.3, 0.7];
-        let m: Vec<f64> = (0..9).map(|k| a[k / 3] * a[k % 3]).collect();
+        // F = a a^T + b b^T has rank 2; the smallest eigenvalue of its normalised matrix comes
+        // out as -1.1e-16.
+        let a = [-0.07679082912728674, 0.00940744288372064, 0.14835939396343056];
+        let b = [-0.11713660949173987, 0.295447749253532, 0.000511282795004453];
+        let m: Vec<f64> = (0..9).map(|k| a[k / 3] * a[k % 3] + b[k / 3] * b[k % 3]).collect();
         let f = fim(&m, &[1.0, 1.0, 1.0]);
-        match check_identifiable(&f.matrix, &f.names).unwrap_err() {
-            SensitivityError::Singular { ratio, .. } => assert!(ratio >= 0.0, "{ratio}"),
+        let e = check_identifiable(&f.matrix, &f.names).unwrap_err();
+        match &e {
+            SensitivityError::Singular { ratio, .. } => assert_eq!(*ratio, 0.0),
             other => panic!("{other:?}"),
         }
+        assert!(e.to_string().contains("eigenvalue ratio 0 (to rounding) below"), "{e}");
         let e = SensitivityError::Singular { ratio: 0.0, threshold: SINGULAR_RATIO, involved: vec!["p0".into()] };
         assert!(e.to_string().contains("eigenvalue ratio 0 (to rounding) below 1.0e-12"), "{e}");
         let e = SensitivityError::Singular { ratio: 3.25e-15, threshold: SINGULAR_RATIO, involved: vec!["p0".into()] };
