@@ -18,6 +18,8 @@ use thiserror::Error;
 pub const DEFAULT_N_AXIAL: usize = 200;
 /// Default number of vertices around each ring.
 pub const DEFAULT_N_CIRC: usize = 64;
+/// The most triangles a mesh may have (about 1 GB of binary STL, 0.7 GB of mesh in memory).
+pub const MAX_TRIANGLES: usize = 20_000_000;
 
 /// Mesh and STL errors.
 #[derive(Debug, Error)]
@@ -45,6 +47,21 @@ pub enum StlError {
         forward: usize,
         /// Triangles with to -> from.
         backward: usize,
+    },
+    /// A mesh with more triangles than [`MAX_TRIANGLES`], refused before anything is allocated.
+    #[error(
+        "n_axial = {n_axial} x n_circ = {n_circ} gives 2 n_circ (n_axial - 2) = {triangles} triangles, more than the limit of {limit}: use fewer axial or circumferential subdivisions"
+    )]
+    TooManyTriangles {
+        /// Axial stations, the two tips included (for explicit sections, their interval
+        /// counts summed, plus 1).
+        n_axial: usize,
+        /// Vertices around each ring.
+        n_circ: usize,
+        /// The triangles the mesh would have.
+        triangles: u128,
+        /// The most triangles allowed.
+        limit: usize,
     },
     /// Writing failed.
     #[error("writing STL failed: {0}")]
@@ -89,6 +106,22 @@ fn allocate(total: usize, w: [f64; 3]) -> [usize; 3] {
     n.map(|k| k + 1)
 }
 
+/// Refuses a mesh of `n_axial` stations (tips included) and `n_circ` vertices per ring with
+/// more than [`MAX_TRIANGLES`] triangles, `2 n_circ (n_axial - 2)` (counted in u128, saturating:
+/// no overflow).
+fn check_size(n_axial: u128, n_circ: usize) -> Result<(), StlError> {
+    let triangles = 2u128.saturating_mul(n_circ as u128).saturating_mul(n_axial - 2);
+    if triangles > MAX_TRIANGLES as u128 {
+        return Err(StlError::TooManyTriangles {
+            n_axial: usize::try_from(n_axial).unwrap_or(usize::MAX),
+            n_circ,
+            triangles,
+            limit: MAX_TRIANGLES,
+        });
+    }
+    Ok(())
+}
+
 impl Mesh {
     /// The hull with `n_axial >= 4` stations (the two tips included) and `n_circ >= 3` vertices
     /// per ring: `2 n_circ (n_axial - 2)` triangles.
@@ -96,6 +129,10 @@ impl Mesh {
         if n_axial < 4 {
             return Err(StlError::Resolution { parameter: "n_axial", value: n_axial, minimum: 4 });
         }
+        if n_circ < 3 {
+            return Err(StlError::Resolution { parameter: "n_circ", value: n_circ, minimum: 3 });
+        }
+        check_size(n_axial as u128, n_circ)?;
         let big_r = 0.5 * hull.diameter();
         let weights = [hull.nose_length().hypot(big_r), 0.25 * hull.body_length(), hull.tail_length().hypot(big_r)];
         Self::with_sections(hull, allocate(n_axial - 1, weights), n_circ)
@@ -113,6 +150,7 @@ impl Mesh {
         if n_circ < 3 {
             return Err(StlError::Resolution { parameter: "n_circ", value: n_circ, minimum: 3 });
         }
+        check_size(intervals.iter().map(|&k| k as u128).sum::<u128>() + 1, n_circ)?;
         // Stations (x, r) strictly between the tips.
         let mut stations = Vec::new();
         let [nn, nb, nt] = intervals;
@@ -292,5 +330,42 @@ mod tests {
         assert!(Mesh::hull(&h, 3, 16).unwrap_err().to_string().contains("n_axial"));
         assert!(Mesh::hull(&h, 10, 2).unwrap_err().to_string().contains("n_circ"));
         assert!(Mesh::with_sections(&h, [1, 0, 1], 8).unwrap_err().to_string().contains("body intervals"));
+    }
+
+    /// A huge but finite mesh is refused before anything is allocated, naming both counts, the
+    /// triangle count and the limit; the limit itself is counted right.
+    #[test]
+    fn huge_meshes_are_refused_by_name() {
+        let h = Myring::hulke();
+        let e = Mesh::hull(&h, 1_000_000, 100_000).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                StlError::TooManyTriangles {
+                    n_axial: 1_000_000,
+                    n_circ: 100_000,
+                    triangles: 199_999_600_000,
+                    limit: MAX_TRIANGLES
+                }
+            ),
+            "{e:?}"
+        );
+        let text = e.to_string();
+        for part in ["n_axial = 1000000", "n_circ = 100000", "199999600000 triangles", "limit of 20000000"] {
+            assert!(text.contains(part), "{text}");
+        }
+        // No overflow for absurd counts.
+        assert!(matches!(Mesh::hull(&h, usize::MAX, usize::MAX), Err(StlError::TooManyTriangles { .. })));
+        assert!(matches!(
+            Mesh::with_sections(&h, [usize::MAX, usize::MAX, usize::MAX], 3),
+            Err(StlError::TooManyTriangles { n_axial: usize::MAX, .. })
+        ));
+        let mut sink = std::io::sink();
+        assert!(matches!(write_binary(&h, 10_000_002, 1, &mut sink), Err(StlError::Resolution { .. })));
+        assert!(matches!(write_binary(&h, 3_333_336, 3, &mut sink), Err(StlError::TooManyTriangles { .. })));
+        // 2 x 4 x (2_500_002 - 2) = 20_000_000 triangles: exactly the limit.
+        assert!(check_size(2_500_002, 4).is_ok());
+        assert!(check_size(2_500_003, 4).is_err());
+        assert_eq!(Mesh::hull(&h, 200, 64).unwrap().n_triangles(), 2 * 64 * 198);
     }
 }
