@@ -5,7 +5,7 @@ use ballast_actuator::{Schedule, Stage};
 use glider_model::VehicleFile;
 use glider_model::integrate::Dop853;
 use glider_model::steady::{steady_glide, twin_fills};
-use glider_model::{GlideSpec, SteadyGlide};
+use glider_model::{GlideSpec, ModelError, SteadyGlide};
 use nalgebra::{DMatrix, SVector};
 use rayon::prelude::*;
 use sensitivity::{AOptimal, Checkpoint, DOptimal, DesignCriterion, EOptimal, Experiment, FisherInfo, NoiseModel};
@@ -100,9 +100,24 @@ impl Setup {
         let e = &cfg.experiment;
         let engines = file.require_engines()?;
         let xi = e.glide_angle_deg.to_radians();
-        let glide = steady_glide(&file.vehicle, &file.hydrodynamics, xi, GlideSpec::Speed(e.speed))?;
+        // A glide angle the vehicle cannot fly is an error of the configuration's key.
+        let angle_error = |err: ModelError, what: &str| match err {
+            ModelError::GlideTooShallow { min_deg, direction, .. } => DesignError::Invalid {
+                file: cfg.source_name().into(),
+                field: "experiment.glide_angle_deg".into(),
+                value: e.glide_angle_deg.to_string(),
+                reason: format!(
+                    "too shallow for the hydrodynamics of {}: {what} needs {min_deg:.4} <= |glide_angle_deg| < 90 deg ({direction})",
+                    file.source
+                ),
+            },
+            other => other.into(),
+        };
+        let glide = steady_glide(&file.vehicle, &file.hydrodynamics, xi, GlideSpec::Speed(e.speed))
+            .map_err(|err| angle_error(err, "the initial steady glide"))?;
         let trim = twin_fills(&file.vehicle, &engines, &glide)?;
-        let mirror = steady_glide(&file.vehicle, &file.hydrodynamics, -xi, GlideSpec::Speed(e.speed))?;
+        let mirror = steady_glide(&file.vehicle, &file.hydrodynamics, -xi, GlideSpec::Speed(e.speed))
+            .map_err(|err| angle_error(err, "the mirrored glide of the conventional baseline"))?;
         let climb = twin_fills(&file.vehicle, &engines, &mirror)?;
         let base = Experiment::from_file(file)?
             .with_noise(NoiseModel::new(e.noise)?)
@@ -143,6 +158,7 @@ impl Setup {
         schedule: &Schedule,
         duration: f64,
     ) -> Result<Evaluation, DesignError> {
+        self.exact.check_samples(duration)?;
         let cp = self.exact.advance(&self.exact.start(&self.y0(), self.trim), schedule.stages(), duration)?;
         let fim = FisherInfo::new(self.exact.names(), self.exact.nominal(), cp.info, cp.samples);
         let cost = self.criterion.cost(&fim)?;
@@ -281,7 +297,7 @@ pub fn design(
     cfg: &DesignConfig,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<(DesignResult, DesignResult), DesignError> {
-    cfg.validate("<config>")?;
+    cfg.validate(cfg.source_name())?;
     let run = || -> Result<(DesignResult, DesignResult), DesignError> {
         let setup = Setup::new(file, cfg)?;
         let clock = std::time::Instant::now();
@@ -340,4 +356,52 @@ pub fn evaluate_schedule(
     duration: f64,
 ) -> Result<Evaluation, DesignError> {
     Setup::new(file, cfg)?.evaluate(cfg, schedule, duration)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A glide angle shallower than the vehicle's best glide names the configuration file, the
+    /// key, the value and the range (which the vehicle's coefficients set).
+    #[test]
+    fn too_shallow_a_glide_angle_names_the_file_and_the_key() {
+        let cfg = DesignConfig::from_toml_str("[experiment]\nglide_angle_deg = -3.0\n", "d.toml").unwrap();
+        let e = design(&VehicleFile::report(), &cfg, &|_, _| {}).unwrap_err();
+        let text = e.to_string();
+        assert!(
+            text.starts_with(
+                "d.toml: experiment.glide_angle_deg = -3: too shallow for the hydrodynamics of <report glider>"
+            ) && text.contains("the initial steady glide needs 6.3148 <= |glide_angle_deg| < 90 deg (descending)"),
+            "{text}"
+        );
+        // A configuration built in code says so.
+        let mut cfg = DesignConfig::default();
+        cfg.experiment.glide_angle_deg = 5.0;
+        let text = evaluate_schedule(
+            &VehicleFile::report(),
+            &cfg,
+            &conventional((0.5, 0.5), (0.5, 0.5), 100.0, 1, 0.004, 1.0).unwrap(),
+            100.0,
+        )
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+        assert!(text.starts_with("<config>: experiment.glide_angle_deg = 5: too shallow"), "{text}");
+    }
+
+    /// A schedule shorter than the sample interval is evaluated as an error naming both.
+    #[test]
+    fn a_schedule_without_samples_is_named() {
+        let mut cfg = DesignConfig::default();
+        cfg.experiment.sample_interval_s = 5.0;
+        let file = VehicleFile::report();
+        let setup = Setup::new(&file, &cfg).unwrap();
+        let s = conventional(setup.trim, setup.climb, 4.0, 1, 0.004, 1.0).unwrap();
+        let e = setup.evaluate(&cfg, &s, 4.0).unwrap_err();
+        assert_eq!(
+            e,
+            DesignError::Sensitivity(sensitivity::SensitivityError::NoSamples { sample_interval: 5.0, duration: 4.0 })
+        );
+    }
 }

@@ -1,6 +1,7 @@
 //! The design configuration (`design.toml`): grid, constraints, search, experiment and the
 //! conventional baseline. Every key is optional; the defaults are the report's.
 use crate::DesignError;
+use sensitivity::MAX_SAMPLES;
 use serde::Deserialize;
 use std::path::Path;
 
@@ -146,17 +147,26 @@ pub struct DesignConfig {
     pub experiment: ExperimentConfig,
     /// `[conventional]`.
     pub conventional: ConventionalConfig,
+    /// Where it was read from (for messages; empty for a configuration built in code).
+    #[serde(skip)]
+    pub source: String,
 }
 
 impl DesignConfig {
     /// Parses and validates TOML text; `source` names the file in errors.
     pub fn from_toml_str(text: &str, source: &str) -> Result<Self, DesignError> {
-        let c: DesignConfig = toml::from_str(text).map_err(|e| DesignError::Config {
+        let mut c: DesignConfig = toml::from_str(text).map_err(|e| DesignError::Config {
             file: source.into(),
             message: e.to_string().lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join(" "),
         })?;
+        c.source = source.into();
         c.validate(source)?;
         Ok(c)
+    }
+
+    /// The file the configuration was read from, or `<config>` for one built in code.
+    pub fn source_name(&self) -> &str {
+        if self.source.is_empty() { "<config>" } else { &self.source }
     }
 
     /// Reads a configuration file.
@@ -202,6 +212,23 @@ impl DesignConfig {
         {
             return Err(bad("constraints.max_duration_s", d.to_string(), "must be positive"));
         }
+        // Every design has grid.stages stages of one of grid.durations_s each.
+        let shortest_stage = g.durations_s.iter().copied().fold(f64::INFINITY, f64::min);
+        let longest_stage = g.durations_s.iter().copied().fold(0.0, f64::max);
+        let shortest = g.stages as f64 * shortest_stage;
+        let longest = c.max_duration_s.unwrap_or(f64::INFINITY).min(g.stages as f64 * longest_stage);
+        if let Some(d) = c.max_duration_s
+            && shortest > d + 1e-9
+        {
+            // No schedule of the grid fits: no feasible design (the search's own verdict, given
+            // up front and with the numbers).
+            return Err(DesignError::Infeasible {
+                reason: format!(
+                    "{file}: constraints.max_duration_s = {d}: shorter than the shortest possible schedule, grid.stages x min(grid.durations_s) = {} x {shortest_stage} s = {shortest} s: must be at least {shortest} s",
+                    g.stages
+                ),
+            });
+        }
         if !(c.alpha_margin_deg >= 0.0 && c.alpha_margin_deg < c.max_abs_alpha_deg) {
             return Err(bad(
                 "constraints.alpha_margin_deg",
@@ -211,6 +238,16 @@ impl DesignConfig {
         }
         if !(c.monitor_interval_s > 0.0) {
             return Err(bad("constraints.monitor_interval_s", c.monitor_interval_s.to_string(), "must be positive"));
+        }
+        if !(longest / c.monitor_interval_s <= MAX_SAMPLES as f64) {
+            return Err(bad(
+                "constraints.monitor_interval_s",
+                c.monitor_interval_s.to_string(),
+                &format!(
+                    "the longest possible schedule ({longest} s) would have more than {MAX_SAMPLES} monitoring points: must be at least {} s",
+                    longest / MAX_SAMPLES as f64
+                ),
+            ));
         }
         let s = &self.search;
         if s.beam_width == 0 {
@@ -225,15 +262,55 @@ impl DesignConfig {
             }
         }
         let e = &self.experiment;
-        if !(e.sample_interval_s > 0.0) {
+        if !(e.sample_interval_s.is_finite() && e.sample_interval_s > 0.0) {
             return Err(bad("experiment.sample_interval_s", e.sample_interval_s.to_string(), "must be positive"));
+        }
+        if e.sample_interval_s > shortest + 1e-9 {
+            return Err(bad(
+                "experiment.sample_interval_s",
+                e.sample_interval_s.to_string(),
+                &format!(
+                    "must be at most the shortest possible schedule, grid.stages x min(grid.durations_s) = {shortest} s (a shorter run would hold no sample)"
+                ),
+            ));
+        }
+        if !(longest / e.sample_interval_s <= MAX_SAMPLES as f64) {
+            return Err(bad(
+                "experiment.sample_interval_s",
+                e.sample_interval_s.to_string(),
+                &format!(
+                    "the longest possible schedule ({longest} s) would have more than {MAX_SAMPLES} samples: must be at least {} s",
+                    longest / MAX_SAMPLES as f64
+                ),
+            ));
         }
         if e.noise.iter().any(|s| !(*s > 0.0 && s.is_finite())) {
             return Err(bad("experiment.noise", format!("{:?}", e.noise), "standard deviations must be positive"));
         }
+        if !(e.glide_angle_deg.is_finite() && e.glide_angle_deg != 0.0 && e.glide_angle_deg.abs() < 90.0) {
+            return Err(bad(
+                "experiment.glide_angle_deg",
+                e.glide_angle_deg.to_string(),
+                "must be in (-90, 0) or (0, 90) deg (a steady glide is neither level nor vertical)",
+            ));
+        }
+        if !(e.speed.is_finite() && e.speed > 0.0) {
+            return Err(bad("experiment.speed", e.speed.to_string(), "must be a positive speed in m/s"));
+        }
         let cv = &self.conventional;
-        if cv.half_periods == 0 || !(cv.rate_g_per_s > 0.0) {
-            return Err(bad("conventional", format!("{cv:?}"), "half_periods >= 1 and rate_g_per_s > 0"));
+        if cv.half_periods == 0 {
+            return Err(bad(
+                "conventional.half_periods",
+                "0".into(),
+                "must be at least 1 (the number of dives and climbs of the baseline)",
+            ));
+        }
+        if !(cv.rate_g_per_s.is_finite() && cv.rate_g_per_s > 0.0) {
+            return Err(bad(
+                "conventional.rate_g_per_s",
+                cv.rate_g_per_s.to_string(),
+                "must be a positive pumping rate in g/s",
+            ));
         }
         Ok(())
     }
@@ -246,7 +323,8 @@ mod tests {
     #[test]
     fn empty_file_is_the_report_grid() {
         let c = DesignConfig::from_toml_str("", "d.toml").unwrap();
-        assert_eq!(c, DesignConfig::default());
+        assert_eq!(c, DesignConfig { source: "d.toml".into(), ..DesignConfig::default() });
+        assert_eq!((c.source_name(), DesignConfig::default().source_name()), ("d.toml", "<config>"));
         assert_eq!(c.grid.rates_g_per_s.len() * c.grid.amplitudes_kg.len() * c.grid.durations_s.len() * 4, 240);
     }
 
@@ -262,5 +340,53 @@ mod tests {
         assert!(e.contains("min_depth_m"), "{e}");
         let e = DesignConfig::from_toml_str("[search]\ncriterion = \"b_optimal\"\n", "d.toml").unwrap_err().to_string();
         assert!(e.contains("search.criterion"), "{e}");
+    }
+
+    fn error(text: &str) -> String {
+        DesignConfig::from_toml_str(text, "d.toml").unwrap_err().to_string()
+    }
+
+    /// A duration limit below the shortest schedule of the grid is refused up front with the
+    /// file, the key, the value and the minimum; the minimum itself is allowed.
+    #[test]
+    fn max_duration_below_the_shortest_schedule_is_refused() {
+        let e = error("[constraints]\nmax_duration_s = 100.0\n");
+        assert!(
+            e.contains("d.toml: constraints.max_duration_s = 100")
+                && e.contains("grid.stages x min(grid.durations_s) = 4 x 40 s = 160 s")
+                && e.contains("must be at least 160 s"),
+            "{e}"
+        );
+        DesignConfig::from_toml_str("[constraints]\nmax_duration_s = 160.0\n", "d.toml").unwrap();
+        let e = error("[grid]\nstages = 2\ndurations_s = [45.0, 30.0]\n[constraints]\nmax_duration_s = 59.0\n");
+        assert!(e.contains("2 x 30 s = 60 s"), "{e}");
+    }
+
+    /// The conventional section names the bad key, not a dump of the section.
+    #[test]
+    fn conventional_keys_are_named() {
+        let e = error("[conventional]\nhalf_periods = 0\n");
+        assert!(e.starts_with("d.toml: conventional.half_periods = 0: must be at least 1"), "{e}");
+        assert!(!e.contains("ConventionalConfig"), "{e}");
+        let e = error("[conventional]\nrate_g_per_s = -6.0\n");
+        assert!(e.starts_with("d.toml: conventional.rate_g_per_s = -6: must be a positive"), "{e}");
+    }
+
+    /// The experiment's glide and sampling are checked with the key, the value and the range.
+    #[test]
+    fn experiment_keys_are_named() {
+        for (text, start) in [
+            ("glide_angle_deg = 0.0", "d.toml: experiment.glide_angle_deg = 0: must be in (-90, 0) or (0, 90) deg"),
+            ("glide_angle_deg = -95.0", "d.toml: experiment.glide_angle_deg = -95: must be in (-90, 0) or (0, 90)"),
+            ("speed = 0.0", "d.toml: experiment.speed = 0: must be a positive speed"),
+            ("sample_interval_s = 200.0", "d.toml: experiment.sample_interval_s = 200: must be at most the shortest"),
+            ("sample_interval_s = 1e-6", "d.toml: experiment.sample_interval_s = 0.000001: the longest possible"),
+        ] {
+            let e = error(&format!("[experiment]\n{text}\n"));
+            assert!(e.starts_with(start), "{e}");
+        }
+        let e = error("[constraints]\nmonitor_interval_s = 1e-6\n");
+        assert!(e.starts_with("d.toml: constraints.monitor_interval_s = 0.000001: the longest possible"), "{e}");
+        assert!(e.contains("(240 s)") && e.contains("10000000"), "{e}");
     }
 }
