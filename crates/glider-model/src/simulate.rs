@@ -23,8 +23,22 @@ pub struct Sample {
 /// The most rows [`output_grid`] builds (about 1 GB of samples in memory, several in CSV).
 pub const MAX_OUTPUT_ROWS: usize = 10_000_000;
 
-/// The times `0, h, 2h, ...` up to `t_end`, with `t_end` itself always last. At most
-/// [`MAX_OUTPUT_ROWS`] times.
+/// The `k`-th time `k h` of a grid of interval `h`, rounded to the nearest multiple of 1e-9 s
+/// (1 ns) so that a decimal interval gives times that print as short decimals (`0.3`, not the
+/// `0.30000000000000004` of `3 * 0.1`; `171.1`, not `171.10000000000002`). The rounding moves a
+/// time by at most 0.5 ns, well below any integration tolerance. It is skipped for intervals under
+/// 1 us, where 0.5 ns would be a sizeable fraction of the interval, and for times beyond 2^53 ns
+/// (about 104 days), where a double no longer resolves 1 ns. Times stay strictly increasing in
+/// `k`: for h >= 1 us consecutive rounded times differ by at least h - 1 ns > 0.
+pub fn grid_time(k: usize, interval: f64) -> f64 {
+    let t = k as f64 * interval;
+    let ns = (t * 1e9).round();
+    // ns is an integer below 2^53, so ns / 1e9 is the double nearest to the decimal ns * 1e-9.
+    if interval >= 1e-6 && ns < 9_007_199_254_740_992.0 { ns / 1e9 } else { t }
+}
+
+/// The times `0, h, 2h, ...` up to `t_end`, with `t_end` itself always last; each time is
+/// [`grid_time`] (rounded to 1 ns). At most [`MAX_OUTPUT_ROWS`] times.
 pub fn output_grid(t_end: f64, interval: f64) -> Result<Vec<f64>, ModelError> {
     if !(interval.is_finite() && interval > 0.0) {
         return Err(ModelError::Infeasible {
@@ -46,7 +60,7 @@ pub fn output_grid(t_end: f64, interval: f64) -> Result<Vec<f64>, ModelError> {
         return Err(ModelError::TooManyRows { duration: t_end, interval, rows: steps + 1.0, limit: MAX_OUTPUT_ROWS });
     }
     let n = steps as usize;
-    let mut grid: Vec<f64> = (0..=n).map(|k| k as f64 * interval).collect();
+    let mut grid: Vec<f64> = (0..=n).map(|k| grid_time(k, interval)).collect();
     if t_end - grid[n] > 1e-9 * t_end {
         grid.push(t_end);
     } else {
@@ -91,6 +105,46 @@ mod tests {
         assert_eq!(g.len(), 2501);
         assert_eq!(*g.last().unwrap(), 250.0);
         assert!(output_grid(10.0, 0.0).is_err());
+    }
+
+    /// The 0.1-s grid over 250 s prints as short decimals: `k / 10` and no float noise.
+    #[test]
+    fn decimal_grids_print_as_short_decimals() {
+        let g = output_grid(250.0, 0.1).unwrap();
+        for (k, t) in g.iter().enumerate() {
+            let expected = format!("{}.{}", k / 10, k % 10);
+            let expected = expected.strip_suffix(".0").unwrap_or(&expected);
+            assert_eq!(t.to_string(), expected, "row {k}");
+        }
+        assert_eq!(grid_time(3, 0.1).to_string(), "0.3");
+        assert_eq!(grid_time(1711, 0.1).to_string(), "171.1");
+        assert_eq!(grid_time(7, 0.01).to_string(), "0.07");
+    }
+
+    /// Whatever the interval, the grid increases strictly and ends at the duration exactly.
+    #[test]
+    fn grids_increase_strictly_and_end_at_the_duration() {
+        for (t_end, h) in [
+            (250.0, 0.1),
+            (171.1, 0.1),
+            (1.0, 0.3),
+            (1.0, 1e-6),
+            (1.0, 1.3e-6),
+            (1e-5, 3e-7),
+            (1e-8, 1e-10),
+            (9.5e6, 1.0),
+            (0.05, 1.0),
+            (100.0, 1.0 / 3.0),
+        ] {
+            let g = output_grid(t_end, h).unwrap();
+            assert_eq!(g[0], 0.0);
+            assert_eq!(*g.last().unwrap(), t_end, "t_end {t_end}, h {h}");
+            assert!(g.windows(2).all(|w| w[1] > w[0]), "t_end {t_end}, h {h}");
+            // Every time but the last is k h to within 1 ns.
+            for (k, t) in g[..g.len() - 1].iter().enumerate() {
+                assert!((t - k as f64 * h).abs() <= 0.5e-9 + 1e-15 * t, "t_end {t_end}, h {h}, k {k}: {t}");
+            }
+        }
     }
 
     /// A huge but finite grid is refused before anything is allocated, naming the duration,

@@ -220,8 +220,9 @@ impl<I: Integrator> Experiment<I> {
         &self.integrator
     }
 
-    /// The sample times in `(t0, t_end]`: the multiples of the sample interval. An error when
-    /// there would be more than [`MAX_SAMPLES`].
+    /// The sample times in `(t0, t_end]`: the multiples `k dt` of the sample interval, rounded
+    /// to 1 ns as the output grid's ([`glider_model::simulate::grid_time`]: a decimal interval
+    /// gives decimal times). An error when there would be more than [`MAX_SAMPLES`].
     pub fn sample_times(&self, t0: f64, t_end: f64) -> Result<Vec<f64>, SensitivityError> {
         let dt = self.sample_interval;
         // Counted in floating point before anything is allocated (t_end / dt may be huge).
@@ -238,7 +239,12 @@ impl<I: Integrator> Experiment<I> {
                 ),
             });
         }
-        Ok((first as i64..=last as i64).map(|k| k as f64 * dt).collect())
+        let time = |k: i64| {
+            let t = glider_model::simulate::grid_time(k.unsigned_abs() as usize, dt);
+            // The rounding may not carry the last sample past the end of the run.
+            if k < 0 { -t } else { t.min(t_end) }
+        };
+        Ok((first as i64..=last as i64).map(time).collect())
     }
 
     /// Checks that a run of `duration` seconds has at least one sample in `(0, duration]`.

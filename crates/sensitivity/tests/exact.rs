@@ -340,3 +340,23 @@ fn huge_sample_counts_are_refused() {
     assert_eq!(exp.sample_times(0.0, limit).unwrap().len(), sensitivity::MAX_SAMPLES);
     assert!(exp.sample_times(0.0, limit + 1.0).is_err());
 }
+
+/// Sample times at a decimal interval are short decimals, increase strictly, lie in (t0, t_end]
+/// and are shared consistently by consecutive stages.
+#[test]
+fn sample_times_are_clean_decimals() {
+    let (exp, ..) = report_experiment();
+    let exp = exp.with_sample_interval(0.1).unwrap();
+    let t = exp.sample_times(0.0, 250.0).unwrap();
+    assert_eq!(t.len(), 2500);
+    for (i, ti) in t.iter().enumerate() {
+        let k = i + 1;
+        let expected = format!("{}.{}", k / 10, k % 10);
+        assert_eq!(ti.to_string(), expected.strip_suffix(".0").unwrap_or(&expected));
+    }
+    assert_eq!(*t.last().unwrap(), 250.0);
+    let (a, b) = (exp.sample_times(0.0, 171.1).unwrap(), exp.sample_times(171.1, 250.0).unwrap());
+    assert_eq!(a.last().unwrap().to_string(), "171.1");
+    assert_eq!(b[0].to_string(), "171.2");
+    assert_eq!([a, b].concat(), t);
+}
