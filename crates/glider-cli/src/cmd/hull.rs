@@ -85,9 +85,11 @@ pub fn run(a: Args) -> Result<()> {
     if a.stl.is_some() {
         let mut buf = Vec::new();
         if a.ascii {
-            stl::write_ascii(&hull, a.stl_axial, a.stl_circumferential, &mut buf)?;
+            stl::write_ascii(&hull, a.stl_axial, a.stl_circumferential, &mut buf)
+                .context("--stl-axial and --stl-circumferential")?;
         } else {
-            stl::write_binary(&hull, a.stl_axial, a.stl_circumferential, &mut buf)?;
+            stl::write_binary(&hull, a.stl_axial, a.stl_circumferential, &mut buf)
+                .context("--stl-axial and --stl-circumferential")?;
         }
         outputs.put("--stl", buf);
     }

@@ -136,7 +136,7 @@ pub fn run(a: Args) -> Result<()> {
         }
     }
     let glider = TwinEngineGlider { vehicle: file.vehicle, engines, hydro: file.hydrodynamics };
-    let grid = output_grid(a.duration, a.output_interval)?;
+    let grid = output_grid(a.duration, a.output_interval).context("--duration and --output-interval")?;
     let y0 = glide.twin_state();
     let (samples, stats) = with_integrator(&a, Planar { glider: &glider, fills: &fills, y0: &y0, grid: &grid })?;
     let csv = to_csv(&samples);
@@ -265,7 +265,7 @@ mod six_dof {
         }
         let (vehicle, hydro) = SixDofSection::resolve(file);
         let glider = TwinGlider3d { vehicle, engines, hydro, rp2 };
-        let grid = output_grid(a.duration, a.output_interval)?;
+        let grid = output_grid(a.duration, a.output_interval).context("--duration and --output-interval")?;
         let y0 = from_planar(&glide.twin_state(), heading.to_radians());
         let (samples, stats) = with_integrator(a, Spatial { glider: &glider, fills, y0: &y0, grid: &grid })?;
         let csv = to_csv(&samples);
