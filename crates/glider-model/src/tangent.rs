@@ -148,7 +148,6 @@ impl<T: Scalar, H: HydroPartials<T>> TwinEngineGlider<T, H> {
 mod tests {
     use super::*;
     use crate::{HydrodynamicModel, Parameter, QuadraticHydro, Vehicle};
-    use ballast_actuator::TwinEngines;
     use num_dual::{Derivative, DualSVec64};
     use proptest::prelude::*;
 
@@ -166,15 +165,8 @@ mod tests {
         /// numbers, to 1e-11 of the column's largest entry (both are exact; the difference is
         /// rounding in sums of O(100) terms).
         #[test]
-        fn linearization_matches_dual_numbers(
-            theta in -1.2f64..1.2, om in -0.3f64..0.3, v1 in 0.05f64..1.0, v3 in -0.2f64..0.2,
-            fore in 0.0f64..1.0, aft in 0.0f64..1.0,
-            k in (-5.0f64..5.0, 50.0f64..200.0, 0.5f64..5.0, 0.0f64..50.0, -5.0f64..5.0, -200.0f64..0.0, -5.0f64..5.0),
-        ) {
-            let hydro = QuadraticHydro { k_l0: k.0, k_l: k.1, k_d0: k.2, k_d: k.3, k_m0: k.4, k_m: k.5, k_omega2: k.6 };
-            let engines = TwinEngines::new(0.5, -0.5, 1.0).unwrap();
-            let glider = TwinEngineGlider { vehicle: Vehicle::report(), engines, hydro };
-            let y = SVector::<f64, NS>::from([3.0, 7.0, theta, om, v1, v3]);
+        fn linearization_matches_dual_numbers((glider, y, (fore, aft)) in crate::twin::strategies::glider_state()) {
+            let (hydro, engines) = (glider.hydro, glider.engines);
             let lin = glider.linearize(&y, (fore, aft));
             let f = glider.rhs(&y, (fore, aft));
             for i in 0..NS {

@@ -216,10 +216,32 @@ impl<T: Scalar, H: HydrodynamicModel<T>, F: FillSource<T>> OdeSystem<T, NS> for 
     }
 }
 
+/// Random inputs for the property tests of the twin-engine dynamics.
+#[cfg(test)]
+pub(crate) mod strategies {
+    use super::*;
+    use crate::QuadraticHydro;
+    use proptest::prelude::*;
+
+    /// The report's glider with random quadratic coefficients (K_Omega2 of either sign: the
+    /// algebra, not the physics, is under test), at a random state and random fills.
+    pub(crate) fn glider_state()
+    -> impl Strategy<Value = (TwinEngineGlider<f64, QuadraticHydro>, SVector<f64, NS>, (f64, f64))> {
+        let state = (-1.2f64..1.2, -0.3f64..0.3, 0.05f64..1.0, -0.2f64..0.2);
+        let fills = (0.0f64..1.0, 0.0f64..1.0);
+        let k = (-5.0f64..5.0, 50.0f64..200.0, 0.5f64..5.0, 0.0f64..50.0, -5.0f64..5.0, -200.0f64..0.0, -5.0f64..5.0);
+        (state, fills, k).prop_map(|((theta, om, v1, v3), fills, k)| {
+            let hydro = QuadraticHydro { k_l0: k.0, k_l: k.1, k_d0: k.2, k_d: k.3, k_m0: k.4, k_m: k.5, k_omega2: k.6 };
+            let engines = TwinEngines::new(0.5, -0.5, 1.0).expect("valid engines");
+            let glider = TwinEngineGlider { vehicle: Vehicle::report(), engines, hydro };
+            (glider, SVector::<f64, NS>::from([3.0, 7.0, theta, om, v1, v3]), fills)
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::QuadraticHydro;
     use proptest::prelude::*;
 
     proptest! {
@@ -229,15 +251,8 @@ mod tests {
         /// gives the forces back (to 1e-10 of the largest force: the 3x3 solve and its inverse
         /// lose a few digits to the O(100) entries of A and b).
         #[test]
-        fn inverse_hydro_round_trips(
-            theta in -1.2f64..1.2, om in -0.3f64..0.3, v1 in 0.05f64..1.0, v3 in -0.2f64..0.2,
-            fore in 0.0f64..1.0, aft in 0.0f64..1.0,
-            k in (-5.0f64..5.0, 50.0f64..200.0, 0.5f64..5.0, 0.0f64..50.0, -5.0f64..5.0, -200.0f64..0.0, -5.0f64..5.0),
-        ) {
-            let hydro = QuadraticHydro { k_l0: k.0, k_l: k.1, k_d0: k.2, k_d: k.3, k_m0: k.4, k_m: k.5, k_omega2: k.6 };
-            let engines = TwinEngines::new(0.5, -0.5, 1.0).unwrap();
-            let glider = TwinEngineGlider { vehicle: Vehicle::report(), engines, hydro };
-            let y = SVector::<f64, NS>::from([3.0, 7.0, theta, om, v1, v3]);
+        fn inverse_hydro_round_trips((glider, y, (fore, aft)) in strategies::glider_state()) {
+            let (hydro, om, v1, v3) = (glider.hydro, y[3], y[4], y[5]);
             let f = glider.rhs(&y, (fore, aft));
             let back = glider.inverse_hydro(&y, (fore, aft), [f[3], f[4], f[5]]);
             let truth = hydro.forces(v3.atan2(v1), v1 * v1 + v3 * v3, om);
