@@ -98,7 +98,8 @@ impl<T: Scalar, H: HydroPartials<T>> TwinEngineGlider<T, H> {
         let (om, v1, v3) = (y[3], y[4], y[5]);
         let alpha = v3.atan2(v1);
         let [f, f_alpha, f_vsq, f_om] = self.hydro.partials(alpha, q.v_sq, om);
-        let [om_dot, v1_dot, v3_dot] = q.accelerations(&f);
+        let schur = q.schur();
+        let [om_dot, v1_dot, v3_dot] = schur.solve(q.b_with(&f));
         let [x_dot, z_dot, theta_dot] = q.kinematics;
         let rhs = SVector::<T, NS>::from([x_dot, z_dot, theta_dot, om_dot, v1_dot, v3_dot]);
 
@@ -140,7 +141,7 @@ impl<T: Scalar, H: HydroPartials<T>> TwinEngineGlider<T, H> {
                 -lift * dca_v3 - drag * dsa_v3 + h_v3[2],
             ],
         ];
-        Linearization { rhs, alpha, speed_sq: q.v_sq, omega2: om, jb, schur: q.schur(), balance: q }
+        Linearization { rhs, alpha, speed_sq: q.v_sq, omega2: om, jb, schur, balance: q }
     }
 }
 

@@ -71,7 +71,7 @@ impl<T: Scalar, H: HydrodynamicModel<T>> TwinEngineGlider<T, H> {
     pub fn rhs(&self, y: &SVector<T, NS>, fills: (T, T)) -> SVector<T, NS> {
         let q = self.balance(y, fills);
         let f = self.hydro.forces(y[5].atan2(y[4]), q.v_sq, y[3]);
-        let [om_dot, v1_dot, v3_dot] = q.accelerations(&f);
+        let [om_dot, v1_dot, v3_dot] = q.schur().solve(q.b_with(&f));
         let [x_dot, z_dot, theta_dot] = q.kinematics;
         SVector::<T, NS>::from([x_dot, z_dot, theta_dot, om_dot, v1_dot, v3_dot])
     }
@@ -175,11 +175,11 @@ impl<T: Scalar> Balance<T> {
         Schur { a12: self.a12, a13: self.a13, i22, i33, c12, c13, den: self.a11 - c12 * self.a12 - c13 * self.a13 }
     }
 
-    /// `[Omega2', v1', v3']` under the forces `f`.
+    /// `b` with the hydrodynamic terms of the forces `f`.
     #[inline]
-    pub fn accelerations(&self, f: &HydroForces<T>) -> [T; 3] {
+    pub fn b_with(&self, f: &HydroForces<T>) -> [T; 3] {
         let h = self.hydro_terms(f);
-        self.schur().solve([self.b1 + h[0], self.b2 + h[1], self.b3 + h[2]])
+        [self.b1 + h[0], self.b2 + h[1], self.b3 + h[2]]
     }
 }
 
