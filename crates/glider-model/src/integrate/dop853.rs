@@ -348,27 +348,13 @@ impl Integrator for Dop853 {
                     sys.rhs(t, &y)
                 }
             };
-            let mut h = match h_prev {
-                Some(h) => h.min(span).min(self.c.h_max),
-                None => {
-                    stats.rhs_evals += 1;
-                    self.initial_step(sys, t, &y, &k1, span)
-                }
-            };
+            let mut h = self.c.first_step(h_prev, span, || {
+                stats.rhs_evals += 1;
+                self.initial_step(sys, t, &y, &k1, span)
+            });
             let mut last_rejected = false;
             loop {
-                if stats.steps + stats.rejected >= self.c.max_steps {
-                    return Err(ModelError::Integration {
-                        t,
-                        reason: format!(
-                            "more than {} steps (tolerance too tight or the motion is stiff)",
-                            self.c.max_steps
-                        ),
-                    });
-                }
-                let remaining = b - t;
-                let last = h >= remaining * (1.0 - 1e-12);
-                let h_step = if last { remaining } else { h };
+                let (h_step, last) = self.c.step(&stats, t, b, h)?;
                 let t1 = if last { b } else { t + h_step };
                 let k2 = sys.rhs(t + C2 * h_step, &stage(&y, h_step, &[(A2_1, &k1)]));
                 let k3 = sys.rhs(t + C3 * h_step, &stage(&y, h_step, &[(A3_1, &k1), (A3_2, &k2)]));

@@ -147,27 +147,13 @@ impl Integrator for Dopri5 {
             let mut t = a;
             let mut k1 = sys.rhs(t, &y);
             stats.rhs_evals += 1;
-            let mut h = match h_prev {
-                Some(h) => h.min(span).min(self.c.h_max),
-                None => {
-                    stats.rhs_evals += 1;
-                    self.initial_step(sys, t, &y, &k1, span)
-                }
-            };
+            let mut h = self.c.first_step(h_prev, span, || {
+                stats.rhs_evals += 1;
+                self.initial_step(sys, t, &y, &k1, span)
+            });
             let mut last_rejected = false;
             loop {
-                if stats.steps + stats.rejected >= self.c.max_steps {
-                    return Err(ModelError::Integration {
-                        t,
-                        reason: format!(
-                            "more than {} steps (tolerance too tight or the motion is stiff)",
-                            self.c.max_steps
-                        ),
-                    });
-                }
-                let remaining = b - t;
-                let last = h >= remaining * (1.0 - 1e-12);
-                let h_step = if last { remaining } else { h };
+                let (h_step, last) = self.c.step(&stats, t, b, h)?;
                 let hh = h_step;
                 let k2 = sys.rhs(t + C2 * hh, &lincomb(Some(&y), &[(A21 * hh, &k1)]));
                 let k3 = sys.rhs(t + C3 * hh, &lincomb(Some(&y), &[(A31 * hh, &k1), (A32 * hh, &k2)]));

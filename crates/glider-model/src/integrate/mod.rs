@@ -105,6 +105,29 @@ impl Control {
         self.max_steps = n.max(1);
         self
     }
+
+    /// The first step of a segment of length `span`: the last step of the previous segment,
+    /// capped, or `initial()` for the first segment.
+    pub(crate) fn first_step(&self, h_prev: Option<f64>, span: f64, initial: impl FnOnce() -> f64) -> f64 {
+        match h_prev {
+            Some(h) => h.min(span).min(self.h_max),
+            None => initial(),
+        }
+    }
+
+    /// The next step from `t` towards the segment end `b` when the controller asks for `h`:
+    /// `(h_step, last)`, cut to land exactly on `b`; an error once the step budget is spent.
+    pub(crate) fn step(&self, stats: &Stats, t: f64, b: f64, h: f64) -> Result<(f64, bool), ModelError> {
+        if stats.steps + stats.rejected >= self.max_steps {
+            return Err(ModelError::Integration {
+                t,
+                reason: format!("more than {} steps (tolerance too tight or the motion is stiff)", self.max_steps),
+            });
+        }
+        let remaining = b - t;
+        let last = h >= remaining * (1.0 - 1e-12);
+        Ok((if last { remaining } else { h }, last))
+    }
 }
 
 /// The segments `[a, b]` between `t0`, the breakpoints strictly inside, and `t_end`.
