@@ -225,9 +225,7 @@ impl<I: Integrator> Experiment<I> {
     /// gives decimal times). An error when there would be more than [`MAX_SAMPLES`].
     pub fn sample_times(&self, t0: f64, t_end: f64) -> Result<Vec<f64>, SensitivityError> {
         let dt = self.sample_interval;
-        // Counted in floating point before anything is allocated (t_end / dt may be huge).
-        let first = (t0 / dt + 1e-9).floor() + 1.0;
-        let last = (t_end / dt + 1e-9).floor();
+        let (first, last) = self.sample_indices(t0, t_end);
         let count = last - first + 1.0;
         if !(count <= MAX_SAMPLES as f64) {
             return Err(SensitivityError::Invalid {
@@ -247,13 +245,19 @@ impl<I: Integrator> Experiment<I> {
         Ok((first as i64..=last as i64).map(time).collect())
     }
 
+    /// The indices `k` of the first and last samples `t = k dt` in `(t0, t_end]`, in floating
+    /// point so that they are counted before anything is allocated (`t_end / dt` may be huge).
+    fn sample_indices(&self, t0: f64, t_end: f64) -> (f64, f64) {
+        let dt = self.sample_interval;
+        ((t0 / dt + 1e-9).floor() + 1.0, (t_end / dt + 1e-9).floor())
+    }
+
     /// Checks that a run of `duration` seconds has at least one sample in `(0, duration]`.
     pub fn check_samples(&self, duration: f64) -> Result<(), SensitivityError> {
-        let dt = self.sample_interval;
-        // The count of sample_times(0, duration); a duration that is not a positive number is
-        // left to the fills' own check.
-        if duration.is_finite() && duration > 0.0 && (duration / dt + 1e-9).floor() < 1.0 {
-            return Err(SensitivityError::NoSamples { sample_interval: dt, duration });
+        // A duration that is not a positive number is left to the fills' own check.
+        let (first, last) = self.sample_indices(0.0, duration);
+        if duration.is_finite() && duration > 0.0 && last < first {
+            return Err(SensitivityError::NoSamples { sample_interval: self.sample_interval, duration });
         }
         Ok(())
     }
