@@ -24,6 +24,16 @@ impl Direction {
     }
 }
 
+/// `absorb` or `drain`, as the CLI and the JSON outputs print it.
+impl std::fmt::Display for Direction {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Direction::Absorb => "absorb",
+            Direction::Drain => "drain",
+        })
+    }
+}
+
 /// One stage of a pulse design: duration, rate, amplitude and a direction per engine.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pulse {

@@ -157,7 +157,7 @@ impl DesignConfig {
     pub fn from_toml_str(text: &str, source: &str) -> Result<Self, DesignError> {
         let mut c: DesignConfig = toml::from_str(text).map_err(|e| DesignError::Config {
             file: source.into(),
-            message: e.to_string().lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join(" "),
+            message: glider_model::params::toml_message(&e, text),
         })?;
         c.source = source.into();
         c.validate(source)?;

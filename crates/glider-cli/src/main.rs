@@ -27,14 +27,14 @@ enum Command {
     /// Steady glide at a given glide-path angle and speed (or excess mass), with the internal
     /// mass configuration that holds it.
     Steady(cmd::steady::Args),
-    /// Simulate the vertical-plane twin-engine glider under a ballast schedule, from the steady
-    /// glide; writes the trajectory as CSV.
+    /// Simulate the twin-engine glider under a ballast schedule from the steady glide, in the
+    /// vertical plane or in 6-DOF (`--model six-dof`); writes the trajectory as CSV.
     Simulate(cmd::simulate::Args),
     /// Fisher information of an input schedule: exact sensitivities, Cramer-Rao bounds and the
     /// A/D/E-optimal design criteria.
     Fisher(cmd::fisher::Args),
     /// Optimal input design (dynamic programming over stages + gradient refinement) and the
-    /// conventional baseline; writes both schedules.
+    /// conventional baseline; `--out-optimal`/`--out-conventional` write the schedules.
     Design(cmd::design::Args),
     /// Steady-state flight-model calibration of a real glider log (Merckelbach et al. 2019):
     /// fitted constants, standard errors, the K form and a figure.

@@ -258,3 +258,33 @@ fn negative_values_get_range_errors() {
     let s = sched.to_str().unwrap();
     fails_with(&glider(&["fisher", "--schedule", s, "--duration", "250", "--noise", "-1,1,1"]), &["noise", "positive"]);
 }
+
+#[test]
+fn simulate_noise_is_seeded_and_keeps_the_clean_values() {
+    let run = |seed: &str, name: &str| {
+        let out = tmp(name);
+        let o = glider(&[
+            "simulate", "--schedule", &root().join("examples/pulses.csv").display().to_string(), "--duration", "250",
+            "--noise", "1e-3,5e-3,5e-3", "--seed", seed, "--keep-clean", "--no-initial-row", "--out",
+            &out.display().to_string(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        assert!(err.starts_with(&format!("wrote {}: 2500 rows over 250 s (planar", out.display())), "{err}");
+        std::fs::read_to_string(out).unwrap()
+    };
+    let a = run("11", "noisy-a.csv");
+    assert_eq!(a, run("11", "noisy-b.csv"), "the same seed gives the same file");
+    assert_ne!(a, run("12", "noisy-c.csv"));
+    let mut lines = a.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header[11..], ["omega2_clean", "v1_clean", "v3_clean"]);
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    assert_eq!(rows[0][0], 0.1, "the t = 0 row is left out");
+    // The residual standard deviation of n = 2500 normals is within 5 x 1/sqrt(2n) of sigma.
+    for (j, sigma) in [(4, 1e-3), (5, 5e-3), (6, 5e-3)] {
+        let ss: f64 = rows.iter().map(|r| (r[j] - r[j + 7]).powi(2)).sum();
+        let sd = (ss / rows.len() as f64).sqrt();
+        assert!((sd / sigma - 1.0).abs() < 5.0 / (2.0 * rows.len() as f64).sqrt(), "column {}: sd {sd}", header[j]);
+    }
+}

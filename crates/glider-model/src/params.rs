@@ -170,7 +170,7 @@ impl VehicleFile {
     /// Parses and validates TOML text; `source` names the file in errors.
     pub fn from_toml_str(text: &str, source: &str) -> Result<Self, ModelError> {
         let mut file: VehicleFile = toml::from_str(text)
-            .map_err(|e| ModelError::Parse { file: source.to_string(), message: one_line(&e.to_string()) })?;
+            .map_err(|e| ModelError::Parse { file: source.to_string(), message: toml_message(&e, text) })?;
         file.source = source.to_string();
         file.vehicle.validate(source)?;
         validate_hydro(&file.hydrodynamics, source)?;
@@ -242,8 +242,22 @@ impl VehicleFile {
     }
 }
 
-fn one_line(s: &str) -> String {
-    s.lines().map(str::trim).filter(|l| !l.is_empty() && *l != "|").collect::<Vec<_>>().join(" ")
+/// A TOML error as one readable line: `line L, column C: what is wrong (at `the line`)`, in
+/// place of the parser's multi-line snippet with carets.
+pub fn toml_message(e: &toml::de::Error, text: &str) -> String {
+    let message = e.message().lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join("; ");
+    let Some(span) = e.span() else { return message };
+    let start = span.start.min(text.len());
+    let before = &text[..start];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let column = text[line_start..start].chars().count() + 1;
+    let source_line = text[line_start..].lines().next().unwrap_or("").trim();
+    if source_line.is_empty() {
+        format!("line {line}, column {column}: {message}")
+    } else {
+        format!("line {line}, column {column}: {message} (at `{source_line}`)")
+    }
 }
 
 #[cfg(test)]

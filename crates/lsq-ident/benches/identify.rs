@@ -1,7 +1,7 @@
 //! Identification throughput: one output-error identification of the report's 250-s
 //! experiment (1-s samples, default noise, started at the truth as in a Monte Carlo study),
 //! one equation-error identification of the same data, and a Monte Carlo batch of 100
-//! output-error identifications on all cores (times 10 for the 1000).
+//! output-error identifications on all cores (times 10 for a 1000-run study).
 use ballast_actuator::{Schedule, TwinEngines};
 use criterion::{Criterion, criterion_group, criterion_main};
 use glider_model::steady::{steady_glide, twin_fills};

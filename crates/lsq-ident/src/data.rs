@@ -1,4 +1,4 @@
-//! The measurement file `meas.csv` (INTERFACES.md, `glider identify`): header with at least
+//! The measurement file `meas.csv` (the `glider identify` interface): header with at least
 //! `t,omega2,v1,v3` (any order, extra columns allowed), one row per sample, times increasing.
 //!
 //! A row at t = 0 is not a sample (the initial state is known, S(0) = 0) but it is kept as the

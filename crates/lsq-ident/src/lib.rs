@@ -53,7 +53,7 @@ pub use faer_backend::FaerSvd;
 pub use identification::{IdentProblem, Identification, Method};
 pub use monte_carlo::{CoefficientStats, MonteCarlo, MonteCarloReport};
 pub use nalgebra_backend::NalgebraSvd;
-pub use noise::{add_noise, standard_normals};
+pub use noise::{NormalStream, add_noise, standard_normals};
 pub use output_error::{NoiseWeighting, OutputError};
 pub use solver::{DEFAULT_RCOND, LeastSquares, LsqError, LsqSolution};
 pub use std_errors::{LagWindow, colored_covariance_equation_error, colored_covariance_output_error};

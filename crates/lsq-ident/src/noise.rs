@@ -9,21 +9,40 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use sensitivity::NoiseModel;
 
-/// `n` independent standard normal numbers from `seed`.
+/// `n` independent standard normal numbers from `seed` (the first `n` of [`NormalStream`]).
 pub fn standard_normals(seed: u64, n: usize) -> Vec<f64> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut out = Vec::with_capacity(n + 1);
-    while out.len() < n {
+    NormalStream::new(seed).take(n).collect()
+}
+
+/// An endless stream of independent standard normal numbers from `seed`, for noise that is
+/// drawn row by row (the same sequence as [`standard_normals`]).
+#[derive(Debug, Clone)]
+pub struct NormalStream {
+    rng: ChaCha8Rng,
+    spare: Option<f64>,
+}
+
+impl NormalStream {
+    /// The stream of `seed`.
+    pub fn new(seed: u64) -> Self {
+        Self { rng: ChaCha8Rng::seed_from_u64(seed), spare: None }
+    }
+}
+
+impl Iterator for NormalStream {
+    type Item = f64;
+    fn next(&mut self) -> Option<f64> {
+        if let Some(z2) = self.spare.take() {
+            return Some(z2);
+        }
         // random::<f64>() is uniform in [0, 1): 1 - u is in (0, 1], so ln never sees 0.
-        let u1 = 1.0 - rng.random::<f64>();
-        let u2: f64 = rng.random();
+        let u1 = 1.0 - self.rng.random::<f64>();
+        let u2: f64 = self.rng.random();
         let r = (-2.0 * u1.ln()).sqrt();
         let (s, c) = (std::f64::consts::TAU * u2).sin_cos();
-        out.push(r * c);
-        out.push(r * s);
+        self.spare = Some(r * s);
+        Some(r * c)
     }
-    out.truncate(n);
-    out
 }
 
 /// The outputs `clean` with white Gaussian noise of `noise` added, from `seed` (the normals

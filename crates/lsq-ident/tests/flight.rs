@@ -20,7 +20,7 @@ fn comet_reference_fit_agrees_with_gliderflight() {
     assert_eq!(log.len(), 13_140);
     let fit = calibrate(&log, &FitConfig::comet_reference(), &NalgebraSvd::new()).expect("fit converges");
     let (cd0, mg) = (fit.params.cd0, fit.params.mg);
-    // Acceptance tolerances of issue 7: 0.5 % on C_d0, 0.05 kg on m_g, 0.001 m/s on the rms.
+    // Tolerances against gliderflight's published fit: 0.5 % on C_d0, 0.05 kg on m_g, 0.001 m/s on the rms.
     // gliderflight's Nelder-Mead (xtol 1e-4 on C_d0/0.15) and its tabulated angle of attack
     // (100 pitches, linear interpolation) leave differences of order 1e-4 in C_d0.
     assert!((cd0 / 0.14962 - 1.0).abs() < 0.005, "C_d0 = {cd0}");

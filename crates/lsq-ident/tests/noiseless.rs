@@ -1,4 +1,4 @@
-//! Noiseless recovery (issue acceptance): output error to 1e-8 relative, equation error to the
+//! Noiseless recovery: output error to 1e-8 relative, equation error to the
 //! accuracy of its differentiator; both solver backends give the same estimates.
 mod common;
 use common::*;

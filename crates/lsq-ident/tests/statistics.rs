@@ -7,7 +7,7 @@
 //! * bias: |mean - K| < 3.8 sem. Six coefficients at a family-wise level of 1e-3 (Bonferroni)
 //!   need the two-sided normal quantile of 1 - 1e-3 / 12, which is 3.76.
 //! * spread: the relative standard deviation of a sample standard deviation of n normal draws
-//!   is 1 / sqrt(2 (n - 1)) = 5.0 %, so the 15 % is three of those.
+//!   is 1 / sqrt(2 (n - 1)) = 5.0 %, so the 15 % bound is three of those.
 mod common;
 use common::*;
 use glider_model::QuadraticHydro;

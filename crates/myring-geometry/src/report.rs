@@ -1,4 +1,4 @@
-//! [`HullReport`]: everything `glider hull --json` prints (docs/INTERFACES: `length, fineness,
+//! [`HullReport`]: everything `glider hull --json` prints (the `glider hull` interface: `length, fineness,
 //! volume, wetted_area, x_cb, added_mass {...}` and, with flow conditions, `reynolds,
 //! cf_ittc57, bl_thickness, first_cell_height`).
 use crate::added_mass::{AddedMass, AddedMassMethod, EquivalentSpheroid};

@@ -115,7 +115,7 @@ pub fn run(a: Args) -> Result<()> {
         .map(|s| {
             let d = &s.decision;
             json!({"duration_s": d.duration, "amplitude_kg": d.amplitude, "rate_g_per_s": d.rate * 1e3,
-                   "fore": format!("{:?}", d.fore).to_lowercase(), "aft": format!("{:?}", d.aft).to_lowercase()})
+                   "fore": d.fore.to_string(), "aft": d.aft.to_string()})
         })
         .collect();
     let out = json!({
@@ -151,7 +151,7 @@ pub fn run(a: Args) -> Result<()> {
     for (k, s) in opt.stages.iter().enumerate() {
         let d = &s.decision;
         outln!(
-            "  stage {}: {:.2} s, amplitude {:.4} kg, rate {:.3} g/s, fore {:?}, aft {:?}",
+            "  stage {}: {:.2} s, amplitude {:.4} kg, rate {:.3} g/s, fore {}, aft {}",
             k + 1,
             d.duration,
             d.amplitude,

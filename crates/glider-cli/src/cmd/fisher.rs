@@ -40,10 +40,10 @@ pub struct Args {
     #[command(flatten)]
     initial: InitialGlide,
     /// Relative tolerance of the integration (states and sensitivities).
-    #[arg(long, default_value_t = 1e-8)]
+    #[arg(long, default_value = "1e-8")]
     rtol: f64,
     /// Absolute tolerance of the integration.
-    #[arg(long, default_value_t = 1e-9)]
+    #[arg(long, default_value = "1e-9")]
     atol: f64,
     /// Print one JSON object instead of a table.
     #[arg(long)]
@@ -93,11 +93,12 @@ pub fn run(a: Args) -> Result<()> {
         }));
     }
     outln!("Fisher information of {} over {} s ({} samples)", a.schedule.display(), a.duration, fim.samples)?;
-    outln!("  {:<18} {:>14} {:>14} {:>12}", "parameter", "nominal", "CRB sd", "CRB sd / s_i")?;
+    outln!("  {:<18} {:>14} {:>14} {:>12}", "parameter", "nominal", "CRB sd", "CRB sd / scale")?;
     for (i, n) in names.iter().enumerate() {
         let p = fim.nominal[i];
         outln!("  {n:<18} {p:>14.6} {:>14.6e} {:>12.4e}", crb[i], crb[i] / p.abs().max(1.0))?;
     }
+    outln!("  (scale = max(|nominal|, 1): the CRB relative to the coefficient, or absolute where it is below 1)")?;
     outln!("  A-optimal cost {ca:.6e}   D-optimal {cd:.6}   E-optimal {ce:.6e}")?;
     Ok(())
 }

@@ -50,10 +50,10 @@ pub struct Args {
     #[arg(long, requires = "stl")]
     ascii: bool,
     /// Stations along the hull in the STL.
-    #[arg(long, default_value_t = stl::DEFAULT_N_AXIAL)]
+    #[arg(long, value_name = "N", default_value_t = stl::DEFAULT_N_AXIAL)]
     stl_axial: usize,
     /// Points around the hull in the STL.
-    #[arg(long, default_value_t = stl::DEFAULT_N_CIRC)]
+    #[arg(long, value_name = "N", default_value_t = stl::DEFAULT_N_CIRC)]
     stl_circumferential: usize,
     /// Write an SVG plot of the profile.
     #[arg(long, value_name = "profile.svg")]

@@ -100,10 +100,10 @@ pub struct Args {
     #[arg(long, value_name = "S1,S2,S3", allow_hyphen_values = true)]
     noise: Option<String>,
     /// Output error: relative tolerance of the integration of outputs and sensitivities.
-    #[arg(long, default_value_t = 1e-10)]
+    #[arg(long, default_value = "1e-10")]
     rtol: f64,
     /// Output error: absolute tolerance of the integration.
-    #[arg(long, default_value_t = 1e-12)]
+    #[arg(long, default_value = "1e-12")]
     atol: f64,
     /// Output error: the most Gauss-Newton iterations.
     #[arg(long, default_value_t = 50)]

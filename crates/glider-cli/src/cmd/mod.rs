@@ -4,5 +4,6 @@ pub mod fisher;
 pub mod flight_fit;
 pub mod hull;
 pub mod identify;
+pub mod noise;
 pub mod simulate;
 pub mod steady;

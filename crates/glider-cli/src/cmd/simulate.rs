@@ -1,5 +1,6 @@
 //! `glider simulate`: the twin-engine glider under a ballast schedule, from the steady glide,
 //! integrated adaptively (default) or by fixed-step RK4, sampled on an output grid.
+use super::noise::ColumnNoise;
 use crate::common::{InitialGlide, Outputs, ParamsArg, print_json};
 use anyhow::{Context, Result};
 use ballast_actuator::{FillTrajectory, Schedule};
@@ -59,10 +60,10 @@ pub struct Args {
     #[arg(long, value_name = "H")]
     dt: Option<f64>,
     /// Relative tolerance of the adaptive method.
-    #[arg(long, default_value_t = 1e-8)]
+    #[arg(long, default_value = "1e-8")]
     rtol: f64,
     /// Absolute tolerance of the adaptive method.
-    #[arg(long, default_value_t = 1e-9)]
+    #[arg(long, default_value = "1e-9")]
     atol: f64,
     /// Interval between output rows [s].
     #[arg(long, value_name = "DT", default_value_t = 0.1)]
@@ -87,23 +88,80 @@ pub struct Args {
     /// Also write an SVG figure of the 3D path (oblique view and plan view; six-dof only).
     #[arg(long, value_name = "FILE.svg")]
     svg: Option<PathBuf>,
+    /// Measurement noise, one standard deviation per column of --noise-columns, in the
+    /// columns' units (e.g. 1e-3,5e-3,5e-3 for omega2 (rad/s), v1, v3 (m/s)): the CSV then holds
+    /// the noisy values, as a logger would, seeded by --seed.
+    #[arg(long, value_name = "S1,S2,..", value_delimiter = ',', allow_negative_numbers = true)]
+    noise: Option<Vec<f64>>,
+    /// The CSV columns that --noise applies to, in its order.
+    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "omega2,v1,v3")]
+    noise_columns: Vec<String>,
+    /// Seed of the noise (the same seed gives the same noise on every platform).
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    seed: u64,
+    /// With --noise, also write the noise-free values as `<name>_clean` columns.
+    #[arg(long)]
+    keep_clean: bool,
+    /// Leave out the t = 0 row (a logger's first record comes one interval after the start).
+    #[arg(long)]
+    no_initial_row: bool,
 }
 
 /// The CSV header of a trajectory.
 pub const HEADER: &str = "t,x,z,theta,omega2,v1,v3,alpha,speed,fore_fill,aft_fill";
 
-fn to_csv(samples: &[Sample]) -> String {
-    let mut s = String::with_capacity(samples.len() * 160);
-    s.push_str(HEADER);
+/// One planar output row in the order of [`HEADER`].
+fn planar_row(r: &Sample) -> Vec<f64> {
+    let mut row = Vec::with_capacity(11);
+    row.push(r.t);
+    row.extend(r.state.iter());
+    row.extend([r.alpha, r.speed, r.fills.0, r.fills.1]);
+    row
+}
+
+/// The trajectory CSV: `header`, then one line per row, with the flags' noise added and the
+/// t = 0 row left out when asked. Returns the text and the number of rows written.
+fn to_csv(a: &Args, header: &str, rows: impl Iterator<Item = Vec<f64>>) -> Result<(String, usize)> {
+    let mut noise = match &a.noise {
+        Some(sigma) => Some(ColumnNoise::new(header, &a.noise_columns, sigma, a.seed, a.keep_clean)?),
+        None if a.keep_clean => anyhow::bail!("--keep-clean needs --noise"),
+        None => None,
+    };
+    let mut s = String::new();
+    s.push_str(&noise.as_ref().map_or_else(|| header.to_string(), |n| n.header(header)));
     s.push('\n');
-    for r in samples {
-        let _ = write!(s, "{}", r.t);
-        for v in r.state.iter().chain([r.alpha, r.speed, r.fills.0, r.fills.1].iter()) {
+    let mut written = 0;
+    for mut row in rows {
+        if a.no_initial_row && row[0] == 0.0 {
+            continue;
+        }
+        if let Some(n) = noise.as_mut() {
+            n.apply(&mut row);
+        }
+        let _ = write!(s, "{}", row[0]);
+        for v in &row[1..] {
             let _ = write!(s, ",{v}");
         }
         s.push('\n');
+        written += 1;
     }
-    s
+    Ok((s, written))
+}
+
+/// The one-line summary on stderr of a run written to a file.
+fn summary(a: &Args, rows: usize, stats: &Stats, model: &str) {
+    if let Some(out) = &a.out {
+        let noise = a.noise.as_ref().map_or(String::new(), |s| {
+            format!(", noise on {} (seed {})", a.noise_columns.iter().zip(s).map(|(c, s)| format!("{c} {s}")).collect::<Vec<_>>().join(", "), a.seed)
+        });
+        eprintln!(
+            "wrote {}: {rows} rows over {} s ({model}, {}, {} steps{noise})",
+            out.display(),
+            a.duration,
+            format!("{:?}", a.integrator).to_lowercase(),
+            stats.steps
+        );
+    }
 }
 
 /// Runs the command.
@@ -139,10 +197,11 @@ pub fn run(a: Args) -> Result<()> {
     let grid = output_grid(a.duration, a.output_interval).context("--duration and --output-interval")?;
     let y0 = glide.twin_state();
     let (samples, stats) = with_integrator(&a, Planar { glider: &glider, fills: &fills, y0: &y0, grid: &grid })?;
-    let csv = to_csv(&samples);
+    let (csv, rows) = to_csv(&a, HEADER, samples.iter().map(planar_row))?;
     if a.out.is_some() {
         outputs.put("--out", csv.into_bytes());
         outputs.commit()?;
+        summary(&a, rows, &stats, "planar");
     } else if !a.json {
         crate::common::print_stdout(&csv)?;
     }
@@ -153,7 +212,7 @@ pub fn run(a: Args) -> Result<()> {
         let min_depth = samples.iter().map(|s| s.state[1]).fold(f64::INFINITY, f64::min);
         print_json(&json!({
             "out": a.out.as_ref().map(|p| p.display().to_string()),
-            "rows": samples.len(),
+            "rows": rows,
             "duration": a.duration,
             "final": {
                 "t": last.t, "x": last.state[0], "z": last.state[1], "theta": last.state[2],
@@ -219,7 +278,7 @@ impl IntegratorJob for Planar<'_> {
 
 /// `--model six-dof`: the same vehicle, schedule and initial glide in the 6-DOF model.
 mod six_dof {
-    use super::{Args, IntegratorJob, with_integrator};
+    use super::{Args, IntegratorJob, summary, to_csv, with_integrator};
     use crate::common::{Outputs, print_json};
     use anyhow::{Context, Result};
     use ballast_actuator::{FillTrajectory, TwinEngines};
@@ -230,22 +289,6 @@ mod six_dof {
     use glider_model::six_dof::{QuadraticHydro3d, SixDofSection, TwinGlider3d, from_planar};
     use glider_model::steady::SteadyGlide;
     use serde_json::json;
-    use std::fmt::Write as _;
-
-    fn to_csv(samples: &[Sample3d]) -> String {
-        let mut s = String::with_capacity(samples.len() * 260);
-        s.push_str(HEADER_3D);
-        s.push('\n');
-        for r in samples {
-            let c = r.columns();
-            let _ = write!(s, "{}", c[0]);
-            for v in &c[1..] {
-                let _ = write!(s, ",{v}");
-            }
-            s.push('\n');
-        }
-        s
-    }
 
     pub(super) fn run(
         a: &Args,
@@ -268,7 +311,7 @@ mod six_dof {
         let grid = output_grid(a.duration, a.output_interval).context("--duration and --output-interval")?;
         let y0 = from_planar(&glide.twin_state(), heading.to_radians());
         let (samples, stats) = with_integrator(a, Spatial { glider: &glider, fills, y0: &y0, grid: &grid })?;
-        let csv = to_csv(&samples);
+        let (csv, rows) = to_csv(a, HEADER_3D, samples.iter().map(|r| r.columns().to_vec()))?;
         let svg =
             a.svg.as_ref().map(|_| spiral_svg(&samples, &format!("6-DOF glide, rP2 = {rp2} m, {} s", a.duration)));
         if a.out.is_some() {
@@ -280,6 +323,7 @@ mod six_dof {
             outputs.put("--svg", svg.into_bytes());
         }
         outputs.commit()?;
+        summary(a, rows, &stats, "six-dof");
         if a.json {
             let last = samples.last().context("no output samples")?;
             let max_alpha = samples.iter().map(|s| s.alpha.abs()).fold(0.0, f64::max);
@@ -291,7 +335,7 @@ mod six_dof {
                 "model": "six-dof",
                 "out": a.out.as_ref().map(|p| p.display().to_string()),
                 "svg": a.svg.as_ref().map(|p| p.display().to_string()),
-                "rows": samples.len(),
+                "rows": rows,
                 "duration": a.duration,
                 "rp2": rp2,
                 "final": {

@@ -10,7 +10,7 @@
 //! ```
 //!
 //! with `m_i = m_h + m_b + m_fi`, `m0 = m_h + m_b + mbar - m` and `F_hydro = R_BC (-D, SF, -L)`.
-//! Seed 001's eq. (16) is Fossen's rigid-body form with a CG offset (x_g, z_g); the movable mass
+//! The CFD paper's eq. (16) is Fossen's rigid-body form with a CG offset (x_g, z_g); the movable mass
 //! plays that role here. [`GeneralGlider3d`] is the full model with the internal force `u` as
 //! input; [`TwinGlider3d`] is the report's twin-engine glider, whose equivalent movable mass is
 //! rigidly attached at `r_P = (rP1(fills), rP2, rP3)` as in the planar `twin` module

@@ -6,7 +6,7 @@
 //! body e1 forward, e2 starboard, e3 down. `R` maps body to inertial components:
 //! `p_dot = R v`.
 //!
-//! **Erratum (seed 001, eq. 15).** The printed kinematics have typos: the U terms of x_dot and
+//! **Erratum (the CFD paper "CFD approach to modelling hydrodynamic characteristics of underwater glider", eq. 15).** The printed kinematics have typos: the U terms of x_dot and
 //! y_dot carry `cos(phi)` instead of `cos(theta)`, the W term of x_dot reads
 //! `cos(psi) sin(theta) sin(phi)` instead of `cos(psi) sin(theta) cos(phi)`, the W term of
 //! z_dot reads `cos(theta) sin(phi)` instead of `cos(theta) cos(phi)`, and phi_dot has

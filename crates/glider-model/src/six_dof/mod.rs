@@ -2,8 +2,8 @@
 //! unit-quaternion kinematics, 3D hydrodynamics, steady spiral glides, and runs of the
 //! report's twin-engine glider in 3D (`glider simulate --model six-dof`).
 //!
-//! * [`kinematics`]: the [`Attitude`] trait, [`EulerZyx`] and [`UnitQuaternion`] (seed 001
-//!   eq. 15, corrected).
+//! * [`kinematics`]: the [`Attitude`] trait, [`EulerZyx`] and [`UnitQuaternion`] (the CFD
+//!   paper's eq. 15, corrected).
 //! * [`hydro3d`]: drag, side force, lift and the three moments with damping.
 //! * [`dynamics`]: [`GeneralGlider3d`] (movable-mass force as input) and [`TwinGlider3d`]
 //!   (the twin-engine glider with a lateral movable-mass offset `rP2` as roll input).
