@@ -33,15 +33,17 @@ fn input_panel(run: &InputRun, title: &str) -> Panel {
     let fill = |engine: usize| {
         run.trajectory.iter().map(|s| (s.t, if engine == 0 { s.fills.0 } else { s.fills.1 })).collect::<Vec<_>>()
     };
+    // Commands in a light shade with markers, fills in the full colour: four distinct lines.
     let (fore, aft) = (RGBColor(0, 120, 60), RGBColor(150, 60, 170));
+    let (fore_cmd, aft_cmd) = (RGBColor(110, 200, 140), RGBColor(215, 160, 225));
     Panel {
         title: title.into(),
         x_label: "t [s]".into(),
         y_label: "water in engine [kg]".into(),
         series: vec![
-            Series { label: "fore command".into(), points: cmd(0), color: fore, dashed: true },
+            Series { label: "fore command".into(), points: cmd(0), color: fore_cmd, dashed: true },
             Series { label: "fore fill".into(), points: fill(0), color: fore, dashed: false },
-            Series { label: "aft command".into(), points: cmd(1), color: aft, dashed: true },
+            Series { label: "aft command".into(), points: cmd(1), color: aft_cmd, dashed: true },
             Series { label: "aft fill".into(), points: fill(1), color: aft, dashed: false },
         ],
     }

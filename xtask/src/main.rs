@@ -30,6 +30,16 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask lives in the workspace").to_path_buf()
 }
 
+/// Names the phase the study is in: on the progress bar when stderr is a terminal, else as a
+/// plain line on stderr (a CI log or a pipe shows no bar).
+pub(crate) fn phase(bar: &ProgressBar, started: std::time::Instant, name: &'static str) {
+    use std::io::IsTerminal as _;
+    bar.set_message(name);
+    if !std::io::stderr().is_terminal() {
+        eprintln!("reproduce-table1: {name} ({:.1} s)", started.elapsed().as_secs_f64());
+    }
+}
+
 fn main() {
     if let Err(e) = run() {
         eprintln!("error: {e:#}");
@@ -97,7 +107,7 @@ fn reproduce(check: bool, bless: bool, runs: usize) -> Result<()> {
             .progress_chars("=> "),
     );
     let started = std::time::Instant::now();
-    let study = study::Study::run(runs, &bar)?;
+    let study = study::Study::run(runs, &bar, started)?;
     let fixture_path = root.join("tests/fixtures/table1.json");
     let fresh = study.fixture();
     if check {
@@ -120,7 +130,7 @@ fn reproduce(check: bool, bless: bool, runs: usize) -> Result<()> {
         println!("table 1 matches tests/fixtures/table1.json ({} s)", started.elapsed().as_secs());
         return Ok(());
     }
-    bar.set_message("figures");
+    phase(&bar, started, "figures");
     let figs = figures::write_all(
         &root.join("docs/figures"),
         &study.designs.optimal,

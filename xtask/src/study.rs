@@ -149,16 +149,16 @@ pub struct Study {
 
 impl Study {
     /// Runs the study with `runs` experiments per input.
-    pub fn run(runs: usize, bar: &indicatif::ProgressBar) -> Result<Self> {
+    pub fn run(runs: usize, bar: &indicatif::ProgressBar, started: std::time::Instant) -> Result<Self> {
         let file = VehicleFile::report();
-        bar.set_message("optimal input design");
+        crate::phase(bar, started, "optimal input design");
         let progress = |done: usize, total: usize| bar.set_position((50 * done / total.max(1)) as u64);
         let designs = designs(&file, &progress)?;
         let truth = file.hydrodynamics.six().to_vec();
         let names = glider_model::Parameter::SIX.iter().map(|p| p.name().to_string()).collect();
         let y0 = designs.optimal.trajectory[0].state;
         let y0 = nalgebra::SVector::<f64, 6>::from(y0);
-        bar.set_message("identification");
+        crate::phase(bar, started, "identification");
         let mut done = 0usize;
         let total = 2 * runs;
         let mut tick = |k: usize| {
