@@ -15,10 +15,12 @@ fn tick_step(span: f64, target: f64) -> f64 {
     [1.0, 2.0, 5.0, 10.0].into_iter().map(|m| m * p).find(|s| *s >= raw).unwrap_or(10.0 * p)
 }
 
-/// Formats a tick value without trailing noise.
+/// Formats a tick value without trailing noise (and a value that rounds to zero as `0`, never
+/// `-0.00`).
 fn tick_label(v: f64, step: f64) -> String {
     let decimals = (-step.log10().floor()).max(0.0) as usize;
-    format!("{v:.decimals$}")
+    let s = format!("{v:.decimals$}");
+    if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') { "0".into() } else { s }
 }
 
 /// The profile of `hull` as a standalone SVG document. One metre is the same number of pixels
@@ -176,5 +178,7 @@ mod tests {
         assert_eq!(tick_step(0.83, 8.0), 0.2);
         assert_eq!(tick_step(0.085, 4.0), 0.05);
         assert_eq!(tick_label(0.6000000001, 0.2), "0.6");
+        assert_eq!(tick_label(-1e-18, 0.02), "0");
+        assert_eq!(tick_label(-0.04, 0.02), "-0.04");
     }
 }
