@@ -13,3 +13,14 @@ fn the_example_design_toml_lists_the_defaults() {
         assert!(text.contains(&format!("# {key} = ")), "{key} (optional, no default) is shown commented out");
     }
 }
+
+#[test]
+fn the_guess_file_is_the_report_glider_with_other_coefficients() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let guess = glider_model::VehicleFile::from_path(&dir.join("examples/guess-glider.toml")).unwrap();
+    let truth = glider_model::VehicleFile::from_path(&dir.join("params/report-glider.toml")).unwrap();
+    assert_eq!(guess.vehicle, truth.vehicle);
+    assert_eq!(guess.ballast, truth.ballast);
+    let (g, t) = (guess.hydrodynamics.six(), truth.hydrodynamics.six());
+    assert_eq!(g, [t[0], 110.0, 2.6, 35.0, t[4], -80.0]);
+}
