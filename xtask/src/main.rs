@@ -3,6 +3,7 @@
 //! `reproduce-table1 [--check | --bless] [--runs N]` runs the report's study end to end and
 //! writes docs/table1.md, docs/figures/ and tests/fixtures/table1.json.
 use anyhow::{Context, Result, bail};
+use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
 
@@ -13,18 +14,33 @@ mod plot;
 mod study;
 mod table;
 
-const USAGE: &str = "usage: cargo xtask <command>
+/// Project automation for the glider workspace.
+#[derive(Debug, Parser)]
+#[command(name = "xtask", bin_name = "cargo xtask", about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
 
-commands:
-  reproduce-table1 [--check | --bless] [--runs N]
-      Run the report's study (optimal design and conventional input, N seeded noisy experiments
-      with each (default 10, the report's count), identification by equation error and by output
-      error, the cost of each input) and write docs/table1.md, docs/figures/*.svg|png and, when
-      absent, tests/fixtures/table1.json.
-      --check  compare with the committed fixture and fail naming the entries that moved;
-               writes nothing
-      --bless  rewrite the fixture
-";
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run the report's study (optimal design and conventional input, N seeded noisy
+    /// experiments with each, identification by equation error and by output error, the cost of
+    /// each input) and write docs/table1.md, docs/figures/*.svg|png and, when absent,
+    /// tests/fixtures/table1.json.
+    #[command(name = "reproduce-table1")]
+    ReproduceTable1 {
+        /// Compare with the committed fixture and fail naming the entries that moved; writes nothing.
+        #[arg(long, conflicts_with = "bless")]
+        check: bool,
+        /// Rewrite the fixture.
+        #[arg(long)]
+        bless: bool,
+        /// Experiments per input (the report's count is 10).
+        #[arg(long, value_name = "N", default_value_t = 10, value_parser = clap::value_parser!(u64).range(2..=10_000))]
+        runs: u64,
+    },
+}
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask lives in the workspace").to_path_buf()
@@ -57,44 +73,8 @@ fn write(path: &Path, text: &str) -> Result<()> {
 }
 
 fn run() -> Result<()> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match args.first().map(String::as_str) {
-        None | Some("help" | "--help" | "-h") => {
-            print!("{USAGE}");
-            Ok(())
-        }
-        Some("reproduce-table1") => {
-            let mut check = false;
-            let mut bless = false;
-            let mut runs = 10usize;
-            let mut it = args[1..].iter();
-            while let Some(a) = it.next() {
-                match a.as_str() {
-                    "--check" => check = true,
-                    "--bless" => bless = true,
-                    "--runs" => {
-                        runs = it
-                            .next()
-                            .context("--runs needs a number")?
-                            .parse()
-                            .context("--runs N: N must be a positive integer")?;
-                        if runs < 2 {
-                            bail!("--runs {runs}: at least 2 runs are needed for a standard deviation");
-                        }
-                    }
-                    "--help" | "-h" => {
-                        print!("{USAGE}");
-                        return Ok(());
-                    }
-                    other => bail!("unknown flag `{other}`\n{USAGE}"),
-                }
-            }
-            if check && bless {
-                bail!("--check and --bless exclude each other");
-            }
-            reproduce(check, bless, runs)
-        }
-        Some(other) => bail!("unknown command `{other}`\n{USAGE}"),
+    match Cli::parse().command {
+        Command::ReproduceTable1 { check, bless, runs } => reproduce(check, bless, runs as usize),
     }
 }
 
