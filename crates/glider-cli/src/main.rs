@@ -41,6 +41,12 @@ enum Command {
     FlightFit(cmd::flight_fit::Args),
     /// Myring hull: dimensions, hydrostatics, added mass, ITTC meshing numbers, STL and SVG.
     Hull(cmd::hull::Args),
+    /// Slocum binary files (.dbd/.ebd/... and compressed .dcd/.ecd/...): what they hold, and
+    /// their sensors as CSV.
+    Dbd(cmd::dbd::Args),
+    /// The flight-fit input log made from Slocum binary files (CTD samples, pitch, engine,
+    /// TEOS-10 in-situ density).
+    FlightLog(cmd::flight_log::Args),
     /// Identify the hydrodynamic coefficients from measured (Omega2, v1, v3): the report's
     /// equation error (biased under noise) or output error (maximum likelihood), with
     /// conventional and colored-residual standard errors.
@@ -57,6 +63,8 @@ fn main() {
         Command::FlightFit(a) => cmd::flight_fit::run(a),
         Command::Hull(a) => cmd::hull::run(a),
         Command::Identify(a) => cmd::identify::run(a),
+        Command::Dbd(a) => cmd::dbd::run(a),
+        Command::FlightLog(a) => cmd::flight_log::run(a),
     };
     if let Err(e) = result {
         // A reader that closed the pipe early (`glider ... | head`) has what it wanted.

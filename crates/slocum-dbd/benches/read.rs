@@ -1,19 +1,13 @@
 //! Reading the 20 comet files (10 flight, 10 science; 3.3 MB) for the sensors of the flight
 //! log, with the sensor lists from the cache folder.
 use criterion::{Criterion, criterion_group, criterion_main};
-use slocum_dbd::{Mission, ReadOptions};
+use slocum_dbd::{Mission, ReadOptions, files_in};
 use std::hint::black_box;
 use std::path::PathBuf;
 
 fn comet() -> (Vec<PathBuf>, PathBuf) {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/comet-2016-174/dbd");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .expect("comet data")
-        .map(|e| e.expect("entry").path())
-        .filter(|p| p.is_file())
-        .collect();
-    files.sort();
-    (files, dir.join("cache"))
+    (files_in(&dir).expect("comet data"), dir.join("cache"))
 }
 
 fn read(c: &mut Criterion) {

@@ -58,6 +58,20 @@ impl FileKind {
     }
 }
 
+/// The Slocum binary files in `dir` (every kind, by extension), sorted by name.
+pub fn files_in(dir: &Path) -> Result<Vec<PathBuf>> {
+    let entries = std::fs::read_dir(dir).map_err(|e| DbdError::io(dir, e))?;
+    let mut files = Vec::new();
+    for e in entries {
+        let p = e.map_err(|e| DbdError::io(dir, e))?.path();
+        if p.is_file() && FileKind::of(&p).is_some() {
+            files.push(p);
+        }
+    }
+    files.sort();
+    Ok(files)
+}
+
 /// Sensor lists already read, by CRC: the files of one mission share one or two lists.
 pub type ListCache = HashMap<String, Arc<SensorList>>;
 

@@ -32,7 +32,7 @@ pub mod sensors;
 
 pub use decode::{ByteOrder, State};
 pub use error::{DbdError, Result};
-pub use file::{Computer, DbdFile, FileKind};
+pub use file::{Computer, DbdFile, FileKind, files_in};
 pub use header::Header;
 pub use interp::{Outside, interpolate};
 pub use mission::{Entry, Mission, ReadOptions, Rows, Segment, Series};

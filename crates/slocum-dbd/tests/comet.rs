@@ -6,9 +6,7 @@ use std::path::PathBuf;
 
 fn comet() -> Mission {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/comet-2016-174/dbd");
-    let mut files: Vec<PathBuf> =
-        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.is_file()).collect();
-    files.sort();
+    let files = slocum_dbd::files_in(&dir).unwrap();
     assert_eq!(files.len(), 20);
     Mission::open(&files, ReadOptions { cache_dir: Some(dir.join("cache")), ..ReadOptions::default() }).unwrap()
 }

@@ -1,7 +1,9 @@
 //! One module per subcommand: each parses its flags, calls the libraries and prints.
+pub mod dbd;
 pub mod design;
 pub mod fisher;
 pub mod flight_fit;
+pub mod flight_log;
 pub mod hull;
 pub mod identify;
 pub mod simulate;

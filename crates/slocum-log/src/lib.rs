@@ -1,0 +1,205 @@
+//! The steady-flight calibration log (the input of `glider flight-fit`) made from a Slocum
+//! glider's binary files, by the recipe of Merckelbach et al. (2019) as their comet data set
+//! was made:
+//!
+//! 1. all files read as one time-ordered data set ([`slocum_dbd::Mission`]);
+//! 2. the CTD's samples: `sci_water_pressure` (bar), `sci_water_cond` (S/m) and
+//!    `sci_water_temp` (degC) at the cycles of the CTD's own timestamp
+//!    `sci_ctd41cp_timestamp`, whose value is the sample's time; the flight sensors `m_pitch`
+//!    (rad) and the engine (`m_ballast_pumped` or `m_de_oil_vol`, cc) interpolated linearly
+//!    in the science computer's time onto those cycles (the first or last value held beyond
+//!    a sensor's time span, as numpy's `interp` does); rows whose timestamp is not > 0 left
+//!    out;
+//! 3. `pitch_rad = scale m_pitch + offset` (a tilt-sensor correction, identity by default);
+//! 4. density by TEOS-10 ([`seawater::insitu_density_slocum`]) at the given position.
+use seawater::SeawaterError;
+use slocum_dbd::{DbdError, Mission, Outside, ReadOptions, interpolate};
+use std::fmt::Write;
+use std::path::PathBuf;
+
+/// The CTD's timestamp, the time of each row.
+pub const CTD_TIME: &str = "sci_ctd41cp_timestamp";
+/// CTD pressure (bar).
+pub const PRESSURE: &str = "sci_water_pressure";
+/// CTD conductivity (S/m).
+pub const CONDUCTIVITY: &str = "sci_water_cond";
+/// CTD temperature (degC).
+pub const TEMPERATURE: &str = "sci_water_temp";
+/// Measured pitch (rad).
+pub const PITCH: &str = "m_pitch";
+/// Engine sensors, in the order they are tried: the shallow glider's buoyancy pump, the deep
+/// glider's oil volume (cc).
+pub const ENGINES: [&str; 2] = ["m_ballast_pumped", "m_de_oil_vol"];
+
+/// What can go wrong making the log.
+#[derive(Debug, thiserror::Error)]
+pub enum LogError {
+    /// Reading the files.
+    #[error(transparent)]
+    Read(#[from] DbdError),
+    /// No engine sensor has varying values.
+    #[error(
+        "neither m_ballast_pumped nor m_de_oil_vol changes in these files (found: {found}); name the engine sensor"
+    )]
+    NoEngine {
+        /// What was found of each.
+        found: String,
+    },
+    /// The CTD gave no sample with a timestamp > 0.
+    #[error("no CTD sample with sci_ctd41cp_timestamp > 0 in these files")]
+    NoSamples,
+    /// A sample's density cannot be computed.
+    #[error("CTD sample at {time_s} s (row {row}): {source}")]
+    Density {
+        /// The sample's time (s since 1970).
+        time_s: f64,
+        /// Row of the log, from 1.
+        row: usize,
+        /// Why.
+        source: SeawaterError,
+    },
+    /// An option out of range.
+    #[error("{name} = {value} is outside {range}")]
+    Option {
+        /// The option.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// The valid range.
+        range: &'static str,
+    },
+}
+
+/// How the log is made.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogOptions {
+    /// How the files are read (cache folder, initial cycle, bad files).
+    pub read: ReadOptions,
+    /// Pitch correction scale (1 by default; 0.86 for comet's tilt sensor).
+    pub pitch_scale: f64,
+    /// Pitch correction offset `[rad]` (0 by default; -0.004 for comet).
+    pub pitch_offset: f64,
+    /// Longitude of the deployment `[deg E]`, for Absolute Salinity.
+    pub lon: f64,
+    /// Latitude of the deployment `[deg N]`.
+    pub lat: f64,
+    /// Engine sensor; `None` chooses the first of [`ENGINES`] whose values change.
+    pub engine: Option<String>,
+}
+
+impl LogOptions {
+    /// Defaults at a position: no pitch correction, engine chosen automatically.
+    pub fn at(lon: f64, lat: f64) -> Self {
+        Self { read: ReadOptions::default(), pitch_scale: 1.0, pitch_offset: 0.0, lon, lat, engine: None }
+    }
+}
+
+/// The log, one row per CTD sample.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FlightLogTable {
+    /// Sample time (the CTD's timestamp) `[s]` since 1970-01-01 UTC.
+    pub time_s: Vec<f64>,
+    /// Pressure (bar).
+    pub pressure_bar: Vec<f64>,
+    /// Corrected pitch (rad).
+    pub pitch_rad: Vec<f64>,
+    /// Engine displacement relative to neutral (cm^3).
+    pub buoyancy_change_cc: Vec<f64>,
+    /// In-situ density (kg/m^3).
+    pub density_kg_m3: Vec<f64>,
+    /// The engine sensor used.
+    pub engine: String,
+    /// CTD cycles left out because their timestamp was not > 0.
+    pub dropped_no_timestamp: usize,
+    /// Files left out as unreadable (with `skip_bad_files`), with why.
+    pub skipped_files: Vec<String>,
+    /// The files read.
+    pub files: Vec<PathBuf>,
+}
+
+impl FlightLogTable {
+    /// The log as CSV with the columns `glider flight-fit` reads:
+    /// `time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3`, each number the
+    /// shortest decimal that reads back to the same double.
+    pub fn to_csv(&self) -> String {
+        let mut s = String::with_capacity(self.time_s.len() * 96);
+        s.push_str("time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3\n");
+        for i in 0..self.time_s.len() {
+            let _ = writeln!(
+                s,
+                "{:?},{:?},{:?},{:?},{:?}",
+                self.time_s[i],
+                self.pressure_bar[i],
+                self.pitch_rad[i],
+                self.buoyancy_change_cc[i],
+                self.density_kg_m3[i]
+            );
+        }
+        s
+    }
+}
+
+/// Makes the log from the glider's files (flight and science files together).
+pub fn build_log(files: &[PathBuf], options: &LogOptions) -> Result<FlightLogTable, LogError> {
+    for (name, value, lo, hi, range) in [
+        ("lon", options.lon, -360.0, 360.0, "-360..=360 deg"),
+        ("lat", options.lat, -90.0, 90.0, "-90..=90 deg"),
+        ("pitch-scale", options.pitch_scale, 0.1, 10.0, "0.1..=10"),
+        ("pitch-offset", options.pitch_offset, -1.0, 1.0, "-1..=1 rad"),
+    ] {
+        if !(value >= lo && value <= hi) {
+            return Err(LogError::Option { name, value, range });
+        }
+    }
+    let mut m = Mission::open(files, options.read.clone())?;
+    let engine = match &options.engine {
+        Some(e) => e.clone(),
+        None => choose_engine(&mut m)?,
+    };
+    let names = [CTD_TIME, PRESSURE, CONDUCTIVITY, TEMPERATURE, PITCH, engine.as_str()];
+    let s = m.series(&names)?;
+    let base = &s[0];
+    let keep: Vec<usize> = (0..base.value.len()).filter(|&i| base.value[i] > 0.0).collect();
+    if keep.is_empty() {
+        return Err(LogError::NoSamples);
+    }
+    // Times of the kept CTD cycles on the science computer's clock.
+    let at: Vec<f64> = keep.iter().map(|&i| base.time[i]).collect();
+    let column = |k: usize| interpolate(&s[k].time, &s[k].value, &at, Outside::Hold);
+    let (p, c, t, pitch, engine_cc) = (column(1), column(2), column(3), column(4), column(5));
+    let mut density = Vec::with_capacity(at.len());
+    for i in 0..at.len() {
+        let rho = seawater::insitu_density_slocum(c[i], t[i], p[i], options.lon, options.lat)
+            .map_err(|source| LogError::Density { time_s: base.value[keep[i]], row: i + 1, source })?;
+        density.push(rho);
+    }
+    Ok(FlightLogTable {
+        time_s: keep.iter().map(|&i| base.value[i]).collect(),
+        pressure_bar: p,
+        pitch_rad: pitch.iter().map(|&x| options.pitch_scale * x + options.pitch_offset).collect(),
+        buoyancy_change_cc: engine_cc,
+        density_kg_m3: density,
+        engine,
+        dropped_no_timestamp: base.value.len() - keep.len(),
+        skipped_files: m.skipped().iter().map(|e| e.to_string()).collect(),
+        files: m.paths().map(|p| p.to_path_buf()).collect(),
+    })
+}
+
+/// The first of [`ENGINES`] that the files write with changing values.
+fn choose_engine(m: &mut Mission) -> Result<String, LogError> {
+    let mut found = Vec::new();
+    for name in ENGINES {
+        if m.source(name).is_none() {
+            found.push(format!("{name} not logged"));
+            continue;
+        }
+        let s = m.series(&[name])?.remove(0);
+        let (lo, hi) = s.value.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        if hi > lo {
+            return Ok(name.to_string());
+        }
+        found.push(format!("{name} {} values, constant", s.value.len()));
+    }
+    Err(LogError::NoEngine { found: found.join(", ") })
+}
