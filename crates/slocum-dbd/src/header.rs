@@ -127,8 +127,8 @@ impl Header {
 mod tests {
     use super::*;
 
-    const TEXT: &str = "dbd_label:    DBD(dinkum_binary_data)file\nencoding_ver:    5\nnum_ascii_tags:    5\n\
-                        sensors_per_cycle:    5\nstate_bytes_per_cycle:    2\nrest";
+    const TEXT: &str = "dbd_label:    DBD(dinkum_binary_data)file\nencoding_ver:    5\nnum_ascii_tags:    6\n\
+                        total_num_sensors:    7\nsensors_per_cycle:    5\nstate_bytes_per_cycle:    2\nrest";
 
     #[test]
     fn parses_keys_and_the_end_offset() {
@@ -137,6 +137,13 @@ mod tests {
         assert_eq!(h.sensors_per_cycle, 5);
         assert_eq!(&TEXT[end..], "rest");
         assert!(!h.sensor_list_factored);
+    }
+
+    #[test]
+    fn a_missing_count_names_the_key() {
+        let text = TEXT.replace("total_num_sensors", "other_key");
+        let e = Header::parse(Path::new("x.dbd"), text.as_bytes()).unwrap_err();
+        assert_eq!(e.to_string(), "x.dbd: header line 6: the header has no total_num_sensors");
     }
 
     #[test]
@@ -152,6 +159,6 @@ mod tests {
     fn state_bytes_must_fit_the_sensor_count() {
         let text = TEXT.replace("state_bytes_per_cycle:    2", "state_bytes_per_cycle:    3");
         let e = Header::parse(Path::new("x.dbd"), text.as_bytes()).unwrap_err();
-        assert!(e.to_string().starts_with("x.dbd: header line 5: state_bytes_per_cycle 3"), "{e}");
+        assert!(e.to_string().starts_with("x.dbd: header line 6: state_bytes_per_cycle 3"), "{e}");
     }
 }
