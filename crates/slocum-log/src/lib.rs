@@ -152,12 +152,19 @@ pub fn build_log(files: &[PathBuf], options: &LogOptions) -> Result<FlightLogTab
         }
     }
     let mut m = Mission::open(files, options.read.clone())?;
+    // One pass over the files: the CTD, the pitch and the engine candidates together.
+    let mut names = vec![CTD_TIME, PRESSURE, CONDUCTIVITY, TEMPERATURE, PITCH];
+    match &options.engine {
+        Some(e) => names.push(e.as_str()),
+        None => names.extend(ENGINES.iter().filter(|e| m.source(e).is_some())),
+    }
+    let mut s = m.series(&names)?;
     let engine = match &options.engine {
         Some(e) => e.clone(),
-        None => choose_engine(&mut m)?,
+        None => choose_engine(&s[5..])?,
     };
-    let names = [CTD_TIME, PRESSURE, CONDUCTIVITY, TEMPERATURE, PITCH, engine.as_str()];
-    let s = m.series(&names)?;
+    let k = 5 + s[5..].iter().position(|x| x.name == engine).expect("the engine was read");
+    s.swap(5, k);
     let base = &s[0];
     let keep: Vec<usize> = (0..base.value.len()).filter(|&i| base.value[i] > 0.0).collect();
     if keep.is_empty() {
@@ -186,15 +193,14 @@ pub fn build_log(files: &[PathBuf], options: &LogOptions) -> Result<FlightLogTab
     })
 }
 
-/// The first of [`ENGINES`] that the files write with changing values.
-fn choose_engine(m: &mut Mission) -> Result<String, LogError> {
+/// The first of the engine sensors read (in the order of [`ENGINES`]) whose values change.
+fn choose_engine(read: &[slocum_dbd::Series]) -> Result<String, LogError> {
     let mut found = Vec::new();
     for name in ENGINES {
-        if m.source(name).is_none() {
+        let Some(s) = read.iter().find(|s| s.name == name) else {
             found.push(format!("{name} not logged"));
             continue;
-        }
-        let s = m.series(&[name])?.remove(0);
+        };
         let (lo, hi) = s.value.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
         if hi > lo {
             return Ok(name.to_string());

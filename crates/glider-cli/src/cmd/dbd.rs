@@ -104,10 +104,15 @@ fn info(a: InfoArgs) -> Result<()> {
     let options = a.read.options();
     let m = Mission::open(&a.read.files, options.clone())?;
     let mut files = Vec::new();
+    let mut bad: Vec<String> = m.skipped().iter().map(|e| e.to_string()).collect();
     for f in m.files() {
-        let opened = DbdFile::open(&f.path, options.cache_dir.as_deref())?;
-        let (span, cycles) = opened.time_span(options.keep_initial_cycle)?;
-        files.push((f, span, cycles));
+        let span = DbdFile::open(&f.path, options.cache_dir.as_deref())
+            .and_then(|opened| opened.time_span(options.keep_initial_cycle));
+        match span {
+            Ok((span, cycles)) => files.push((f, span, cycles)),
+            Err(e) if options.skip_bad_files => bad.push(e.to_string()),
+            Err(e) => return Err(e.into()),
+        }
     }
     // Sensors written by any file, by computer, in list order.
     let mut sensors: Vec<(Computer, &slocum_dbd::Sensor)> = Vec::new();
@@ -156,12 +161,13 @@ fn info(a: InfoArgs) -> Result<()> {
             .iter()
             .map(|(c, s)| json!({"name": s.name, "units": s.units, "bytes": s.bytes, "computer": computer(*c)}))
             .collect();
-        let skipped: Vec<String> = m.skipped().iter().map(|e| e.to_string()).collect();
         return print_json(
-            &json!({"files": files_json, "segments": segments, "sensors": sensors_json, "skipped": skipped}),
+            &json!({"files": files_json, "segments": segments, "sensors": sensors_json, "skipped": bad}),
         );
     }
-    report_skipped(&m);
+    for e in &bad {
+        eprintln!("warning: left out: {e}");
+    }
     let mut t = String::new();
     writeln!(
         t,
