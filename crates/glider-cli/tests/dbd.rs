@@ -102,6 +102,16 @@ fn export_rows_and_sync_layouts() {
     let t: Vec<f64> = rows.iter().map(|r| r[0].parse().unwrap()).collect();
     assert!(t.windows(2).all(|w| w[0] <= w[1]), "rows in time order");
 
+    // With the first cycle of each file kept: one more value per flight file (dbdreader with
+    // skip_initial_line=False gives 3053 too).
+    let mut keep = args.clone();
+    keep.push("--keep-initial-line");
+    let o = glider(&keep);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8(o.stdout).unwrap();
+    let pitch = text.lines().skip(1).filter(|l| !l.split(',').nth(1).unwrap().is_empty()).count();
+    assert_eq!(pitch, 3053);
+
     args.extend(["--sync", "sci_water_pressure"]);
     let o = glider(&args);
     assert!(o.status.success(), "{}", stderr(&o));

@@ -42,6 +42,14 @@ pub enum DbdError {
         /// What is wrong.
         message: String,
     },
+    /// The sensor list a file carries cannot be written to the cache folder.
+    #[error("{}: cannot write the sensor-list cache file ({source})", path.display())]
+    CacheWrite {
+        /// The cache file.
+        path: PathBuf,
+        /// What the system said.
+        source: std::io::Error,
+    },
     /// The file's sensor list is factored out and its cache file is not in the folder.
     #[error(
         "{}: the sensor list is factored out and its cache file {crc}.cac is not in {} (give the folder holding the glider's cache files)",

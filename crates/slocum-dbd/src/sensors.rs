@@ -142,7 +142,7 @@ pub fn write_cache(dir: &Path, crc: &str, lines: &[u8]) -> Result<()> {
     let result = std::fs::write(&tmp, lines).and_then(|()| std::fs::rename(&tmp, &target));
     if let Err(e) = result {
         let _ = std::fs::remove_file(&tmp);
-        return Err(DbdError::io(&target, e));
+        return Err(DbdError::CacheWrite { path: target, source: e });
     }
     Ok(())
 }

@@ -116,6 +116,14 @@ fn a_carried_list_is_written_to_the_cache_and_a_factored_file_reads_it() {
     let factored = write(&dir, "b.dcd", &f);
     let file = DbdFile::open(&factored, Some(&cache)).unwrap();
     assert_eq!(file.sensors().cycle.len(), 5);
+    // A cache folder that does not exist cannot take the list: an error naming the file.
+    let nowhere = dir.join("nowhere");
+    let e = DbdFile::open(&carried, Some(&nowhere)).unwrap_err();
+    let target = nowhere.join("0a1b2c3d.cac");
+    assert!(
+        e.to_string().starts_with(&format!("{}: cannot write the sensor-list cache file (", target.display())),
+        "{e}"
+    );
     // Upper-case cache names, as some glider software writes them, are found too.
     let upper = dir.join("upper");
     std::fs::create_dir(&upper).unwrap();
