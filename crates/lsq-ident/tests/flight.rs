@@ -1,8 +1,9 @@
 //! The steady-state flight-model calibration: the published comet reference fit, recovery of
 //! known parameters from a synthetic log made by the model itself, and bad logs.
 use lsq_ident::flight::model::steady_flight;
+use lsq_ident::flight::profiles::{ProfileKind, ProfileRule, detect_profiles, yo_segments};
 use lsq_ident::flight::{
-    FitConfig, FlightError, FlightInput, FlightLog, FlightParam, FlightParams, LogError, calibrate,
+    FitConfig, FlightError, FlightInput, FlightLog, FlightParam, FlightParams, LogError, calibrate, calibrate_segments,
 };
 use lsq_ident::{FaerSvd, NalgebraSvd};
 use std::path::PathBuf;
@@ -20,16 +21,17 @@ fn comet_reference_fit_agrees_with_gliderflight() {
     assert_eq!(log.len(), 13_140);
     let fit = calibrate(&log, &FitConfig::comet_reference(), &NalgebraSvd::new()).expect("fit converges");
     let (cd0, mg) = (fit.params.cd0, fit.params.mg);
-    // Acceptance tolerances of issue 7: 0.5 % on C_d0, 0.05 kg on m_g, 0.001 m/s on the rms.
-    // gliderflight's Nelder-Mead (xtol 1e-4 on C_d0/0.15) and its tabulated angle of attack
-    // (100 pitches, linear interpolation) leave differences of order 1e-4 in C_d0.
-    assert!((cd0 / 0.14962 - 1.0).abs() < 0.005, "C_d0 = {cd0}");
-    assert!((mg - 70.103).abs() < 0.05, "m_g = {mg}");
-    assert!((fit.rms_vertical_speed - 0.039).abs() < 0.001, "rms = {}", fit.rms_vertical_speed);
+    // Tolerances: the published numbers' rounding (5e-6 on C_d0, 5e-4 kg on m_g, 5e-4 m/s on
+    // the rms values) plus gliderflight's Nelder-Mead tolerance (xtol 1e-4 on the scaled
+    // parameters C_d0/0.15 and m_g/70, i.e. 1.5e-5 and 7e-3 kg); its tabulated angle of attack
+    // (100 pitches, linear interpolation) stays well inside them.
+    assert!((cd0 - 0.14962).abs() <= 5e-6 + 1.5e-5, "C_d0 = {cd0}");
+    assert!((mg - 70.103).abs() <= 5e-4 + 7e-3, "m_g = {mg}");
+    assert!((fit.rms_vertical_speed - 0.039).abs() <= 5e-4, "rms = {}", fit.rms_vertical_speed);
     assert_eq!(fit.samples_without_flight, 0);
-    // The ADCP is an independent reference: the published 0.028 m/s rms (rounded to 1 mm/s).
+    // The ADCP is an independent reference: the published 0.028 m/s rms.
     let adcp = fit.adcp.expect("the comet log has ADCP speeds");
-    assert!((adcp.rms - 0.028).abs() < 0.001, "ADCP rms = {}", adcp.rms);
+    assert!((adcp.rms - 0.028).abs() <= 5e-4, "ADCP rms = {}", adcp.rms);
     assert!(adcp.samples > 1000 && adcp.bias.abs() < adcp.rms);
     // Two backends behind the same trait give the same fit (to the LM tolerance).
     let faer = calibrate(&log, &FitConfig::comet_reference(), &FaerSvd::new()).expect("fit converges");
@@ -70,12 +72,18 @@ impl Noise {
 /// by RK4 (so that central differences of the pressure reproduce w to O(dt^2 z''')), pressure
 /// noise.
 fn synthetic(truth: &FlightParams, rho0: f64, noise_bar: f64, density_gradient: f64) -> String {
+    synthetic_yos(|_| *truth, rho0, noise_bar, density_gradient)
+}
+
+/// As [`synthetic`], with the constants `truth(k)` on the k-th dive and the climb after it.
+fn synthetic_yos(truth: impl Fn(usize) -> FlightParams, rho0: f64, noise_bar: f64, density_gradient: f64) -> String {
     let mut csv = String::from("time_s,extra,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3,u_adcp_m_s\n");
     let mut rng = Noise(7);
     let (mut t, mut depth) = (1.0e9, 3.0);
     let legs = [(-0.45, -230.0), (0.42, 220.0), (-0.35, -150.0), (0.5, 240.0), (-0.55, -200.0), (0.38, 180.0)];
     for k in 0..4 {
-        for (pitch, cc) in legs {
+        for (leg, (pitch, cc)) in legs.into_iter().enumerate() {
+            let truth = &truth((6 * k + leg) / 2);
             let down = pitch < 0.0;
             for _ in 0..10_000 {
                 let rho = 1004.0 + density_gradient * depth;
@@ -191,13 +199,8 @@ const HEADER: &str = "time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_k
 fn bad_logs_are_clear_errors() {
     let e =
         FlightLog::from_csv_str("time_s,pressure_bar,pitch_rad,density_kg_m3\n1,2,0.1,1000\n", "a.csv").unwrap_err();
-    assert!(matches!(e, LogError::MissingColumn { column: "buoyancy_change_cc", .. }), "{e}");
+    assert!(matches!(&e, LogError::MissingColumn { column, .. } if column == "buoyancy_change_cc"), "{e}");
     assert!(e.to_string().contains("a.csv") && e.to_string().contains("buoyancy_change_cc"));
-
-    let text = format!("{HEADER}1,0.1,-0.4,-200,1005,\n2,0.2,-0.4,-200,1005,0.3\n1.5,0.3,-0.4,-200,1005,\n");
-    let e = FlightLog::from_csv_str(&text, "b.csv").unwrap_err();
-    assert!(matches!(e, LogError::NonMonotonicTime { line: 4, .. }), "{e}");
-    assert!(e.to_string().contains("line 4") && e.to_string().contains("time_s"), "{e}");
 
     let text = format!("{HEADER}1,0.1,-0.4,-200,1005,\n2,0.2,abc,-200,1005,\n3,0.3,-0.4,-200,1005,\n");
     let e = FlightLog::from_csv_str(&text, "c.csv").unwrap_err().to_string();
@@ -217,4 +220,118 @@ fn bad_logs_are_clear_errors() {
     cfg = FitConfig::comet_reference();
     cfg.fit.push(FlightParam::S);
     assert!(matches!(calibrate(&comet(), &cfg, &NalgebraSvd::new()), Err(FlightError::NotFittable { name: "s" })));
+}
+
+/// The volume of each yo (a dive and its climb) recovered with C_d0 shared: the truth changes
+/// by +-8 cm^3 from yo to yo (as a glider's volume drifts with temperature and trapped air).
+#[test]
+fn per_yo_volumes_are_recovered_with_a_shared_drag() {
+    let base = truth();
+    let truth_of = |k: usize| FlightParams { vg: base.vg + 8e-6 * ((k % 3) as f64 - 1.0), ..base };
+    let mut cfg = FitConfig::comet_reference();
+    cfg.rho0 = 1025.0;
+    (cfg.min_depth, cfg.max_depth) = (5.0, 40.0);
+    cfg.fit = vec![FlightParam::Cd0];
+    cfg.initial = FlightParams { vg: base.vg, mg: base.mg, ..FlightParams::default() };
+    for noise in [0.0, 2e-4] {
+        let log = FlightLog::from_csv_str(&synthetic_yos(truth_of, 1025.0, noise, 0.05), "yos.csv").expect("reads");
+        let profiles = detect_profiles(&log, &ProfileRule::default());
+        assert_eq!(profiles.len(), 24, "4 cycles of 3 dives and 3 climbs");
+        let segments = yo_segments(&profiles);
+        assert_eq!(segments.len(), 12);
+        let fit = calibrate_segments(&log, &cfg, FlightParam::Vg, &segments, &NalgebraSvd::new()).expect("fits");
+        let (q, est) = fit.per_segment.as_ref().expect("per-segment estimates");
+        assert_eq!((*q, est.len()), (FlightParam::Vg, 12));
+        for (k, e) in est.iter().enumerate() {
+            let want = truth_of(k).vg;
+            // Noise-free: RK4 and central differences only (1e-7 relative is 7 mm^3); noisy:
+            // within 4 standard errors.
+            let tol = if noise == 0.0 { 1e-7 * want } else { 4.0 * e.std_error };
+            assert!((e.value - want).abs() < tol, "{}: {} vs {want} (se {:e})", e.label, e.value, e.std_error);
+        }
+        let cd0 = fit.values[0];
+        let tol = if noise == 0.0 { 1e-6 * base.cd0 } else { 4.0 * fit.std_error[0] };
+        assert!((cd0 - base.cd0).abs() < tol, "cd0 {cd0}");
+        assert!(fit.warnings.is_empty(), "{:?}", fit.warnings);
+    }
+}
+
+#[test]
+fn comet_has_18_dives_and_the_per_dive_fit_runs_on_all() {
+    let log = comet();
+    let profiles = detect_profiles(&log, &ProfileRule::default());
+    let dives = profiles.iter().filter(|p| p.kind == ProfileKind::Dive).count();
+    let climbs = profiles.len() - dives;
+    assert_eq!((dives, climbs), (18, 18), "{profiles:?}");
+    let segments = yo_segments(&profiles);
+    assert_eq!(segments.len(), 18);
+    // m_g fixed at 70 kg (V_g and m_g trade off), C_d0 shared, V_g per dive.
+    let mut cfg = FitConfig::comet_reference();
+    cfg.fit = vec![FlightParam::Cd0];
+    let fit = calibrate_segments(&log, &cfg, FlightParam::Vg, &segments, &NalgebraSvd::new()).expect("per-dive fit");
+    let (_, est) = fit.per_segment.as_ref().unwrap();
+    assert_eq!(est.len(), 18);
+    // Every dive is determined from over 300 samples, to about 7 cm^3 (the volume of 69.6 l
+    // stays within that along the 4 hours, so the per-dive values agree within their errors).
+    assert!(est.iter().all(|e| e.std_error > 0.0 && e.std_error < 1e-5 && e.samples > 300), "{est:?}");
+    assert!(fit.warnings.is_empty(), "{:?}", fit.warnings);
+    // A second method: the single fit of (C_d0, V_g) is the special case of one segment; the
+    // per-dive fit nests it, so its misfit is not larger, and its C_d0 and mean V_g are close.
+    cfg.fit = vec![FlightParam::Cd0, FlightParam::Vg];
+    let single = calibrate(&log, &cfg, &NalgebraSvd::new()).unwrap();
+    assert!(
+        fit.rms_vertical_speed <= single.rms_vertical_speed,
+        "{} vs {}",
+        fit.rms_vertical_speed,
+        single.rms_vertical_speed
+    );
+    let spread = est.iter().map(|e| (e.value - fit.params.vg).abs()).fold(0.0, f64::max);
+    assert!((fit.params.vg - single.values[1]).abs() < spread, "{} vs {}", fit.params.vg, single.values[1]);
+    assert!((fit.values[0] / single.values[0] - 1.0).abs() < 0.05, "{} vs {}", fit.values[0], single.values[0]);
+}
+
+fn level_log(depth_of: impl Fn(usize) -> f64, pitch: f64, cc: f64) -> FlightLog {
+    let mut csv = String::from(HEADER);
+    for i in 0..600 {
+        csv += &format!("{i},{},{pitch},{cc},1005,\n", depth_of(i) / 10.0);
+    }
+    FlightLog::from_csv_str(&csv, "level.csv").expect("reads")
+}
+
+#[test]
+fn a_log_at_constant_depth_is_refused() {
+    let log = level_log(|_| 20.0, -0.4, -200.0);
+    let e = calibrate(&log, &FitConfig::comet_reference(), &NalgebraSvd::new()).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "no vertical motion in the depth window: none of its 600 samples dives or climbs faster than 0.02 m/s \
+         (rms dh/dt 0.0000 m/s); the flight parameters cannot be determined from this log"
+    );
+}
+
+#[test]
+fn a_log_of_dives_only_warns() {
+    // Dives at one pump setting and pitch, made by the model: C_d0 and m_g trade off.
+    let p = truth();
+    let x = |depth: f64| FlightInput { pitch: -0.45, rho: 1005.0, pressure_pa: depth * 1004.0 * 9.81, dv_m3: -200e-6 };
+    let mut csv = String::from(HEADER);
+    let mut depth = 3.0;
+    for i in 0..400 {
+        csv += &format!("{i},{},-0.45,-200,1005,\n", depth * 1004.0 * 9.81 / 1e5);
+        depth -= steady_flight(&p, &x(depth)).w;
+    }
+    let log = FlightLog::from_csv_str(&csv, "dives.csv").unwrap();
+    let mut cfg = FitConfig::comet_reference();
+    cfg.initial = FlightParams { vg: p.vg, ..FlightParams::default() };
+    match calibrate(&log, &cfg, &NalgebraSvd::new()) {
+        Ok(fit) => {
+            assert_eq!(fit.dives_and_climbs.1, 0);
+            assert!(
+                fit.warnings.iter().any(|w| w.starts_with("the depth window has no climbs (only dives)")),
+                "{:?}",
+                fit.warnings
+            );
+        }
+        Err(e) => assert!(matches!(e, FlightError::NotIdentifiable { .. }), "{e}"),
+    }
 }

@@ -1,21 +1,36 @@
 //! Calibration of the steady-state flight model: Levenberg-Marquardt on the vertical-speed
 //! residuals (plus, optionally, weighted speed-through-water residuals), every step a linear
 //! least-squares problem solved through the [`LeastSquares`] trait, with the exact Jacobian of
-//! [`flight_with_gradient`]. Standard errors are s^2 (J^T J)^-1 at the optimum.
+//! [`flight_with_gradient`](super::model::flight_with_gradient). Standard errors are
+//! s^2 (J^T J)^-1 at the optimum.
 //!
 //! The cost is gliderflight's: sum over the samples in the depth window of (w - dh/dt)^2, with
 //! w = 0 where the model has no steady flight (those residuals do not depend on the
 //! parameters), plus `weight` times sum (U - U_adcp)^2 over the window samples with an ADCP
-//! speed. Marquardt's method (Nocedal & Wright, *Numerical Optimization*, 2nd ed., section
-//! 10.3): the step solves [J; sqrt(lambda) D] d = [-r; 0], D = diag of the column norms of J.
+//! speed. [`calibrate_segments`] fits one constant (V_g or m_g) per segment of the log (per
+//! dive or per period, [`super::profiles`]) with the others shared.
+//!
+//! What the data can determine is checked twice: a window without vertical motion is an error
+//! ([`FlightError::NoVerticalMotion`]); a window without dives or without climbs, or a Jacobian
+//! whose column-scaled condition number exceeds [`CONDITION_WARNING`], gives a warning in
+//! [`FlightFit::warnings`]; a numerically rank-deficient Jacobian is an error naming the
+//! parameters ([`FlightError::NotIdentifiable`]).
 use super::FlightError;
 use super::log::FlightLog;
-use super::model::{FlightInput, FlightParam, FlightParams, flight_with_gradient_ext, steady_flight};
-use crate::{LeastSquares, LsqError};
-use nalgebra::{DMatrix, DVector};
+use super::model::{FlightParam, FlightParams, steady_flight};
+use super::problem::{Problem, identifiability, levenberg_marquardt};
+use super::profiles::Segment;
+use crate::LeastSquares;
+use nalgebra::DMatrix;
 
 /// A pair whose correlation exceeds this in magnitude is reported as not separately identifiable.
 pub const CORRELATION_LIMIT: f64 = 0.999;
+/// A column-scaled Jacobian condition number above this gives a warning: a relative change of
+/// the data of 1e-6 may then move some combination of the parameters by order one.
+pub const CONDITION_WARNING: f64 = 1e6;
+/// |dh/dt| above which a window sample counts as moving (m/s) for the coverage checks (a
+/// glider's vertical speed is 0.05-0.3 m/s; the CTD's pressure noise gives a few mm/s).
+pub const MOVING_SPEED: f64 = 0.02;
 
 /// The settings of a calibration.
 #[derive(Debug, Clone, PartialEq)]
@@ -24,12 +39,12 @@ pub struct FitConfig {
     pub fit: Vec<FlightParam>,
     /// Fixed values and starting values of the fitted ones.
     pub initial: FlightParams,
-    /// Depth window [m] (pressure in dbar taken as metres), inclusive at both ends. Samples
+    /// Depth window (m) (pressure in dbar taken as metres), inclusive at both ends. Samples
     /// whose dh/dt is undefined (repeated time stamps on both sides) are left out as well.
     pub min_depth: f64,
-    /// Upper end of the depth window [m].
+    /// Upper end of the depth window (m).
     pub max_depth: f64,
-    /// Density converting pressure into depth for dh/dt [kg/m^3] (gliderflight's rho0).
+    /// Density converting pressure into depth for dh/dt (kg/m^3) (gliderflight's rho0).
     pub rho0: f64,
     /// Weight of the speed-through-water residuals against the vertical-speed ones (`None`:
     /// vertical speed only).
@@ -58,124 +73,167 @@ impl FitConfig {
 /// Modelled against ADCP speed through water over the window samples that have one.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AdcpComparison {
-    /// rms of U_model - U_adcp [m/s].
+    /// rms of U_model - U_adcp (m/s).
     pub rms: f64,
-    /// Mean of U_model - U_adcp [m/s].
+    /// Mean of U_model - U_adcp (m/s).
     pub bias: f64,
     /// Samples compared.
     pub samples: usize,
 }
 
+/// The estimate of the per-segment constant on one segment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SegmentEstimate {
+    /// The segment's label.
+    pub label: String,
+    /// Time of its first and last sample `[s]`.
+    pub time_s: (f64, f64),
+    /// Window samples fitted in it.
+    pub samples: usize,
+    /// The estimate (unit of the constant).
+    pub value: f64,
+    /// Its standard error.
+    pub std_error: f64,
+    /// rms of w - dh/dt over its samples (m/s).
+    pub rms_vertical_speed: f64,
+}
+
 /// The result of a calibration.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlightFit {
-    /// All constants at the optimum (fitted and fixed).
+    /// All constants at the optimum (fitted and fixed). In a per-segment fit the per-segment
+    /// constant holds the mean of the segment estimates (used outside every segment).
     pub params: FlightParams,
-    /// The fitted parameters, in the order of the configuration.
+    /// The fitted shared parameters, in the order of the configuration.
     pub names: Vec<FlightParam>,
     /// Their values.
     pub values: Vec<f64>,
     /// Standard errors sqrt(s^2 diag (J^T J)^-1), s^2 = |r|^2 / (m - n). They treat the
     /// residuals as independent, which 1-Hz flight data are not: read them as lower bounds.
     pub std_error: Vec<f64>,
-    /// Correlation matrix of the estimates.
+    /// Correlation matrix of the shared estimates.
     pub correlation: DMatrix<f64>,
-    /// rms of w - dh/dt over the window [m/s].
+    /// rms of w - dh/dt over the window (m/s).
     pub rms_vertical_speed: f64,
-    /// Samples in the depth window.
+    /// Samples in the depth window (and, per segment, in a segment).
     pub samples_used: usize,
     /// Window samples where the model has no steady flight at the optimum (U = w = 0).
     pub samples_without_flight: usize,
+    /// Window samples diving (pitch < 0, dh/dt < -[`MOVING_SPEED`]) and climbing.
+    pub dives_and_climbs: (usize, usize),
+    /// Condition number of the column-scaled Jacobian at the optimum.
+    pub condition_number: f64,
     /// Modelled against ADCP speed (window samples with an ADCP value), if the log has them.
     pub adcp: Option<AdcpComparison>,
     /// Pairs that cannot be separately identified (|correlation| > [`CORRELATION_LIMIT`]).
     pub unidentifiable_pairs: Vec<(FlightParam, FlightParam, f64)>,
+    /// What the data determine poorly (see the module doc), one sentence each.
+    pub warnings: Vec<String>,
     /// Levenberg-Marquardt iterations (accepted and rejected steps).
     pub iterations: usize,
+    /// The per-segment constant, if any, and its estimate per segment.
+    pub per_segment: Option<(FlightParam, Vec<SegmentEstimate>)>,
+    /// Constants of each segment (empty without segments).
+    pub segment_params: Vec<FlightParams>,
+    /// Segment of every log sample (empty without segments).
+    pub segment_of_sample: Vec<Option<usize>>,
 }
 
 impl FlightFit {
-    /// One sentence per pair that cannot be separately identified.
+    /// One sentence per pair that cannot be separately identified, then the warnings.
     pub fn identifiability_notes(&self) -> Vec<String> {
-        self.unidentifiable_pairs
-            .iter()
-            .map(|(a, b, r)| {
-                let why = if matches!((a, b), (FlightParam::Mg, FlightParam::Vg) | (FlightParam::Vg, FlightParam::Mg)) {
-                    ": they enter only through rho V_g - m_g, so they trade off unless the density varies \
-                     strongly or another constraint fixes one"
-                } else {
-                    ""
-                };
-                format!("{a} and {b} cannot be separately identified (correlation {r:.6}){why}")
-            })
-            .collect()
-    }
-}
-
-/// The window samples and what the residuals need of them.
-struct Problem<'a> {
-    inputs: Vec<FlightInput>,
-    w_obs: Vec<f64>,
-    adcp: Vec<(usize, f64)>,
-    adcp_weight: f64,
-    config: &'a FitConfig,
-}
-
-impl Problem<'_> {
-    fn params_at(&self, x: &[f64]) -> Result<FlightParams, FlightError> {
-        let mut p = self.config.initial;
-        for (q, &v) in self.config.fit.iter().zip(x) {
-            p.set(*q, v)?;
-        }
-        Ok(p)
+        let pairs = self.unidentifiable_pairs.iter().map(|(a, b, r)| {
+            let why = if matches!((a, b), (FlightParam::Mg, FlightParam::Vg) | (FlightParam::Vg, FlightParam::Mg)) {
+                ": they enter only through rho V_g - m_g, so they trade off unless the density varies \
+                 strongly or another constraint fixes one"
+            } else {
+                ""
+            };
+            format!("{a} and {b} cannot be separately identified (correlation {r:.6}){why}")
+        });
+        pairs.chain(self.warnings.iter().cloned()).collect()
     }
 
-    /// Residuals and, if asked, their Jacobian.
-    fn residuals(&self, p: &FlightParams, jac: bool, continuation: bool) -> (DVector<f64>, DMatrix<f64>) {
-        let (m, n) = (self.inputs.len(), self.config.fit.len());
-        let rows = m + self.adcp.len();
-        let mut r = DVector::zeros(rows);
-        let mut j = DMatrix::zeros(if jac { rows } else { 0 }, n);
-        let wrt: &[FlightParam] = if jac { &self.config.fit } else { &[] };
-        let mut speeds = vec![0.0; m];
-        let mut du_all = if jac { DMatrix::zeros(m, n) } else { DMatrix::zeros(0, n) };
-        for (i, x) in self.inputs.iter().enumerate() {
-            let (f, dw, du) = flight_with_gradient_ext(p, x, wrt, continuation);
-            r[i] = f.w - self.w_obs[i];
-            speeds[i] = f.speed;
-            for k in 0..wrt.len() {
-                j[(i, k)] = dw[k];
-                du_all[(i, k)] = du[k];
-            }
+    /// The constants that apply to log sample `i` (its segment's, or [`params`](Self::params)).
+    pub fn params_for(&self, i: usize) -> &FlightParams {
+        match self.segment_of_sample.get(i) {
+            Some(Some(s)) => &self.segment_params[*s],
+            _ => &self.params,
         }
-        let sw = self.adcp_weight.sqrt();
-        for (row, &(i, u)) in self.adcp.iter().enumerate() {
-            r[m + row] = sw * (speeds[i] - u);
-            for k in 0..wrt.len() {
-                j[(m + row, k)] = sw * du_all[(i, k)];
-            }
-        }
-        (r, j)
     }
 }
 
 /// Calibrates the flight model on `log` with `solver` for every linear step.
 pub fn calibrate<S: LeastSquares>(log: &FlightLog, config: &FitConfig, solver: &S) -> Result<FlightFit, FlightError> {
-    check_config(config)?;
+    fit(log, config, None, solver)
+}
+
+/// Calibrates with `param` fitted separately on each of `segments` (sample ranges of `log`) and
+/// the constants of `config.fit` shared; samples outside every segment are not fitted. A sample
+/// in two segments (a turning point) belongs to the first.
+pub fn calibrate_segments<S: LeastSquares>(
+    log: &FlightLog,
+    config: &FitConfig,
+    param: FlightParam,
+    segments: &[Segment],
+    solver: &S,
+) -> Result<FlightFit, FlightError> {
+    fit(log, config, Some((param, segments)), solver)
+}
+
+fn fit<S: LeastSquares>(
+    log: &FlightLog,
+    config: &FitConfig,
+    per: Option<(FlightParam, &[Segment])>,
+    solver: &S,
+) -> Result<FlightFit, FlightError> {
+    check_config(config, per.map(|(q, _)| q))?;
     let w_all = log.observed_vertical_speed(config.rho0);
+    let mut segment_of_sample: Vec<Option<usize>> = Vec::new();
+    if let Some((_, segments)) = per {
+        if segments.is_empty() {
+            return Err(FlightError::NoSegments);
+        }
+        segment_of_sample = vec![None; log.len()];
+        for (k, s) in segments.iter().enumerate() {
+            for slot in &mut segment_of_sample[s.start..=s.end.min(log.len() - 1)] {
+                slot.get_or_insert(k);
+            }
+        }
+    }
+    let in_segment = |i: usize| per.is_none() || segment_of_sample[i].is_some();
     let window: Vec<usize> = (0..log.len())
-        .filter(|&i| w_all[i].is_finite() && (config.min_depth..=config.max_depth).contains(&log.depth_m(i)))
+        .filter(|&i| {
+            w_all[i].is_finite() && (config.min_depth..=config.max_depth).contains(&log.depth_m(i)) && in_segment(i)
+        })
         .collect();
     let n = config.fit.len();
-    if window.len() <= n {
+    let unknowns = n + per.map_or(0, |(_, s)| s.len());
+    if window.len() <= unknowns {
         return Err(FlightError::EmptyWindow {
             min: config.min_depth,
             max: config.max_depth,
             samples: window.len(),
-            needed: n + 1,
+            needed: unknowns + 1,
         });
     }
-    let adcp_weight = config.adcp_weight.unwrap_or(0.0);
+    let segment: Vec<usize> =
+        window.iter().map(|&i| segment_of_sample.get(i).copied().flatten().unwrap_or(0)).collect();
+    if let Some((_, segments)) = per
+        && let Some(k) = (0..segments.len()).find(|k| !segment.contains(k))
+    {
+        return Err(FlightError::EmptySegment {
+            label: segments[k].label.clone(),
+            min: config.min_depth,
+            max: config.max_depth,
+        });
+    }
+    let dives = window.iter().filter(|&&i| log.pitch_rad[i] < 0.0 && w_all[i] < -MOVING_SPEED).count();
+    let climbs = window.iter().filter(|&&i| log.pitch_rad[i] > 0.0 && w_all[i] > MOVING_SPEED).count();
+    if dives + climbs == 0 {
+        let rms = (window.iter().map(|&i| w_all[i] * w_all[i]).sum::<f64>() / window.len() as f64).sqrt();
+        return Err(FlightError::NoVerticalMotion { samples: window.len(), rms });
+    }
     let adcp: Vec<(usize, f64)> = match (&log.u_adcp_m_s, config.adcp_weight) {
         (Some(u), Some(_)) => window.iter().enumerate().filter_map(|(k, &i)| u[i].map(|v| (k, v))).collect(),
         (None, Some(_)) => return Err(FlightError::NoAdcp),
@@ -184,27 +242,34 @@ pub fn calibrate<S: LeastSquares>(log: &FlightLog, config: &FitConfig, solver: &
     let problem = Problem {
         inputs: window.iter().map(|&i| log.input(i)).collect(),
         w_obs: window.iter().map(|&i| w_all[i]).collect(),
+        segment,
+        per: per.map(|(q, s)| (q, s.len())),
         adcp,
-        adcp_weight,
+        adcp_weight: config.adcp_weight.unwrap_or(0.0),
         config,
     };
-    let names: Vec<&str> = config.fit.iter().map(|q| q.name()).collect();
-    let x0: Vec<f64> = config.fit.iter().map(|q| config.initial.get(*q)).collect();
+    let mut labels: Vec<String> = config.fit.iter().map(|q| q.name().to_string()).collect();
+    let mut x0: Vec<f64> = config.fit.iter().map(|q| config.initial.get(*q)).collect();
+    if let Some((q, segments)) = per {
+        labels.extend(segments.iter().map(|s| format!("{q}[{}]", s.label)));
+        x0.extend(segments.iter().map(|_| config.initial.get(q)));
+    }
+    let names: Vec<&str> = labels.iter().map(String::as_str).collect();
     // Approach on the continued model (stalled samples keep a gradient), finish on the physical
     // one (gliderflight's cost: U = w = 0 where there is no steady flight).
     let (x1, it1) = levenberg_marquardt(&problem, solver, &names, x0, true)?;
     let (x, it2) = levenberg_marquardt(&problem, solver, &names, x1, false)?;
-    let iterations = it1 + it2;
-    let p = problem.params_at(&x)?;
-    let (r, j) = problem.residuals(&p, true, false);
+    let ps = problem.params_at(&x)?;
+    let (r, j) = problem.residuals(&ps, true, false);
     let cost = r.norm_squared();
     // Covariance from the Jacobian at the optimum (this solve also performs the rank test).
-    let final_step = solver.solve(&j, &(-&r), &names).map_err(|e| identifiability(e, config))?;
-    let m = r.len();
-    let s2 = cost / (m - n) as f64;
+    let final_step = solver.solve(&j, &(-&r), &names).map_err(|e| identifiability(e, unknowns))?;
+    let s2 = cost / (r.len() - unknowns) as f64;
     let cov = &final_step.cov_unscaled * s2;
-    let std_error: Vec<f64> = (0..n).map(|k| cov[(k, k)].sqrt()).collect();
-    let correlation = DMatrix::from_fn(n, n, |a, b| cov[(a, b)] / (std_error[a] * std_error[b]));
+    let se_all: Vec<f64> = (0..unknowns).map(|k| cov[(k, k)].sqrt()).collect();
+    let correlation = DMatrix::from_fn(n, n, |a, b| cov[(a, b)] / (se_all[a] * se_all[b]));
+    let sv = &final_step.scaled_singular_values;
+    let condition_number = sv[0] / sv[sv.len() - 1];
     let mut unidentifiable_pairs = Vec::new();
     for a in 0..n {
         for b in a + 1..n {
@@ -213,111 +278,87 @@ pub fn calibrate<S: LeastSquares>(log: &FlightLog, config: &FitConfig, solver: &
             }
         }
     }
-    let w_sq: f64 = r.rows(0, problem.inputs.len()).norm_squared();
-    let samples_without_flight = problem.inputs.iter().filter(|x| !steady_flight(&p, x).flies).count();
-    let adcp = compare_adcp(log, &p, &window);
-    Ok(FlightFit {
-        params: p,
+    let m = problem.inputs.len();
+    let w_sq: f64 = r.rows(0, m).norm_squared();
+    let samples_without_flight =
+        problem.inputs.iter().zip(&problem.segment).filter(|(x, s)| !steady_flight(&ps[**s], x).flies).count();
+    let mut params = ps[0];
+    let (mut per_segment, mut segment_params) = (None, Vec::new());
+    if let Some((q, segments)) = per {
+        let estimates = segments
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                let rows: Vec<usize> = (0..m).filter(|&i| problem.segment[i] == k).collect();
+                let sq: f64 = rows.iter().map(|&i| r[i] * r[i]).sum();
+                SegmentEstimate {
+                    label: s.label.clone(),
+                    time_s: (log.time_s[s.start], log.time_s[s.end.min(log.len() - 1)]),
+                    samples: rows.len(),
+                    value: x[n + k],
+                    std_error: se_all[n + k],
+                    rms_vertical_speed: (sq / rows.len() as f64).sqrt(),
+                }
+            })
+            .collect::<Vec<_>>();
+        params.set(q, estimates.iter().map(|e| e.value).sum::<f64>() / estimates.len() as f64)?;
+        per_segment = Some((q, estimates));
+        segment_params = ps;
+    }
+    let mut warnings = Vec::new();
+    match (dives, climbs) {
+        (0, _) => warnings.push(coverage_warning("dives", "climbs")),
+        (_, 0) => warnings.push(coverage_warning("climbs", "dives")),
+        _ => {}
+    }
+    if condition_number > CONDITION_WARNING {
+        warnings.push(format!(
+            "the fit is ill-conditioned (column-scaled condition number {condition_number:.3e} > {CONDITION_WARNING:e}): \
+             some combination of [{}] is barely determined by this log; fix one with --set",
+            labels.join(", ")
+        ));
+    }
+    let mut fit = FlightFit {
+        params,
         names: config.fit.clone(),
-        values: x,
-        std_error,
+        values: x[..n].to_vec(),
+        std_error: se_all[..n].to_vec(),
         correlation,
-        rms_vertical_speed: (w_sq / problem.inputs.len() as f64).sqrt(),
+        rms_vertical_speed: (w_sq / m as f64).sqrt(),
         samples_used: window.len(),
         samples_without_flight,
-        adcp,
+        dives_and_climbs: (dives, climbs),
+        condition_number,
+        adcp: None,
         unidentifiable_pairs,
-        iterations,
-    })
-}
-
-/// Levenberg-Marquardt from `x`: returns the minimiser and the number of iterations.
-fn levenberg_marquardt<S: LeastSquares>(
-    problem: &Problem<'_>,
-    solver: &S,
-    names: &[&str],
-    mut x: Vec<f64>,
-    continuation: bool,
-) -> Result<(Vec<f64>, usize), FlightError> {
-    let config = problem.config;
-    let mut p = problem.params_at(&x)?;
-    let (mut r, mut j) = problem.residuals(&p, true, continuation);
-    let mut cost = r.norm_squared();
-    let mut lambda = 0.0_f64;
-    let mut iterations = 0;
-    while iterations < config.max_iterations {
-        iterations += 1;
-        let step = lm_step(solver, &j, &r, lambda, names).map_err(|e| identifiability(e, config))?;
-        let small = step.iter().zip(&x).all(|(d, v)| d.abs() <= 1e-10 * (v.abs() + 1e-12));
-        let trial: Vec<f64> = x.iter().zip(step.iter()).map(|(v, d)| v + d).collect();
-        let accepted = match problem.params_at(&trial) {
-            Ok(pt) => {
-                let (rt, _) = problem.residuals(&pt, false, continuation);
-                let ct = rt.norm_squared();
-                (ct <= cost).then_some((pt, ct))
-            }
-            Err(_) => None,
-        };
-        match accepted {
-            Some((pt, ct)) => {
-                let reduction = cost - ct;
-                (x, p, cost) = (trial, pt, ct);
-                (r, j) = problem.residuals(&p, true, continuation);
-                lambda = if lambda < 1e-6 { 0.0 } else { lambda / 10.0 };
-                if small || reduction <= 1e-15 * cost {
-                    return Ok((x, iterations));
-                }
-            }
-            None if small => return Ok((x, iterations)),
-            None => lambda = if lambda == 0.0 { 1e-3 } else { lambda * 10.0 },
-        }
-        if lambda > 1e12 {
-            break;
-        }
-    }
-    Err(FlightError::NoConvergence { iterations, cost })
-}
-
-/// One Levenberg-Marquardt step: Gauss-Newton for lambda = 0, else the augmented system.
-fn lm_step<S: LeastSquares>(
-    solver: &S,
-    j: &DMatrix<f64>,
-    r: &DVector<f64>,
-    lambda: f64,
-    names: &[&str],
-) -> Result<DVector<f64>, LsqError> {
-    let (m, n) = j.shape();
-    let sol = if lambda == 0.0 {
-        solver.solve(j, &(-r), names)
-    } else {
-        let mut a = DMatrix::zeros(m + n, n);
-        a.rows_mut(0, m).copy_from(j);
-        let mut b = DVector::zeros(m + n);
-        b.rows_mut(0, m).copy_from(&(-r));
-        for k in 0..n {
-            a[(m + k, k)] = lambda.sqrt() * j.column(k).norm().max(1e-300);
-        }
-        solver.solve(&a, &b, names)
+        warnings,
+        iterations: it1 + it2,
+        per_segment,
+        segment_params,
+        segment_of_sample,
     };
-    Ok(sol?.x)
+    let adcp = compare_adcp(log, |i| fit.params_for(i), &window);
+    fit.adcp = adcp;
+    Ok(fit)
 }
 
-fn identifiability(e: LsqError, config: &FitConfig) -> FlightError {
-    match e {
-        LsqError::RankDeficient { involved, .. } => FlightError::NotIdentifiable { involved, fitted: config.fit.len() },
-        other => FlightError::Lsq(Box::new(other)),
-    }
+fn coverage_warning(missing: &str, present: &str) -> String {
+    format!(
+        "the depth window has no {missing} (only {present}): the drag and the net buoyancy then enter w^2 nearly \
+         as a ratio, separated only by differences of pump setting, density and pressure, so C_d0 and the mass \
+         or volume may be poorly determined; read the standard errors and the correlation"
+    )
 }
 
-fn check_config(config: &FitConfig) -> Result<(), FlightError> {
-    if config.fit.is_empty() {
+fn check_config(config: &FitConfig, per: Option<FlightParam>) -> Result<(), FlightError> {
+    if config.fit.is_empty() && per.is_none() {
         return Err(FlightError::NothingToFit);
     }
-    for (k, q) in config.fit.iter().enumerate() {
+    for (k, q) in config.fit.iter().chain(per.as_ref()).enumerate() {
         if !q.is_fittable() {
             return Err(FlightError::NotFittable { name: q.name() });
         }
-        if config.fit[..k].contains(q) {
+        if config.fit[..k.min(config.fit.len())].contains(q) {
             return Err(FlightError::Repeated { name: q.name() });
         }
     }
@@ -336,11 +377,16 @@ fn check_config(config: &FitConfig) -> Result<(), FlightError> {
     Ok(())
 }
 
-/// Modelled minus ADCP speed over the `samples` that have an ADCP value (`None` without any).
-pub fn compare_adcp(log: &FlightLog, p: &FlightParams, samples: &[usize]) -> Option<AdcpComparison> {
+/// Modelled minus ADCP speed over the `samples` that have an ADCP value (`None` without any),
+/// sample `i` with the constants `params(i)`.
+pub fn compare_adcp<'a>(
+    log: &FlightLog,
+    params: impl Fn(usize) -> &'a FlightParams,
+    samples: &[usize],
+) -> Option<AdcpComparison> {
     let u = log.u_adcp_m_s.as_ref()?;
     let diffs: Vec<f64> =
-        samples.iter().filter_map(|&i| u[i].map(|v| steady_flight(p, &log.input(i)).speed - v)).collect();
+        samples.iter().filter_map(|&i| u[i].map(|v| steady_flight(params(i), &log.input(i)).speed - v)).collect();
     if diffs.is_empty() {
         return None;
     }
@@ -350,32 +396,4 @@ pub fn compare_adcp(log: &FlightLog, p: &FlightParams, samples: &[usize]) -> Opt
         bias: diffs.iter().sum::<f64>() / k,
         samples: diffs.len(),
     })
-}
-
-/// The model along the whole log: time, observed and modelled vertical speed, modelled speed
-/// through water and whether each sample is in the depth window (for figures).
-#[derive(Debug, Clone, PartialEq)]
-pub struct FlightTrace {
-    /// Time [s].
-    pub time_s: Vec<f64>,
-    /// dh/dt from pressure [m/s].
-    pub w_observed: Vec<f64>,
-    /// Modelled w [m/s].
-    pub w_model: Vec<f64>,
-    /// Modelled speed through water U [m/s].
-    pub speed: Vec<f64>,
-    /// Inside the depth window.
-    pub in_window: Vec<bool>,
-}
-
-/// Evaluates the model with `p` on every sample of `log`.
-pub fn trace(log: &FlightLog, p: &FlightParams, config: &FitConfig) -> FlightTrace {
-    let flights: Vec<_> = (0..log.len()).map(|i| steady_flight(p, &log.input(i))).collect();
-    FlightTrace {
-        time_s: log.time_s.clone(),
-        w_observed: log.observed_vertical_speed(config.rho0),
-        w_model: flights.iter().map(|f| f.w).collect(),
-        speed: flights.iter().map(|f| f.speed).collect(),
-        in_window: (0..log.len()).map(|i| (config.min_depth..=config.max_depth).contains(&log.depth_m(i))).collect(),
-    }
 }

@@ -12,15 +12,15 @@ use std::fmt::Write;
 /// The lift and drag coefficients of the dynamic model [kg/m, kg/m/rad, kg/m, kg/m/rad^2].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KForm {
-    /// Reference density rho0 [kg/m^3].
+    /// Reference density rho0 (kg/m^3).
     pub rho0: f64,
-    /// K_L0 [kg/m] (0: the steady model has no lift at zero angle of attack).
+    /// K_L0 (kg/m) (0: the steady model has no lift at zero angle of attack).
     pub k_l0: f64,
-    /// K_L [kg/m/rad].
+    /// K_L (kg/m/rad).
     pub k_l: f64,
-    /// K_D0 [kg/m].
+    /// K_D0 (kg/m).
     pub k_d0: f64,
-    /// K_D [kg/m/rad^2].
+    /// K_D (kg/m/rad^2).
     pub k_d: f64,
 }
 

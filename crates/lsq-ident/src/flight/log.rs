@@ -1,7 +1,16 @@
 //! A glider flight log (CSV): `time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3`,
 //! optional `u_adcp_m_s` (cells may be empty), extra columns allowed, any column order; and the
 //! observed vertical speed from pressure by central differences.
+//!
+//! The reader is made for files as they come off real missions ([`FlightLog::read`]): headers
+//! may be quoted and the file may start with a UTF-8 byte-order mark; a sample with an empty or
+//! `NaN` cell in a required column is left out and counted, not fatal; repeated time stamps and
+//! clock steps backwards are removed and reported ([`super::clean`]); the columns may carry the
+//! glider's own sensor names through a [`ColumnMap`]. Anything else that is not a finite number
+//! in range is an error naming the file, the line and the column.
+use super::clean::{TimeEvent, monotonic_samples};
 use super::model::{FlightInput, G};
+use std::io::Read;
 use std::path::Path;
 use thiserror::Error;
 
@@ -18,19 +27,27 @@ pub enum LogError {
     Io {
         /// File name.
         source_name: String,
-        /// The operating-system message.
+        /// The operating-system or CSV-parser message.
         message: String,
     },
     /// A required column is absent from the header.
     #[error(
         "{source_name}: line 1: missing column `{column}` (need time_s, pressure_bar, pitch_rad, \
-         buoyancy_change_cc, density_kg_m3; u_adcp_m_s optional)"
+         buoyancy_change_cc, density_kg_m3; u_adcp_m_s optional; --columns maps other names)"
     )]
     MissingColumn {
         /// File name.
         source_name: String,
-        /// The missing column.
-        column: &'static str,
+        /// The missing column (as the file should name it: mapped through the [`ColumnMap`]).
+        column: String,
+    },
+    /// A column mapping that names no column of the log, or names one twice.
+    #[error("column mapping `{item}`: {reason}")]
+    BadMapping {
+        /// The `name=column` item.
+        item: String,
+        /// What is wrong with it.
+        reason: String,
     },
     /// A cell is not a finite number, is out of range, or is missing.
     #[error("{source_name}: line {line}, column `{column}`: `{text}` {expected}")]
@@ -46,84 +63,190 @@ pub enum LogError {
         /// What was expected.
         expected: &'static str,
     },
-    /// Time decreases.
-    #[error(
-        "{source_name}: line {line}, column `time_s`: time {found} s is before the previous \
-         sample's {previous} s (time must not decrease)"
-    )]
-    NonMonotonicTime {
-        /// File name.
-        source_name: String,
-        /// 1-based line.
-        line: usize,
-        /// Previous time [s].
-        previous: f64,
-        /// This time [s].
-        found: f64,
-    },
-    /// Fewer than three samples (central differences need three).
-    #[error("{source_name}: {rows} data rows (need at least 3)")]
+    /// Fewer than three usable samples (central differences need three).
+    #[error("{source_name}: {rows} usable samples (need at least 3; {excluded} left out for empty or NaN cells)")]
     TooShort {
         /// File name.
         source_name: String,
-        /// Data rows read.
+        /// Usable samples.
         rows: usize,
+        /// Samples left out for missing values.
+        excluded: usize,
     },
+}
+
+/// Names of the log's columns in the file: the canonical name unless mapped, e.g. the Slocum
+/// sensors `time_s=sci_m_present_time,pressure_bar=sci_water_pressure,pitch_rad=m_pitch`.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct ColumnMap {
+    /// (canonical name, column in the file).
+    pairs: Vec<(&'static str, String)>,
+}
+
+impl ColumnMap {
+    /// Parses `name=column,...`; `name` is one of [`REQUIRED_COLUMNS`] or [`ADCP_COLUMN`].
+    pub fn parse(text: &str) -> Result<Self, LogError> {
+        let mut pairs: Vec<(&'static str, String)> = Vec::new();
+        for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+            let bad = |reason: String| LogError::BadMapping { item: item.to_string(), reason };
+            let (name, column) = item.split_once('=').ok_or_else(|| bad("not name=column".into()))?;
+            let (name, column) = (name.trim(), column.trim());
+            let canonical = REQUIRED_COLUMNS.iter().chain([&ADCP_COLUMN]).find(|c| **c == name).ok_or_else(|| {
+                bad(format!(
+                    "`{name}` is not a log column (one of time_s, pressure_bar, pitch_rad, \
+                     buoyancy_change_cc, density_kg_m3, u_adcp_m_s)"
+                ))
+            })?;
+            if column.is_empty() {
+                return Err(bad("the column name is empty".into()));
+            }
+            if pairs.iter().any(|(c, _)| c == canonical) {
+                return Err(bad(format!("`{name}` is mapped twice")));
+            }
+            if pairs.iter().any(|(_, col)| col == column) {
+                return Err(bad(format!("column `{column}` is mapped twice")));
+            }
+            pairs.push((canonical, column.to_string()));
+        }
+        Ok(Self { pairs })
+    }
+
+    /// The file's name for the canonical column `name`.
+    pub fn file_name<'a>(&'a self, name: &'a str) -> &'a str {
+        self.pairs.iter().find(|(c, _)| *c == name).map_or(name, |(_, col)| col.as_str())
+    }
+}
+
+/// What the reader left out or repaired, for the user to see (`glider flight-fit --json`:
+/// `log`).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct LogReport {
+    /// Data rows in the file (blank lines not counted).
+    pub rows: usize,
+    /// Samples kept.
+    pub samples: usize,
+    /// Samples left out because a required cell was empty or NaN, per column (file names),
+    /// in the order of [`REQUIRED_COLUMNS`]; a sample is counted once, under its first such column.
+    pub missing: Vec<(String, usize)>,
+    /// Samples left out because their time stamp repeats the previous sample's.
+    pub duplicate_times: usize,
+    /// Clock steps backwards, each with the samples removed after it.
+    pub clock_steps: Vec<ClockStep>,
+}
+
+impl LogReport {
+    /// Samples left out for missing values (all columns).
+    pub fn missing_total(&self) -> usize {
+        self.missing.iter().map(|(_, n)| n).sum()
+    }
+}
+
+/// A clock step backwards and what was removed for it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClockStep {
+    /// 1-based line of the first sample whose time is before its predecessor's.
+    pub line: usize,
+    /// The latest time before the step (s).
+    pub before_s: f64,
+    /// The time after the step (s).
+    pub after_s: f64,
+    /// Samples removed: those whose time is not after `before_s`.
+    pub removed: usize,
 }
 
 /// A flight log in the units of the file.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct FlightLog {
-    /// Time [s], non-decreasing (a Slocum log repeats a stamp now and then at the surface).
+    /// Time (s), strictly increasing.
     pub time_s: Vec<f64>,
-    /// Pressure [bar] (10 dbar; in dbar it is the depth in m, as gliderflight takes it).
+    /// Pressure (bar) (10 dbar; in dbar it is the depth in m, as gliderflight takes it).
     pub pressure_bar: Vec<f64>,
-    /// Pitch [rad], negative nose down.
+    /// Pitch (rad), negative nose down.
     pub pitch_rad: Vec<f64>,
-    /// Buoyancy change relative to neutral [cm^3].
+    /// Buoyancy change relative to neutral (cm^3).
     pub buoyancy_change_cc: Vec<f64>,
-    /// In-situ density [kg/m^3].
+    /// In-situ density (kg/m^3).
     pub density_kg_m3: Vec<f64>,
-    /// Measured speed through water [m/s] where available (`None` for an empty cell); `None`
+    /// Measured speed through water (m/s) where available (`None` for an empty cell); `None`
     /// altogether when the column is absent.
     pub u_adcp_m_s: Option<Vec<Option<f64>>>,
 }
 
+/// Whether a cell holds no value (empty or NaN in any case).
+fn is_missing(text: &str) -> bool {
+    text.is_empty() || text.eq_ignore_ascii_case("nan")
+}
+
 impl FlightLog {
-    /// Reads a log file.
+    /// Reads a log file with the canonical column names.
     pub fn from_path(path: &Path) -> Result<Self, LogError> {
-        let name = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| LogError::Io { source_name: name.clone(), message: e.to_string() })?;
-        Self::from_csv_str(&text, &name)
+        Self::read_path(path, &ColumnMap::default()).map(|(log, _)| log)
     }
 
-    /// Parses CSV text; `source_name` names it in errors.
+    /// Parses CSV text with the canonical column names; `source_name` names it in errors.
     pub fn from_csv_str(text: &str, source_name: &str) -> Result<Self, LogError> {
-        let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
-        let header: Vec<&str> = lines.next().map(|(_, l)| l.split(',').map(str::trim).collect()).unwrap_or_default();
-        let find = |c: &str| header.iter().position(|h| *h == c);
+        Self::read(text.as_bytes(), source_name, &ColumnMap::default()).map(|(log, _)| log)
+    }
+
+    /// Reads a log file through a column map, with the report of what was left out.
+    pub fn read_path(path: &Path, columns: &ColumnMap) -> Result<(Self, LogReport), LogError> {
+        let name = path.display().to_string();
+        let file = std::fs::File::open(path)
+            .map_err(|e| LogError::Io { source_name: name.clone(), message: e.to_string() })?;
+        Self::read(std::io::BufReader::new(file), &name, columns)
+    }
+
+    /// Reads CSV from `input` through a column map; `source_name` names it in errors.
+    pub fn read<R: Read>(input: R, source_name: &str, columns: &ColumnMap) -> Result<(Self, LogReport), LogError> {
+        let io = |message: String| LogError::Io { source_name: source_name.to_string(), message };
+        let mut reader =
+            csv::ReaderBuilder::new().has_headers(true).flexible(true).trim(csv::Trim::All).from_reader(input);
+        let header: Vec<String> = reader
+            .headers()
+            .map_err(|e| io(e.to_string()))?
+            .iter()
+            .enumerate()
+            .map(|(k, h)| if k == 0 { h.trim_start_matches('\u{feff}').trim().to_string() } else { h.to_string() })
+            .collect();
+        let find = |c: &str| header.iter().position(|h| h == c);
         let mut idx = [0usize; 5];
         for (k, c) in REQUIRED_COLUMNS.iter().enumerate() {
-            idx[k] = find(c).ok_or(LogError::MissingColumn { source_name: source_name.to_string(), column: c })?;
+            let name = columns.file_name(c);
+            idx[k] = find(name)
+                .ok_or_else(|| LogError::MissingColumn { source_name: source_name.into(), column: name.into() })?;
         }
-        let adcp = find(ADCP_COLUMN);
+        let adcp = find(columns.file_name(ADCP_COLUMN));
+        let mut report =
+            LogReport { missing: idx.iter().map(|&k| (header[k].clone(), 0)).collect(), ..LogReport::default() };
         let mut log = FlightLog { u_adcp_m_s: adcp.map(|_| Vec::new()), ..Default::default() };
-        for (line, l) in lines {
-            if l.trim().is_empty() {
+        let mut lines = Vec::new();
+        let mut record = csv::StringRecord::new();
+        loop {
+            match reader.read_record(&mut record) {
+                Ok(false) => break,
+                Ok(true) => {}
+                Err(e) => return Err(io(e.to_string())),
+            }
+            let line = record.position().map_or(0, |p| p.line() as usize);
+            if record.iter().all(str::is_empty) {
                 continue;
             }
-            let cells: Vec<&str> = l.split(',').map(str::trim).collect();
+            report.rows += 1;
             let bad = |col: usize, text: &str, expected: &'static str| LogError::BadValue {
                 source_name: source_name.to_string(),
                 line,
-                column: header[col].to_string(),
+                column: header[col].clone(),
                 text: text.to_string(),
                 expected,
             };
+            let cell = |col: usize| record.get(col).unwrap_or("");
+            if let Some(k) = idx.iter().position(|&col| is_missing(cell(col))) {
+                report.missing[k].1 += 1;
+                continue;
+            }
             let mut v = [0.0; 5];
             for k in 0..5 {
-                let text = cells.get(idx[k]).copied().unwrap_or("");
+                let text = cell(idx[k]);
                 let x: f64 = text.parse().map_err(|_| bad(idx[k], text, "is not a number"))?;
                 if !x.is_finite() {
                     return Err(bad(idx[k], text, "is not finite"));
@@ -132,24 +255,14 @@ impl FlightLog {
             }
             let [t, p, pitch, dv, rho] = v;
             if !(pitch.abs() < std::f64::consts::FRAC_PI_2) {
-                return Err(bad(idx[2], cells[idx[2]], "must be in (-pi/2, pi/2) rad"));
+                return Err(bad(idx[2], cell(idx[2]), "must be in (-pi/2, pi/2) rad"));
             }
             if !(rho > 0.0) {
-                return Err(bad(idx[4], cells[idx[4]], "must be > 0 kg/m^3"));
-            }
-            if let Some(&previous) = log.time_s.last()
-                && !(t >= previous)
-            {
-                return Err(LogError::NonMonotonicTime {
-                    source_name: source_name.to_string(),
-                    line,
-                    previous,
-                    found: t,
-                });
+                return Err(bad(idx[4], cell(idx[4]), "must be > 0 kg/m^3"));
             }
             if let (Some(col), Some(u)) = (adcp, log.u_adcp_m_s.as_mut()) {
-                let text = cells.get(col).copied().unwrap_or("");
-                let x = if text.is_empty() || text.eq_ignore_ascii_case("nan") {
+                let text = cell(col);
+                let x = if is_missing(text) {
                     None
                 } else {
                     let x: f64 = text.parse().map_err(|_| bad(col, text, "is not a number or empty"))?;
@@ -160,16 +273,48 @@ impl FlightLog {
                 };
                 u.push(x);
             }
+            lines.push(line);
             log.time_s.push(t);
             log.pressure_bar.push(p);
             log.pitch_rad.push(pitch);
             log.buoyancy_change_cc.push(dv);
             log.density_kg_m3.push(rho);
         }
-        if log.len() < 3 {
-            return Err(LogError::TooShort { source_name: source_name.to_string(), rows: log.len() });
+        let (keep, events) = monotonic_samples(&log.time_s);
+        for e in events {
+            match e {
+                TimeEvent::Duplicate { .. } => report.duplicate_times += 1,
+                TimeEvent::Backwards { index, before_s, after_s, removed } => {
+                    report.clock_steps.push(ClockStep { line: lines[index], before_s, after_s, removed })
+                }
+            }
         }
-        Ok(log)
+        log.retain(&keep);
+        report.samples = log.len();
+        if log.len() < 3 {
+            return Err(LogError::TooShort {
+                source_name: source_name.to_string(),
+                rows: log.len(),
+                excluded: report.missing_total(),
+            });
+        }
+        Ok((log, report))
+    }
+
+    /// Keeps the samples whose `keep` entry is true.
+    pub fn retain(&mut self, keep: &[bool]) {
+        fn filter<T: Copy>(v: &mut Vec<T>, keep: &[bool]) {
+            let mut k = keep.iter();
+            v.retain(|_| *k.next().unwrap_or(&true));
+        }
+        filter(&mut self.time_s, keep);
+        filter(&mut self.pressure_bar, keep);
+        filter(&mut self.pitch_rad, keep);
+        filter(&mut self.buoyancy_change_cc, keep);
+        filter(&mut self.density_kg_m3, keep);
+        if let Some(u) = self.u_adcp_m_s.as_mut() {
+            filter(u, keep);
+        }
     }
 
     /// Number of samples.
@@ -182,7 +327,7 @@ impl FlightLog {
         self.time_s.is_empty()
     }
 
-    /// Sample `i` in SI units (p [Pa] = 1e5 bar, dV [m^3] = 1e-6 cc).
+    /// Sample `i` in SI units (p (Pa) = 1e5 bar, dV (m^3) = 1e-6 cc).
     pub fn input(&self, i: usize) -> FlightInput {
         FlightInput {
             pitch: self.pitch_rad[i],
@@ -197,10 +342,11 @@ impl FlightLog {
         10.0 * self.pressure_bar[i]
     }
 
-    /// Observed vertical speed dh/dt = -(dp/dt) / (rho0 g) [m/s], positive up: central
+    /// Observed vertical speed dh/dt = -(dp/dt) / (rho0 g) (m/s), positive up: central
     /// differences (p_{i+1} - p_{i-1}) / (t_{i+1} - t_{i-1}) on the real sample times, one-sided
     /// at the ends (numpy's `gradient(p) / gradient(t)`, as gliderflight computes it). NaN where
-    /// the two neighbours share a time stamp; such samples are never fitted.
+    /// the two neighbours share a time stamp (a log built by hand may have them; the reader
+    /// removes them); such samples are never fitted.
     pub fn observed_vertical_speed(&self, rho0: f64) -> Vec<f64> {
         let (t, p, n) = (&self.time_s, &self.pressure_bar, self.len());
         (0..n)

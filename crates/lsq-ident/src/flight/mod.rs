@@ -5,9 +5,13 @@
 //!
 //! * [`model`]: buoyancy, lift and drag, the steady angle of attack per sample, w and U with
 //!   exact parameter derivatives.
-//! * [`FlightLog`]: the CSV log and dh/dt from pressure.
+//! * [`FlightLog`]: the CSV log (robust to what real files hold, [`LogReport`]) and dh/dt from
+//!   pressure; [`clean`]: strictly increasing time stamps.
 //! * [`calibrate`]: nonlinear least squares through a [`LeastSquares`](crate::LeastSquares)
-//!   solver, standard errors, correlations and identifiability notes.
+//!   solver, standard errors, correlations and identifiability notes; [`calibrate_segments`]
+//!   with one volume or mass per dive or per period ([`profiles`]).
+//! * [`FlightTrace`]: the flight along the whole mission (U, alpha, w, vertical water velocity).
+//! * [`Calibration`]: the calibration as a TOML section, written and read back.
 //! * [`KForm`]: the result as the K coefficients of the dynamic model and a `[hydrodynamics]`
 //!   section.
 //!
@@ -21,17 +25,27 @@
 //!            0,1.0,-0.45,-230,1006\n1,1.001,-0.45,-230,1006\n2,1.002,-0.45,-230,1006\n";
 //! let log = FlightLog::from_csv_str(csv, "dive.csv").unwrap();
 //! let w = log.observed_vertical_speed(1004.0);
-//! assert!((w[1] + 100.0 / (1004.0 * 9.81)).abs() < 1e-12); // 100 Pa/s down
+//! assert!((w(1) + 100.0 / (1004.0 * 9.81)).abs() < 1e-12); // 100 Pa/s down
 //! ```
+mod calibration;
+pub mod clean;
 mod fit;
 mod k_form;
 mod log;
 pub mod model;
+mod problem;
+pub mod profiles;
+mod trace;
 
-pub use fit::{AdcpComparison, CORRELATION_LIMIT, FitConfig, FlightFit, FlightTrace, calibrate, compare_adcp, trace};
+pub use calibration::{Calibration, CalibrationError};
+pub use fit::{
+    AdcpComparison, CONDITION_WARNING, CORRELATION_LIMIT, FitConfig, FlightFit, MOVING_SPEED, SegmentEstimate,
+    calibrate, calibrate_segments, compare_adcp,
+};
 pub use k_form::KForm;
-pub use log::{ADCP_COLUMN, FlightLog, LogError, REQUIRED_COLUMNS};
+pub use log::{ADCP_COLUMN, ClockStep, ColumnMap, FlightLog, LogError, LogReport, REQUIRED_COLUMNS};
 pub use model::{FlightInput, FlightParam, FlightParams, SteadyFlight};
+pub use trace::{FlightTrace, TRACE_HEADER};
 
 use crate::LsqError;
 use thiserror::Error;
@@ -76,22 +90,47 @@ pub enum FlightError {
     /// A depth window with min >= max or non-finite ends.
     #[error("depth window {min}..{max} m: need finite min < max")]
     BadWindow {
-        /// Lower end [m].
+        /// Lower end (m).
         min: f64,
-        /// Upper end [m].
+        /// Upper end (m).
         max: f64,
     },
     /// Too few samples in the depth window.
     #[error("depth window {min}..{max} m (pressure in dbar) holds {samples} samples; need at least {needed}")]
     EmptyWindow {
-        /// Lower end [m].
+        /// Lower end (m).
         min: f64,
-        /// Upper end [m].
+        /// Upper end (m).
         max: f64,
         /// Samples inside.
         samples: usize,
         /// Samples needed (fitted parameters + 1).
         needed: usize,
+    },
+    /// The window holds no diving or climbing sample: a log at constant depth determines
+    /// nothing of the flight.
+    #[error(
+        "no vertical motion in the depth window: none of its {samples} samples dives or climbs faster than \
+         0.02 m/s (rms dh/dt {rms:.4} m/s); the flight parameters cannot be determined from this log"
+    )]
+    NoVerticalMotion {
+        /// Window samples.
+        samples: usize,
+        /// rms of dh/dt over them (m/s).
+        rms: f64,
+    },
+    /// A per-segment fit with no segment (no dive found, or an empty period list).
+    #[error("no segment to fit (no dive or climb was found in the log)")]
+    NoSegments,
+    /// A segment without samples in the depth window.
+    #[error("segment `{label}` has no sample in the depth window {min}..{max} m: its constant cannot be fitted")]
+    EmptySegment {
+        /// The segment's label.
+        label: String,
+        /// Lower end (m).
+        min: f64,
+        /// Upper end (m).
+        max: f64,
     },
     /// An ADCP constraint on a log without the `u_adcp_m_s` column.
     #[error("an ADCP weight was given but the log has no u_adcp_m_s column")]

@@ -18,29 +18,29 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use std::fmt;
 use std::str::FromStr;
 
-/// Gravitational acceleration g used by gliderflight [m/s^2].
+/// Gravitational acceleration g used by gliderflight (m/s^2).
 pub const G: f64 = 9.81;
 
 /// A named constant of the flight model: the six fittable ones and the wing constants.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum FlightParam {
-    /// Parasite (zero-lift) drag coefficient C_d0 [-].
+    /// Parasite (zero-lift) drag coefficient C_d0 (-).
     Cd0,
-    /// Induced drag coefficient C_d1 [1/rad^2].
+    /// Induced drag coefficient C_d1 (1/rad^2).
     Cd1,
-    /// Hull lift-slope coefficient a_h [1/rad].
+    /// Hull lift-slope coefficient a_h (1/rad).
     Ah,
-    /// Glider mass m_g [kg].
+    /// Glider mass m_g (kg).
     Mg,
-    /// Glider volume V_g at zero pressure [m^3].
+    /// Glider volume V_g at zero pressure (m^3).
     Vg,
-    /// Hull compressibility epsilon [1/Pa].
+    /// Hull compressibility epsilon (1/Pa).
     Epsilon,
-    /// Reference (wing) area S [m^2] (not fittable).
+    /// Reference (wing) area S (m^2) (not fittable).
     S,
-    /// Wing aspect ratio AR [-] (not fittable).
+    /// Wing aspect ratio AR (-) (not fittable).
     Ar,
-    /// Wing sweep angle Omega [deg] (not fittable).
+    /// Wing sweep angle Omega (deg) (not fittable).
     Sweep,
 }
 
@@ -91,28 +91,28 @@ impl FromStr for FlightParam {
 /// published comet fit for the rest (C_d0 = 0.15, m_g = 70 kg, V_g = 70/1004 m^3).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FlightParams {
-    /// Parasite drag coefficient C_d0 [-].
+    /// Parasite drag coefficient C_d0 (-).
     pub cd0: f64,
-    /// Induced drag coefficient C_d1 [1/rad^2]; `None`: the parameterisation
+    /// Induced drag coefficient C_d1 (1/rad^2); `None`: the parameterisation
     /// a_w^2 / (pi e AR) + C_d1,hull.
     pub cd1: Option<f64>,
-    /// Hull lift slope a_h [1/rad].
+    /// Hull lift slope a_h (1/rad).
     pub ah: f64,
-    /// Glider mass m_g [kg].
+    /// Glider mass m_g (kg).
     pub mg: f64,
-    /// Glider volume V_g [m^3].
+    /// Glider volume V_g (m^3).
     pub vg: f64,
-    /// Compressibility epsilon [1/Pa].
+    /// Compressibility epsilon (1/Pa).
     pub epsilon: f64,
-    /// Reference area S [m^2].
+    /// Reference area S (m^2).
     pub s: f64,
-    /// Wing aspect ratio AR [-].
+    /// Wing aspect ratio AR (-).
     pub ar: f64,
-    /// Wing sweep Omega [deg].
+    /// Wing sweep Omega (deg).
     pub sweep_deg: f64,
-    /// Oswald efficiency factor e [-].
+    /// Oswald efficiency factor e (-).
     pub oswald: f64,
-    /// Hull induced-drag coefficient C_d1,hull [1/rad^2].
+    /// Hull induced-drag coefficient C_d1,hull (1/rad^2).
     pub cd1_hull: f64,
 }
 
@@ -135,7 +135,7 @@ impl Default for FlightParams {
 }
 
 impl FlightParams {
-    /// Wing lift slope a_w = 2 pi AR / (2 + sqrt(AR^2 (1 + tan^2 Omega) + 4)) [1/rad].
+    /// Wing lift slope a_w = 2 pi AR / (2 + sqrt(AR^2 (1 + tan^2 Omega) + 4)) (1/rad).
     pub fn a_w(&self) -> f64 {
         let t = self.sweep_deg.to_radians().tan();
         2.0 * PI * self.ar / (2.0 + (self.ar * self.ar * (1.0 + t * t) + 4.0).sqrt())
@@ -190,24 +190,24 @@ impl FlightParams {
 /// The measured inputs of one sample in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FlightInput {
-    /// Pitch theta [rad], negative nose down, |theta| < pi/2.
+    /// Pitch theta (rad), negative nose down, |theta| < pi/2.
     pub pitch: f64,
-    /// In-situ density rho [kg/m^3].
+    /// In-situ density rho (kg/m^3).
     pub rho: f64,
-    /// Pressure p [Pa].
+    /// Pressure p (Pa).
     pub pressure_pa: f64,
-    /// Buoyancy change dV [m^3].
+    /// Buoyancy change dV (m^3).
     pub dv_m3: f64,
 }
 
 /// The steady flight of one sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SteadyFlight {
-    /// Angle of attack alpha [rad] (sign of the pitch).
+    /// Angle of attack alpha (rad) (sign of the pitch).
     pub alpha: f64,
-    /// Speed through water U [m/s] (0 where there is no steady flight).
+    /// Speed through water U (m/s) (0 where there is no steady flight).
     pub speed: f64,
-    /// Vertical speed w = U sin(theta + alpha) [m/s], positive up.
+    /// Vertical speed w = U sin(theta + alpha) (m/s), positive up.
     pub w: f64,
     /// Whether the buoyancy allows steady flight at this pitch (U^2 >= 0).
     pub flies: bool,
@@ -254,7 +254,7 @@ pub fn steady_alpha_abs(t: f64, cd0: f64, cd1: f64, a_total: f64) -> (f64, f64) 
     (a, d)
 }
 
-/// Net vertical force F_B - F_g = g (rho (V_g (1 - eps p) + dV) - m_g) [N].
+/// Net vertical force F_B - F_g = g (rho (V_g (1 - eps p) + dV) - m_g) (N).
 pub fn net_buoyancy(p: &FlightParams, x: &FlightInput) -> f64 {
     G * (x.rho * (p.vg * (1.0 - p.epsilon * x.pressure_pa) + x.dv_m3) - p.mg)
 }

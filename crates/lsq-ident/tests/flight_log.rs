@@ -1,0 +1,96 @@
+//! The flight-log reader on what real files hold: quoted headers, a byte-order mark, empty and
+//! NaN cells, repeated and backwards time stamps, the glider's own sensor names.
+use lsq_ident::flight::{ClockStep, ColumnMap, FlightLog, LogError, LogReport};
+
+const HEADER: &str = "time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3,u_adcp_m_s\n";
+const ROWS: &str =
+    "1,0.1,-0.4,-200,1005,\n2,0.2,-0.4,-200,1005,0.3\n3,0.3,-0.4,-200,1005,\n4,0.4,-0.4,-200,1005,0.31\n";
+
+fn read(text: &str) -> Result<(FlightLog, LogReport), LogError> {
+    FlightLog::read(text.as_bytes(), "log.csv", &ColumnMap::default())
+}
+
+#[test]
+fn quoted_headers_and_a_byte_order_mark_read_as_plain_ones() {
+    let (plain, _) = read(&format!("{HEADER}{ROWS}")).unwrap();
+    let quoted = HEADER.split(',').map(|h| format!("\"{}\"", h.trim())).collect::<Vec<_>>().join(",");
+    for text in [format!("\u{feff}{HEADER}{ROWS}"), format!("{quoted}\n{ROWS}"), format!("\u{feff}{quoted}\r\n{ROWS}")]
+    {
+        let (log, report) = read(&text).unwrap();
+        assert_eq!(log, plain);
+        assert_eq!((report.rows, report.samples, report.missing_total()), (4, 4, 0));
+    }
+}
+
+#[test]
+fn empty_and_nan_cells_leave_the_sample_out_and_are_counted() {
+    let text = format!(
+        "{HEADER}{ROWS}5,,-0.4,-200,1005,\n6,0.6,NaN,-200,1005,\n7,0.7,-0.4,-200,nan,0.3\n8,0.8,-0.4,-200,1005,NaN\n9,0.9,-0.4\n"
+    );
+    let (log, report) = read(&text).unwrap();
+    assert_eq!(log.time_s, [1.0, 2.0, 3.0, 4.0, 8.0]);
+    assert_eq!(log.u_adcp_m_s.as_ref().unwrap()[4], None);
+    assert_eq!((report.rows, report.samples, report.missing_total()), (9, 5, 4));
+    let counts: Vec<(&str, usize)> = report.missing.iter().map(|(c, n)| (c.as_str(), *n)).collect();
+    assert_eq!(
+        counts,
+        [("time_s", 0), ("pressure_bar", 1), ("pitch_rad", 1), ("buoyancy_change_cc", 1), ("density_kg_m3", 1)]
+    );
+    // Text that is not a number is still an error (a corrupt file, not a missing value).
+    let e = read(&format!("{HEADER}{ROWS}5,0.5,abc,-200,1005,\n")).unwrap_err();
+    assert_eq!(e.to_string(), "log.csv: line 6, column `pitch_rad`: `abc` is not a number");
+    let e = read(&format!("{HEADER}1,0.1,-0.4,-200,1005,\n2,,-0.4,-200,1005,\n3,0.3,-0.4,-200,,\n")).unwrap_err();
+    assert_eq!(e.to_string(), "log.csv: 1 usable samples (need at least 3; 2 left out for empty or NaN cells)");
+}
+
+#[test]
+fn repeated_times_and_clock_steps_back_are_removed_and_reported() {
+    // Line 4 repeats time 2; the clock steps back from 4 to 2.5 at line 7 (a GPS fix at the
+    // surface), and samples up to time 4 (lines 7-9) overlap the earlier ones.
+    let text = format!(
+        "{HEADER}1,0.1,-0.4,-200,1005,\n2,0.2,-0.4,-200,1005,\n2,0.25,-0.4,-200,1005,\n3,0.3,-0.4,-200,1005,\n\
+         4,0.4,-0.4,-200,1005,\n2.5,0.5,-0.4,-200,1005,\n3.5,0.6,-0.4,-200,1005,\n4,0.7,-0.4,-200,1005,\n\
+         4.5,0.8,-0.4,-200,1005,\n"
+    );
+    let (log, report) = read(&text).unwrap();
+    assert_eq!(log.time_s, [1.0, 2.0, 3.0, 4.0, 4.5]);
+    assert_eq!(log.pressure_bar, [0.1, 0.2, 0.3, 0.4, 0.8]);
+    assert_eq!(report.duplicate_times, 1);
+    assert_eq!(report.clock_steps, [ClockStep { line: 7, before_s: 4.0, after_s: 2.5, removed: 3 }]);
+    assert_eq!(report.samples, 5);
+    assert!(log.observed_vertical_speed(1004.0).iter().all(|w| w.is_finite()));
+}
+
+#[test]
+fn slocum_sensor_names_through_a_column_map() {
+    let text = "sci_m_present_time,sci_water_pressure,m_pitch,m_ballast_pumped,rho\n\
+                1,0.1,-0.4,-200,1005\n2,0.2,-0.4,-200,1005\n3,0.3,-0.4,-200,1005\n";
+    let map = ColumnMap::parse(
+        "time_s=sci_m_present_time,pressure_bar=sci_water_pressure,pitch_rad=m_pitch,\
+         buoyancy_change_cc=m_ballast_pumped,density_kg_m3=rho",
+    )
+    .unwrap();
+    let (log, _) = FlightLog::read(text.as_bytes(), "slocum.csv", &map).unwrap();
+    assert_eq!((log.len(), log.pressure_bar[2], log.u_adcp_m_s.is_none()), (3, 0.3, true));
+    // Without the map the first missing column is named as the file should have it.
+    let e = FlightLog::read(text.as_bytes(), "slocum.csv", &ColumnMap::default()).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "slocum.csv: line 1: missing column `time_s` (need time_s, pressure_bar, pitch_rad, buoyancy_change_cc, \
+         density_kg_m3; u_adcp_m_s optional; --columns maps other names)"
+    );
+    let partial = ColumnMap::parse("time_s=sci_m_present_time,pressure_bar=sci_water_press").unwrap();
+    let e = FlightLog::read(text.as_bytes(), "slocum.csv", &partial).unwrap_err();
+    assert!(e.to_string().starts_with("slocum.csv: line 1: missing column `sci_water_press`"), "{e}");
+    for (bad, msg) in [
+        (
+            "depth=m_depth",
+            "column mapping `depth=m_depth`: `depth` is not a log column (one of time_s, pressure_bar, pitch_rad, buoyancy_change_cc, density_kg_m3, u_adcp_m_s)",
+        ),
+        ("time_s", "column mapping `time_s`: not name=column"),
+        ("time_s=a,time_s=b", "column mapping `time_s=b`: `time_s` is mapped twice"),
+        ("time_s=a,pitch_rad=a", "column mapping `pitch_rad=a`: column `a` is mapped twice"),
+    ] {
+        assert_eq!(ColumnMap::parse(bad).unwrap_err().to_string(), msg);
+    }
+}
