@@ -13,6 +13,7 @@ macro_rules! outln {
 
 mod cmd;
 mod common;
+mod plot;
 
 /// Underwater-glider dynamics, input design and parameter identification.
 #[derive(Debug, Parser)]
@@ -39,6 +40,9 @@ enum Command {
     /// Steady-state flight-model calibration of a real glider log (Merckelbach et al. 2019):
     /// fitted constants, standard errors, the K form and a figure.
     FlightFit(cmd::flight_fit::Args),
+    /// Apply a flight-fit calibration (its --toml-out file) to a log: the flight along the
+    /// mission and the vertical water velocity.
+    FlightModel(cmd::flight_model::Args),
     /// Myring hull: dimensions, hydrostatics, added mass, ITTC meshing numbers, STL and SVG.
     Hull(cmd::hull::Args),
     /// Identify the hydrodynamic coefficients from measured (Omega2, v1, v3): the report's
@@ -55,6 +59,7 @@ fn main() {
         Command::Fisher(a) => cmd::fisher::run(a),
         Command::Design(a) => cmd::design::run(a),
         Command::FlightFit(a) => cmd::flight_fit::run(a),
+        Command::FlightModel(a) => cmd::flight_model::run(a),
         Command::Hull(a) => cmd::hull::run(a),
         Command::Identify(a) => cmd::identify::run(a),
     };

@@ -42,12 +42,13 @@ fn comet_reference_fit_through_the_cli() {
     for k in ["fitted", "std_error", "rms_vertical_speed", "samples_used", "k_d0", "k_l", "k_d"] {
         assert!(v.get(k).is_some(), "missing {k}: {v}");
     }
-    // The published reference fit (gliderflight): C_d0 0.14962 (0.5 %), m_g 70.103 kg
-    // (0.05 kg), rms misfit 0.039 m/s (0.001 m/s).
+    // The published reference fit (gliderflight): C_d0 0.14962, m_g 70.103 kg, rms 0.039 m/s,
+    // within their rounding plus gliderflight's Nelder-Mead tolerance (xtol 1e-4 on C_d0/0.15
+    // and m_g/70), as in lsq-ident's test.
     let cd0 = v["fitted"]["cd0"].as_f64().unwrap();
-    assert!((cd0 - 0.14962).abs() <= 0.005 * 0.14962, "cd0 {cd0}");
-    assert!((v["fitted"]["mg"].as_f64().unwrap() - 70.103).abs() <= 0.05);
-    assert!((v["rms_vertical_speed"].as_f64().unwrap() - 0.039).abs() <= 0.001);
+    assert!((cd0 - 0.14962).abs() <= 5e-6 + 1.5e-5, "cd0 {cd0}");
+    assert!((v["fitted"]["mg"].as_f64().unwrap() - 70.103).abs() <= 5e-4 + 7e-3);
+    assert!((v["rms_vertical_speed"].as_f64().unwrap() - 0.039).abs() <= 5e-4);
     // The K section parses as the vehicle file's [hydrodynamics].
     let text = std::fs::read_to_string(&toml).unwrap();
     assert!(text.contains("[hydrodynamics]") && text.contains("k_d0"), "{text}");
@@ -64,4 +65,148 @@ fn bad_logs_are_one_line_errors() {
     assert!(e.contains("buoyancy_change_cc") || e.contains("density_kg_m3"), "{e}");
     let o = glider(&["flight-fit", "--data", &comet(), "--fit", "cd0,mg", "--min-depth", "500", "--max-depth", "600"]);
     assert!(!o.status.success());
+}
+
+fn temp(name: &str) -> std::path::PathBuf {
+    std::env::temp_dir().join(format!("flight-{}-{name}", std::process::id()))
+}
+
+const REFERENCE: [&str; 8] =
+    ["--fit", "cd0,mg", "--rho0", "1004", "--set", "ah=3.8,cd1=10.5", "--initial", "mg=70,vg=0.0697211155,cd0=0.15"];
+
+#[test]
+fn flight_along_the_mission_and_the_calibration_applied_again() {
+    let (out, toml, again) = (temp("flight.csv"), temp("fit.toml"), temp("again.csv"));
+    let mut args = vec!["flight-fit", "--data"];
+    let data = comet();
+    args.push(&data);
+    args.extend(REFERENCE);
+    args.extend(["--out", out.to_str().unwrap(), "--toml-out", toml.to_str().unwrap()]);
+    let o = glider(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "time_s,pitch_rad,alpha_rad,speed_m_s,horizontal_speed_m_s,w_model_m_s,w_observed_m_s,w_water_m_s,in_window"
+    );
+    let rows: Vec<Vec<String>> = lines.map(|l| l.split(',').map(String::from).collect()).collect();
+    assert_eq!(rows.len(), 13_140);
+    // U against the ADCP column of the log over the window samples, from the two files alone.
+    let log = std::fs::read_to_string(comet()).unwrap();
+    let adcp: Vec<Option<f64>> =
+        log.lines().skip(1).map(|l| l.split(',').nth(5).and_then(|c| c.parse().ok())).collect();
+    let diffs: Vec<f64> = rows
+        .iter()
+        .zip(&adcp)
+        .filter(|(r, a)| r[8] == "1" && a.is_some())
+        .map(|(r, a)| r[3].parse::<f64>().unwrap() - a.unwrap())
+        .collect();
+    let rms = (diffs.iter().map(|d| d * d).sum::<f64>() / diffs.len() as f64).sqrt();
+    // The published 0.028 m/s (rounded to 1 mm/s), and 0.0283 m/s to the 4 digits quoted.
+    assert!((rms - 0.028).abs() <= 5e-4 && (rms - 0.0283).abs() <= 5e-5, "rms {rms}");
+    // Every row: w_water = w_observed - w_model, horizontal speed = U cos(pitch + alpha).
+    for r in rows.iter().filter(|r| !r[6].is_empty()) {
+        let v: Vec<f64> = r[..8].iter().map(|c| c.parse().unwrap()).collect();
+        assert!((v[7] - (v[6] - v[5])).abs() < 1e-15 && (v[4] - v[3] * (v[1] + v[2]).cos()).abs() < 1e-15);
+    }
+    // flight-model with the written calibration reproduces the same file.
+    let o = glider(&[
+        "flight-model",
+        "--params",
+        toml.to_str().unwrap(),
+        "--data",
+        &data,
+        "--out",
+        again.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read_to_string(&again).unwrap(), text);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!((v["adcp"]["rms"].as_f64().unwrap() - rms).abs() < 1e-12, "{v}");
+    for f in [out, toml, again] {
+        let _ = std::fs::remove_file(f);
+    }
+}
+
+#[test]
+fn non_finite_moments_are_refused_before_any_file_is_written() {
+    let toml = temp("moment.toml");
+    for moment in ["NaN,1", "inf,0", "0,-inf"] {
+        let o = glider(&["flight-fit", "--data", &comet(), "--moment", moment, "--toml-out", toml.to_str().unwrap()]);
+        assert!(!o.status.success());
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(e.contains("K_M0 and K_M must be finite numbers") && e.trim_end().lines().count() == 1, "{e}");
+        assert!(!toml.exists());
+    }
+}
+
+#[test]
+fn per_dive_fit_of_the_comet_log() {
+    let fig = temp("segments.png");
+    let o = glider(&[
+        "flight-fit",
+        "--data",
+        &comet(),
+        "--fit",
+        "cd0",
+        "--per",
+        "profile",
+        "--set",
+        "ah=3.8,cd1=10.5",
+        "--segment-figure",
+        fig.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!((v["profiles"]["dives"].as_u64(), v["profiles"]["climbs"].as_u64()), (Some(18), Some(18)));
+    let seg = v["per_segment"]["segments"].as_array().unwrap();
+    assert_eq!((v["per_segment"]["parameter"].as_str(), seg.len()), (Some("vg"), 18));
+    assert!(seg.iter().all(|s| s["std_error"].as_f64().unwrap() > 0.0 && s["samples"].as_u64().unwrap() > 300));
+    assert!(std::fs::read(&fig).unwrap().starts_with(b"\x89PNG"));
+    let _ = std::fs::remove_file(fig);
+    let o = glider(&["flight-fit", "--data", &comet(), "--per", "hours:0", "--fit", "cd0"]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--per hours: 0: must be > 0 hours"));
+    let o = glider(&["flight-fit", "--data", &comet(), "--per", "profile", "--fit", "cd0,vg"]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--per-param vg is fitted per segment: remove it from --fit"));
+}
+
+#[test]
+fn a_log_with_a_byte_order_mark_and_repairs_is_read_and_reported() {
+    let bad = temp("bom.csv");
+    let text = std::fs::read_to_string(comet()).unwrap();
+    let mut lines: Vec<&str> = text.lines().collect();
+    // A repeated line (duplicate time) and an empty pressure cell.
+    lines.insert(100, lines[99]);
+    let cells: Vec<&str> = lines[200].split(',').collect();
+    let emptied = format!("{},,{}", cells[0], cells[2..].join(","));
+    lines[200] = &emptied;
+    std::fs::write(&bad, format!("\u{feff}{}\n", lines.join("\n"))).unwrap();
+    let mut args = vec!["flight-fit", "--data", bad.to_str().unwrap()];
+    args.extend(REFERENCE);
+    args.push("--json");
+    let o = glider(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let log = &v["log"];
+    assert_eq!((log["rows"].as_u64(), log["samples"].as_u64()), (Some(13_141), Some(13_139)));
+    assert_eq!((log["duplicate_times"].as_u64(), log["missing_values"]["pressure_bar"].as_u64()), (Some(1), Some(1)));
+    let _ = std::fs::remove_file(bad);
+}
+
+#[test]
+fn a_log_at_constant_depth_is_a_one_line_error() {
+    let flat = temp("flat.csv");
+    let mut text = String::from("time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3\n");
+    for i in 0..500 {
+        text += &format!("{i},2.0,-0.4,-200,1005\n");
+    }
+    std::fs::write(&flat, text).unwrap();
+    let o = glider(&["flight-fit", "--data", flat.to_str().unwrap()]);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.trim_end().lines().count() == 1, "{e}");
+    assert!(e.contains("no vertical motion in the depth window"), "{e}");
+    let _ = std::fs::remove_file(flat);
 }

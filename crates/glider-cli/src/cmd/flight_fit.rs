@@ -1,24 +1,35 @@
 //! `glider flight-fit`: steady-state flight-model calibration of a real glider log
-//! (Merckelbach et al. 2019, as gliderflight implements it), its K form and a figure.
+//! (Merckelbach et al. 2019, as gliderflight implements it), per dive or per period if asked,
+//! its K form, the flight along the mission and figures.
+//!
+//! The log comes from one function, [`read_log`] (CSV path -> log and its report): another
+//! source (the glider's binary files) replaces it there.
 use crate::common::{Outputs, print_json};
+use crate::plot::{Format, flight_figure, segment_figure};
 use anyhow::{Context, Result, bail};
 use lsq_ident::NalgebraSvd;
-use lsq_ident::flight::{FitConfig, FlightFit, FlightLog, FlightParam, FlightParams, KForm, calibrate, trace};
-use serde_json::{Map, json};
-use std::fmt::Write;
-use std::path::PathBuf;
+use lsq_ident::flight::profiles::{ProfileKind, ProfileRule, Segment, detect_profiles, period_segments, yo_segments};
+use lsq_ident::flight::{
+    Calibration, ColumnMap, FitConfig, FlightFit, FlightLog, FlightParam, FlightParams, FlightTrace, KForm, LogReport,
+    calibrate, calibrate_segments,
+};
+use serde_json::{Map, Value, json};
+use std::path::{Path, PathBuf};
 
 /// Flags of `glider flight-fit`.
 #[derive(Debug, clap::Args)]
 #[command(
     allow_negative_numbers = true,
-    after_help = "Example (the published comet reference fit):\n  glider flight-fit --data comet-2016-174.csv --fit cd0,mg --min-depth 10 --max-depth 35 \\\n    --rho0 1004 --set ah=3.8,cd1=10.5 --initial mg=70,vg=0.0697211155,cd0=0.15 --json"
+    after_help = "Example (the published comet reference fit):\n  glider flight-fit --data comet-2016-174.csv --fit cd0,mg --min-depth 10 --max-depth 35 \\\n    --rho0 1004 --set ah=3.8,cd1=10.5 --initial mg=70,vg=0.0697211155,cd0=0.15 --json\nPer dive (C_d0 shared, V_g per dive and its climb):\n  glider flight-fit --data comet-2016-174.csv --fit cd0 --per profile --set ah=3.8,cd1=10.5 --json"
 )]
 pub struct Args {
     /// Flight log (CSV: time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3, optional
-    /// u_adcp_m_s; extra columns allowed).
+    /// u_adcp_m_s; extra columns allowed; quoted headers and a UTF-8 byte-order mark are fine;
+    /// samples with empty or NaN cells are left out and counted).
     #[arg(long, value_name = "log.csv")]
     data: PathBuf,
+    #[command(flatten)]
+    columns: ColumnsArg,
     /// Parameters to fit (comma separated; any of cd0, cd1, ah, mg, vg, epsilon).
     #[arg(long, value_name = "LIST", default_value = "cd0,mg")]
     fit: String,
@@ -43,18 +54,106 @@ pub struct Args {
     /// relative to the vertical-speed residuals.
     #[arg(long, value_name = "W")]
     adcp_weight: Option<f64>,
-    /// Write the fit as a [hydrodynamics] section (K form at rho0) to this file.
+    /// Fit --per-param separately per segment, the --fit parameters shared: `profile` (one
+    /// segment per dive with the climb after it, found from the pressure) or `hours:N`
+    /// (consecutive periods of N hours).
+    #[arg(long, value_name = "profile|hours:N")]
+    per: Option<String>,
+    /// The parameter fitted per segment with --per (vg or mg; not also in --fit).
+    #[arg(long, value_name = "NAME", default_value = "vg")]
+    per_param: String,
+    #[command(flatten)]
+    profile_rule: ProfileRuleArgs,
+    /// Write the fit as a [hydrodynamics] section (K form at rho0) and a [flight_model] section
+    /// (every constant, read back by `glider flight-model --params`) to this file.
     #[arg(long, value_name = "FILE")]
     toml_out: Option<PathBuf>,
     /// K_M0 and K_M written into the TOML section (not identified by this fit) [kg, kg/rad].
     #[arg(long, value_name = "KM0,KM", default_value = "0,-100", allow_hyphen_values = true)]
     moment: String,
-    /// Write a two-panel SVG figure (w observed and modelled against time; U against ADCP).
+    /// Write the flight along the whole log as CSV (time_s, pitch_rad, alpha_rad, speed_m_s,
+    /// horizontal_speed_m_s, w_model_m_s, w_observed_m_s, w_water_m_s, in_window).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Write the figure (w observed and modelled along the mission and over one hour, U against
+    /// the ADCP's) as PNG or SVG, by the name's extension.
+    #[arg(long, value_name = "FILE")]
+    figure: Option<PathBuf>,
+    /// Write the same figure as SVG.
     #[arg(long, value_name = "FILE")]
     svg: Option<PathBuf>,
+    /// With --per: write the per-segment estimates with their standard errors as PNG or SVG.
+    #[arg(long, value_name = "FILE")]
+    segment_figure: Option<PathBuf>,
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
+}
+
+/// `--columns`: the log's column names when they are not the canonical ones.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ColumnsArg {
+    /// Column names of the log when they differ from the canonical ones (name=column, comma
+    /// separated), e.g. time_s=sci_m_present_time,pressure_bar=sci_water_pressure,pitch_rad=m_pitch,
+    /// buoyancy_change_cc=m_ballast_pumped.
+    #[arg(long, value_name = "MAP")]
+    columns: Option<String>,
+}
+
+/// The thresholds of profile detection (`--per profile`).
+#[derive(Debug, Clone, clap::Args)]
+struct ProfileRuleArgs {
+    /// Reversal of depth that makes a turning point [m].
+    #[arg(long, value_name = "M", default_value_t = ProfileRule::default().hysteresis_m)]
+    profile_hysteresis: f64,
+    /// Least depth range of a dive or climb [m].
+    #[arg(long, value_name = "M", default_value_t = ProfileRule::default().min_range_m)]
+    profile_min_range: f64,
+    /// Least duration of a dive or climb [s].
+    #[arg(long, value_name = "S", default_value_t = ProfileRule::default().min_duration_s)]
+    profile_min_duration: f64,
+}
+
+/// Reads the flight log of `data` through the column map: the one source of the log.
+pub fn read_log(data: &Path, columns: &ColumnsArg) -> Result<(FlightLog, LogReport)> {
+    let map = match &columns.columns {
+        Some(text) => ColumnMap::parse(text).context("--columns")?,
+        None => ColumnMap::default(),
+    };
+    Ok(FlightLog::read_path(data, &map)?)
+}
+
+/// What the reader left out, for the JSON.
+pub fn report_json(r: &LogReport) -> Value {
+    let missing: Map<String, Value> = r.missing.iter().map(|(c, n)| (c.clone(), json!(n))).collect();
+    let steps: Vec<Value> = r
+        .clock_steps
+        .iter()
+        .map(|s| json!({ "line": s.line, "before_s": s.before_s, "after_s": s.after_s, "removed": s.removed }))
+        .collect();
+    json!({
+        "rows": r.rows, "samples": r.samples, "missing_values": missing,
+        "missing_total": r.missing_total(), "duplicate_times": r.duplicate_times, "clock_steps": steps,
+    })
+}
+
+/// One line per repair, for the table output.
+pub fn report_lines(r: &LogReport) -> Vec<String> {
+    let mut out = Vec::new();
+    if r.missing_total() > 0 {
+        let cols: Vec<String> = r.missing.iter().filter(|(_, n)| *n > 0).map(|(c, n)| format!("{c} {n}")).collect();
+        out.push(format!("{} samples left out for empty or NaN cells ({})", r.missing_total(), cols.join(", ")));
+    }
+    if r.duplicate_times > 0 {
+        out.push(format!("{} samples left out for repeating the previous time stamp", r.duplicate_times));
+    }
+    for s in &r.clock_steps {
+        out.push(format!(
+            "clock stepped back at line {} from {} s to {} s: {} samples removed",
+            s.line, s.before_s, s.after_s, s.removed
+        ));
+    }
+    out
 }
 
 /// Applies `name=value,...` to `p`. `--set` names constants that are not fitted; `--initial`
@@ -79,14 +178,87 @@ fn assignments(flag: &str, text: &str, fit: &[FlightParam], p: &mut FlightParams
     Ok(())
 }
 
+/// A finite number, or an error naming the flag and the range.
+fn finite(flag: &str, v: f64, ok: bool, range: &str) -> Result<f64> {
+    if v.is_finite() && ok { Ok(v) } else { bail!("{flag} {v}: must be {range}") }
+}
+
+/// How the log is split for a per-segment fit.
+enum Per {
+    Profile(ProfileRule),
+    Hours(f64),
+}
+
+fn parse_per(text: &str, rule: &ProfileRuleArgs) -> Result<Per> {
+    let rule = ProfileRule {
+        hysteresis_m: finite("--profile-hysteresis", rule.profile_hysteresis, rule.profile_hysteresis > 0.0, "> 0 m")?,
+        min_range_m: finite("--profile-min-range", rule.profile_min_range, rule.profile_min_range >= 0.0, ">= 0 m")?,
+        min_duration_s: finite(
+            "--profile-min-duration",
+            rule.profile_min_duration,
+            rule.profile_min_duration >= 0.0,
+            ">= 0 s",
+        )?,
+    };
+    match text.trim() {
+        "profile" => Ok(Per::Profile(rule)),
+        t => {
+            let n = t.strip_prefix("hours:").with_context(|| format!("--per {t}: expected `profile` or `hours:N`"))?;
+            let h: f64 = n.trim().parse().with_context(|| format!("--per {t}: `{n}` is not a number of hours"))?;
+            Ok(Per::Hours(finite("--per hours:", h, h > 0.0, "> 0 hours")?))
+        }
+    }
+}
+
 /// Runs the command.
 pub fn run(a: Args) -> Result<()> {
-    let mut outputs = Outputs::plan(&[("--toml-out", a.toml_out.as_ref()), ("--svg", a.svg.as_ref())])?;
-    let log = FlightLog::from_path(&a.data)?;
+    // Every number and every output path is checked before the log is read or a file written.
+    let figure_format = a.figure.as_ref().map(|p| Format::of("--figure", p)).transpose()?;
+    let segment_format = a.segment_figure.as_ref().map(|p| Format::of("--segment-figure", p)).transpose()?;
+    let mut outputs = Outputs::plan(&[
+        ("--toml-out", a.toml_out.as_ref()),
+        ("--out", a.out.as_ref()),
+        ("--figure", a.figure.as_ref()),
+        ("--svg", a.svg.as_ref()),
+        ("--segment-figure", a.segment_figure.as_ref()),
+    ])?;
+    let moment: Vec<f64> = a
+        .moment
+        .split(',')
+        .map(|s| s.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .context("--moment: expected two numbers KM0,KM")?;
+    let [k_m0, k_m] = moment[..] else { bail!("--moment: expected two numbers KM0,KM, got {}", moment.len()) };
+    if !(k_m0.is_finite() && k_m.is_finite()) {
+        bail!("--moment {k_m0},{k_m}: K_M0 and K_M must be finite numbers");
+    }
+    finite("--min-depth", a.min_depth, true, "a finite depth in m")?;
+    finite("--max-depth", a.max_depth, a.max_depth > a.min_depth, "finite and above --min-depth")?;
+    finite("--rho0", a.rho0, a.rho0 > 0.0, "> 0 kg/m^3")?;
+    if let Some(w) = a.adcp_weight {
+        finite("--adcp-weight", w, w > 0.0, "> 0")?;
+    }
     let fit: Vec<FlightParam> =
         a.fit.split(',').map(|s| s.trim().parse::<FlightParam>().context("--fit")).collect::<Result<_>>()?;
     if let Some(q) = fit.iter().enumerate().find_map(|(i, q)| fit[..i].contains(q).then_some(q)) {
         bail!("--fit: {} is listed twice", q.name());
+    }
+    let per = a.per.as_deref().map(|t| parse_per(t, &a.profile_rule)).transpose()?;
+    let per_param: FlightParam = a.per_param.parse().context("--per-param")?;
+    if per.is_some() {
+        if !matches!(per_param, FlightParam::Vg | FlightParam::Mg) {
+            bail!("--per-param {per_param}: only vg or mg can be fitted per segment");
+        }
+        if fit.contains(&per_param) {
+            bail!("--per-param {per_param} is fitted per segment: remove it from --fit");
+        }
+        if a.toml_out.is_some() {
+            bail!(
+                "--toml-out writes one calibration; with --per the segment estimates are in --json (fit without --per for the file)"
+            );
+        }
+    } else if a.segment_figure.is_some() {
+        bail!("--segment-figure needs --per");
     }
     let mut initial = FlightParams::default();
     if let Some(s) = &a.set {
@@ -95,13 +267,6 @@ pub fn run(a: Args) -> Result<()> {
     if let Some(s) = &a.initial {
         assignments("--initial", s, &fit, &mut initial)?;
     }
-    let moment: Vec<f64> = a
-        .moment
-        .split(',')
-        .map(|s| s.trim().parse::<f64>())
-        .collect::<Result<_, _>>()
-        .context("--moment: expected two numbers KM0,KM")?;
-    let [k_m0, k_m] = moment[..] else { bail!("--moment: expected two numbers KM0,KM, got {}", moment.len()) };
     let config = FitConfig {
         fit,
         initial,
@@ -111,190 +276,157 @@ pub fn run(a: Args) -> Result<()> {
         adcp_weight: a.adcp_weight,
         max_iterations: 200,
     };
-    let result = calibrate(&log, &config, &NalgebraSvd::new()).with_context(|| a.data.display().to_string())?;
+    let (log, report) = read_log(&a.data, &a.columns)?;
+    let name = a.data.display().to_string();
+    let mut profiles_found = None;
+    let result = match &per {
+        None => calibrate(&log, &config, &NalgebraSvd::new()),
+        Some(per) => {
+            let segments: Vec<Segment> = match per {
+                Per::Profile(rule) => {
+                    let p = detect_profiles(&log, rule);
+                    let dives = p.iter().filter(|p| p.kind == ProfileKind::Dive).count();
+                    profiles_found = Some((dives, p.len() - dives, *rule));
+                    yo_segments(&p)
+                }
+                Per::Hours(h) => period_segments(&log, *h),
+            };
+            calibrate_segments(&log, &config, per_param, &segments, &NalgebraSvd::new())
+        }
+    }
+    .with_context(|| name.clone())?;
     let k = KForm::from_params(&result.params, a.rho0);
+    let trace = FlightTrace::new(&log, |i| result.params_for(i), a.rho0, (a.min_depth, a.max_depth));
     if a.toml_out.is_some() {
         let origin = std::env::args().skip(1).collect::<Vec<_>>().join(" ").replace(['\n', '\r'], " ");
-        outputs.put("--toml-out", k.to_toml_section(k_m0, k_m, &format!("glider {origin}")).into_bytes());
+        let calibration =
+            Calibration { params: result.params, rho0: a.rho0, min_depth: a.min_depth, max_depth: a.max_depth };
+        let text =
+            format!("{}\n{}", k.to_toml_section(k_m0, k_m, &format!("glider {origin}")), calibration.to_toml_section());
+        outputs.put("--toml-out", text.into_bytes());
+    }
+    if a.out.is_some() {
+        outputs.put("--out", trace.to_csv().into_bytes());
+    }
+    let title = format!(
+        "Flight-model calibration of {}",
+        a.data.file_name().map_or(name.clone(), |f| f.to_string_lossy().into())
+    );
+    let adcp = log.u_adcp_m_s.as_deref();
+    if let Some(f) = figure_format {
+        outputs.put("--figure", flight_figure(f, &trace, adcp, &title)?);
     }
     if a.svg.is_some() {
-        outputs.put("--svg", figure(&log, &result, &config).into_bytes());
+        outputs.put("--svg", flight_figure(Format::Svg, &trace, adcp, &title)?);
+    }
+    if let (Some(f), Some((q, est))) = (segment_format, &result.per_segment) {
+        let what = if *q == FlightParam::Vg { "V_g" } else { "m_g" };
+        let t = format!("{what} per segment with +-1 standard error, {}", title.to_lowercase());
+        outputs.put("--segment-figure", segment_figure(f, *q, est, &t)?);
     }
     outputs.commit()?;
-    let notes = result.identifiability_notes();
     if a.json {
-        let mut fitted = Map::new();
-        let mut se = Map::new();
-        for ((q, v), s) in result.names.iter().zip(&result.values).zip(&result.std_error) {
-            fitted.insert(q.name().into(), json!(v));
-            se.insert(q.name().into(), json!(s));
-        }
-        let corr: Vec<Vec<f64>> =
-            (0..result.names.len()).map(|i| result.correlation.row(i).iter().copied().collect()).collect();
-        let all: Map<String, serde_json::Value> = [
-            FlightParam::Cd0,
-            FlightParam::Cd1,
-            FlightParam::Ah,
-            FlightParam::Mg,
-            FlightParam::Vg,
-            FlightParam::Epsilon,
-            FlightParam::S,
-            FlightParam::Ar,
-            FlightParam::Sweep,
-        ]
-        .iter()
-        .map(|q| (q.name().to_string(), json!(result.params.get(*q))))
-        .collect();
-        return print_json(&json!({
-            "fitted": fitted,
-            "std_error": se,
-            "correlation": { "parameters": result.names.iter().map(|q| q.name()).collect::<Vec<_>>(), "matrix": corr },
-            "rms_vertical_speed": result.rms_vertical_speed,
-            "samples_used": result.samples_used,
-            "samples_without_flight": result.samples_without_flight,
-            "iterations": result.iterations,
-            "parameters": all,
-            "a_w": result.params.a_w(),
-            "k_l0": k.k_l0, "k_l": k.k_l, "k_d0": k.k_d0, "k_d": k.k_d, "rho0": a.rho0,
-            "adcp": result.adcp.map(|c| json!({ "rms": c.rms, "bias": c.bias, "samples": c.samples })),
-            "identifiability": notes,
-        }));
+        return print_json(&fit_json(&result, &k, a.rho0, &report, profiles_found));
     }
-    outln!(
-        "flight-fit of {} ({} samples in {}..{} m)",
-        a.data.display(),
-        result.samples_used,
-        a.min_depth,
-        a.max_depth
-    )?;
+    print_table(&name, &a, &result, &k, &report)
+}
+
+fn fit_json(
+    result: &FlightFit,
+    k: &KForm,
+    rho0: f64,
+    report: &LogReport,
+    profiles: Option<(usize, usize, ProfileRule)>,
+) -> Value {
+    let mut fitted = Map::new();
+    let mut se = Map::new();
+    for ((q, v), s) in result.names.iter().zip(&result.values).zip(&result.std_error) {
+        fitted.insert(q.name().into(), json!(v));
+        se.insert(q.name().into(), json!(s));
+    }
+    let corr: Vec<Vec<f64>> =
+        (0..result.names.len()).map(|i| result.correlation.row(i).iter().copied().collect()).collect();
+    let all: Map<String, Value> = [
+        FlightParam::Cd0,
+        FlightParam::Cd1,
+        FlightParam::Ah,
+        FlightParam::Mg,
+        FlightParam::Vg,
+        FlightParam::Epsilon,
+        FlightParam::S,
+        FlightParam::Ar,
+        FlightParam::Sweep,
+    ]
+    .iter()
+    .map(|q| (q.name().to_string(), json!(result.params.get(*q))))
+    .collect();
+    let mut v = json!({
+        "fitted": fitted,
+        "std_error": se,
+        "correlation": { "parameters": result.names.iter().map(|q| q.name()).collect::<Vec<_>>(), "matrix": corr },
+        "rms_vertical_speed": result.rms_vertical_speed,
+        "samples_used": result.samples_used,
+        "samples_without_flight": result.samples_without_flight,
+        "dives_and_climbs": { "dives": result.dives_and_climbs.0, "climbs": result.dives_and_climbs.1 },
+        "condition_number": result.condition_number,
+        "iterations": result.iterations,
+        "parameters": all,
+        "a_w": result.params.a_w(),
+        "k_l0": k.k_l0, "k_l": k.k_l, "k_d0": k.k_d0, "k_d": k.k_d, "rho0": rho0,
+        "adcp": result.adcp.map(|c| json!({ "rms": c.rms, "bias": c.bias, "samples": c.samples })),
+        "identifiability": result.identifiability_notes(),
+        "warnings": result.warnings,
+        "log": report_json(report),
+    });
+    if let Some((q, est)) = &result.per_segment {
+        let rows: Vec<Value> = est
+            .iter()
+            .map(|e| {
+                json!({
+                    "label": e.label, "start_time_s": e.time_s.0, "end_time_s": e.time_s.1, "samples": e.samples,
+                    "value": e.value, "std_error": e.std_error, "rms_vertical_speed": e.rms_vertical_speed,
+                })
+            })
+            .collect();
+        v["per_segment"] = json!({ "parameter": q.name(), "segments": rows });
+    }
+    if let Some((dives, climbs, rule)) = profiles {
+        v["profiles"] = json!({
+            "dives": dives, "climbs": climbs,
+            "rule": { "hysteresis_m": rule.hysteresis_m, "min_range_m": rule.min_range_m, "min_duration_s": rule.min_duration_s },
+        });
+    }
+    v
+}
+
+fn print_table(name: &str, a: &Args, result: &FlightFit, k: &KForm, report: &LogReport) -> Result<()> {
+    outln!("flight-fit of {name} ({} samples in {}..{} m)", result.samples_used, a.min_depth, a.max_depth)?;
+    for line in report_lines(report) {
+        outln!("  log: {line}")?;
+    }
     for ((q, v), s) in result.names.iter().zip(&result.values).zip(&result.std_error) {
         outln!("  {:<10} {v:>14.6} +- {s:.3e}", q.name())?;
+    }
+    if let Some((q, est)) = &result.per_segment {
+        outln!("  {q} per segment:")?;
+        for e in est {
+            outln!(
+                "    {:<10} {:>14.8} +- {:.3e}  ({} samples, rms {:.4} m/s)",
+                e.label,
+                e.value,
+                e.std_error,
+                e.samples,
+                e.rms_vertical_speed
+            )?;
+        }
     }
     outln!("  rms w misfit {:.6} m/s", result.rms_vertical_speed)?;
     if let Some(c) = result.adcp {
         outln!("  U - U_adcp   rms {:.6} m/s, bias {:+.6} m/s ({} samples)", c.rms, c.bias, c.samples)?;
     }
     outln!("  K form at rho0 = {}: k_l = {:.4}, k_d0 = {:.4}, k_d = {:.4}", a.rho0, k.k_l, k.k_d0, k.k_d)?;
-    for n in notes {
+    for n in result.identifiability_notes() {
         outln!("  note: {n}")?;
     }
     Ok(())
-}
-
-/// The hand-written two-panel SVG.
-fn figure(log: &FlightLog, fit: &FlightFit, config: &FitConfig) -> String {
-    let tr = trace(log, &fit.params, config);
-    let t0 = tr.time_s[0];
-    let hours: Vec<f64> = tr.time_s.iter().map(|t| (t - t0) / 3600.0).collect();
-    let (w, h, pad) = (1000.0, 420.0, 60.0);
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{}" height="{h}" font-family="sans-serif" font-size="12">"##,
-        w + 460.0
-    );
-    let _ = writeln!(s, r##"<rect width="100%" height="100%" fill="white"/>"##);
-    // Panel 1: w against time.
-    let (tmax, wlim) = (hours.last().copied().unwrap_or(1.0), 0.35);
-    let px = |x: f64| pad + x / tmax * (w - 2.0 * pad);
-    let py = |y: f64| h / 2.0 - y / wlim * (h / 2.0 - pad);
-    panel_axes(&mut s, pad, w - pad, pad, h - pad);
-    let _ = writeln!(s, r##"<line x1="{pad}" y1="{}" x2="{}" y2="{}" stroke="#ccc"/>"##, py(0.0), w - pad, py(0.0));
-    for (series, colour) in [(&tr.w_observed, "#1f77b4"), (&tr.w_model, "#d62728")] {
-        let mut d = String::new();
-        for (i, v) in series.iter().enumerate() {
-            if v.is_finite() {
-                let _ = write!(
-                    d,
-                    "{}{:.1},{:.1} ",
-                    if d.is_empty() { "M" } else { "L" },
-                    px(hours[i]),
-                    py(v.clamp(-wlim, wlim))
-                );
-            }
-        }
-        let _ = writeln!(s, r##"<path d="{d}" fill="none" stroke="{colour}" stroke-width="0.6"/>"##);
-    }
-    for k in 0..=4 {
-        let x = tmax * k as f64 / 4.0;
-        let _ = writeln!(s, r##"<text x="{:.1}" y="{}" text-anchor="middle">{x:.1}</text>"##, px(x), h - pad + 16.0);
-    }
-    for v in [-0.3, -0.15, 0.0, 0.15, 0.3] {
-        let _ = writeln!(s, r##"<text x="{}" y="{:.1}" text-anchor="end">{v:.2}</text>"##, pad - 4.0, py(v) + 4.0);
-    }
-    let _ = writeln!(s, r##"<text x="{}" y="{}" text-anchor="middle">time since start [h]</text>"##, w / 2.0, h - 18.0);
-    let _ = writeln!(
-        s,
-        r##"<text x="16" y="{}" transform="rotate(-90 16 {})" text-anchor="middle">vertical speed w [m/s]</text>"##,
-        h / 2.0,
-        h / 2.0
-    );
-    let _ = writeln!(
-        s,
-        r##"<text x="{pad}" y="30"><tspan fill="#1f77b4">observed dh/dt</tspan>  <tspan fill="#d62728">modelled w</tspan>  (rms misfit {:.4} m/s in {}..{} m)</text>"##,
-        fit.rms_vertical_speed, config.min_depth, config.max_depth
-    );
-    // Panel 2: modelled U against ADCP U, with the 1:1 line.
-    let (x0, x1, y0, y1, ulim) = (w + 60.0, w + 420.0, pad, h - pad, 0.6);
-    panel_axes(&mut s, x0, x1, y0, y1);
-    let qx = |u: f64| x0 + u / ulim * (x1 - x0);
-    let qy = |u: f64| y1 - u / ulim * (y1 - y0);
-    let _ = writeln!(
-        s,
-        r##"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="#666" stroke-dasharray="4 3"/>"##,
-        qx(0.0),
-        qy(0.0),
-        qx(ulim),
-        qy(ulim)
-    );
-    if let Some(u) = &log.u_adcp_m_s {
-        for (i, ua) in u.iter().enumerate() {
-            if let Some(ua) = ua
-                && tr.in_window[i]
-            {
-                let _ = writeln!(
-                    s,
-                    r##"<circle cx="{:.1}" cy="{:.1}" r="1" fill="#2ca02c" fill-opacity="0.4"/>"##,
-                    qx(ua.min(ulim)),
-                    qy(tr.speed[i].min(ulim))
-                );
-            }
-        }
-    }
-    for v in [0.0, 0.2, 0.4, 0.6] {
-        let _ = writeln!(s, r##"<text x="{:.1}" y="{}" text-anchor="middle">{v:.1}</text>"##, qx(v), y1 + 16.0);
-        let _ = writeln!(s, r##"<text x="{}" y="{:.1}" text-anchor="end">{v:.1}</text>"##, x0 - 4.0, qy(v) + 4.0);
-    }
-    let _ = writeln!(
-        s,
-        r##"<text x="{}" y="{}" text-anchor="middle">ADCP speed through water [m/s]</text>"##,
-        (x0 + x1) / 2.0,
-        h - 18.0
-    );
-    let _ = writeln!(
-        s,
-        r##"<text x="{}" y="{}" transform="rotate(-90 {} {})" text-anchor="middle">modelled speed U [m/s]</text>"##,
-        x0 - 36.0,
-        h / 2.0,
-        x0 - 36.0,
-        h / 2.0
-    );
-    if let Some(c) = fit.adcp {
-        let _ = writeln!(
-            s,
-            r##"<text x="{x0}" y="30">U - U_adcp: rms {:.4} m/s, bias {:+.4} m/s ({} samples, 1:1 dashed)</text>"##,
-            c.rms, c.bias, c.samples
-        );
-    }
-    s.push_str("</svg>\n");
-    s
-}
-
-fn panel_axes(s: &mut String, x0: f64, x1: f64, y0: f64, y1: f64) {
-    let _ = writeln!(
-        s,
-        r##"<rect x="{x0}" y="{y0}" width="{}" height="{}" fill="none" stroke="black"/>"##,
-        x1 - x0,
-        y1 - y0
-    );
 }

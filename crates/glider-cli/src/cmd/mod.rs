@@ -2,6 +2,7 @@
 pub mod design;
 pub mod fisher;
 pub mod flight_fit;
+pub mod flight_model;
 pub mod hull;
 pub mod identify;
 pub mod simulate;
