@@ -1,8 +1,10 @@
 //! The comet calibration (published gliderflight reference settings): read the log, fit
-//! C_d0 and m_g. gliderflight 1.2.1 takes about 0.5-0.7 s for the same fit in Python.
+//! C_d0 and m_g; and the per-dive fit (C_d0 shared, V_g for each of the 18 dives).
+//! gliderflight 1.2.1 takes about 0.5-0.7 s for the single fit in Python.
 use criterion::{Criterion, criterion_group, criterion_main};
 use lsq_ident::NalgebraSvd;
-use lsq_ident::flight::{FitConfig, FlightLog, calibrate};
+use lsq_ident::flight::profiles::{ProfileRule, detect_profiles, yo_segments};
+use lsq_ident::flight::{FitConfig, FlightLog, FlightParam, calibrate, calibrate_segments};
 use std::hint::black_box;
 
 fn comet(c: &mut Criterion) {
@@ -18,6 +20,13 @@ fn comet(c: &mut Criterion) {
     let log = FlightLog::from_csv_str(&text, "comet").expect("reads");
     c.bench_function("flight_fit_comet_fit_only", |b| {
         b.iter(|| calibrate(black_box(&log), &config, &NalgebraSvd::new()).expect("fits"))
+    });
+    let per_dive = FitConfig { fit: vec![FlightParam::Cd0], ..FitConfig::comet_reference() };
+    c.bench_function("flight_fit_comet_per_dive", |b| {
+        b.iter(|| {
+            let segments = yo_segments(&detect_profiles(black_box(&log), &ProfileRule::default()));
+            calibrate_segments(&log, &per_dive, FlightParam::Vg, &segments, &NalgebraSvd::new()).expect("fits")
+        })
     });
 }
 
