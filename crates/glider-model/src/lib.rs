@@ -9,6 +9,10 @@
 //! * [`steady`]: steady glides from `(xi, V)` or `(xi, m0)`.
 //! * [`tangent`]: the twin-engine glider's variational equations in closed form, for fast
 //!   sensitivities to the hydrodynamic coefficients.
+//! * [`observe`]: what a glider measures ([`Output`]: omega2, v1, v3, theta, depth, speed,
+//!   alpha, w) as functions of the state with exact gradients ([`ObservationModel`]).
+//! * [`trim`]: the steady glide at given fills and its derivative with respect to the
+//!   parameters (implicit function theorem).
 //! * [`integrate`]: fixed-step RK4 and adaptive Dormand-Prince 8(5,3) and 5(4) with dense
 //!   output, all stopping exactly at the input's breakpoints.
 //! * [`simulate`]: runs of the twin-engine glider sampled on an output grid.
@@ -23,6 +27,7 @@ pub mod example;
 pub mod general;
 pub mod hydro;
 pub mod integrate;
+pub mod observe;
 pub mod parameter;
 pub mod params;
 mod scalar;
@@ -30,9 +35,11 @@ pub mod simulate;
 pub mod six_dof;
 pub mod steady;
 pub mod tangent;
+pub mod trim;
 pub mod twin;
 
 pub use error::ModelError;
+pub use observe::{ObservationModel, Output, OutputSet};
 pub use hydro::{HydroForces, HydroPartials, HydrodynamicModel, QuadraticHydro};
 pub use parameter::Parameter;
 pub use params::{Vehicle, VehicleFile};

@@ -1,0 +1,236 @@
+//! The steady glide the twin-engine glider settles into at given engine fills, and its exact
+//! derivative with respect to the model parameters (implicit function theorem).
+//!
+//! At fixed fills `(m_bf, m_ba)` a steady glide has `Omega2 = 0` and solves the three
+//! equations `F(u; p) = (Omega2', v1', v3') = 0` for `u = (theta, v1, v3)` (docs/model.md,
+//! "The report's glider"). The solution is found by Newton's method from the closed-form glide
+//! of docs/model.md, "Steady glides" (the glide angle whose movable-mass position matches the
+//! fills' `r_P1`). Differentiating `F(u(p); p) = 0`,
+//!
+//! ```text
+//! du/dp = -(dF/du)^-1 dF/dp
+//! ```
+//!
+//! with both Jacobians exact (dual numbers through [`TwinEngineGlider::rhs`]). This is the
+//! initial-state sensitivity of an experiment that starts in a steady glide whose fills are
+//! known but whose attitude and speed follow from the (unknown) coefficients.
+use crate::steady::{GlideSpec, min_glide_angle, steady_glide};
+use crate::twin::NS;
+use crate::{ModelError, Parameter, QuadraticHydro, TwinEngineGlider, Vehicle};
+use ballast_actuator::TwinEngines;
+use nalgebra::{Matrix3, SVector, Vector3};
+use num_dual::{Derivative, DualSVec64};
+
+type D1 = DualSVec64<1>;
+
+/// A steady glide at given fills and its derivatives.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trim {
+    /// The state `x, z, theta, Omega2, v1, v3` (x = z = 0, Omega2 = 0).
+    pub state: SVector<f64, NS>,
+    /// `d state / d p_j` for each requested parameter, in order.
+    pub d_state: Vec<[f64; NS]>,
+    /// Newton iterations used.
+    pub iterations: usize,
+}
+
+/// The steady glide of `glider` at the fills `(fore, aft)` [kg] and its derivative with
+/// respect to `params`; an error when the fills hold no steady glide (e.g. neutral buoyancy)
+/// or Newton's method does not converge.
+pub fn trim_at_fills(
+    glider: &TwinEngineGlider<f64, QuadraticHydro>,
+    fills: (f64, f64),
+    params: &[Parameter],
+) -> Result<Trim, ModelError> {
+    let (vehicle, hydro) = (&glider.vehicle, &glider.hydro);
+    let mut u = initial_guess(vehicle, hydro, &glider.engines, fills)?;
+    let state = |u: &Vector3<f64>| SVector::<f64, NS>::from([0.0, 0.0, u[0], 0.0, u[1], u[2]]);
+    let residual = |u: &Vector3<f64>| {
+        let f = glider.rhs(&state(u), fills);
+        Vector3::new(f[3], f[4], f[5])
+    };
+    let mut r = residual(&u);
+    let mut iterations = 0;
+    while r.amax() > 1e-14 {
+        iterations += 1;
+        if iterations > 50 {
+            return Err(not_converged(fills, r.amax()));
+        }
+        let j = jacobian_u(glider, &u, fills);
+        let step = j.lu().solve(&-r).ok_or_else(|| not_converged(fills, r.amax()))?;
+        // Halve the step until the residual falls (and the speed stays forward).
+        let mut t = 1.0;
+        loop {
+            let trial = u + step * t;
+            let rt = residual(&trial);
+            if trial[1] > 0.0 && rt.amax() < r.amax() {
+                u = trial;
+                r = rt;
+                break;
+            }
+            t *= 0.5;
+            if t < 1e-6 {
+                // No further decrease: converged to rounding if the residual is small.
+                if r.amax() < 1e-10 {
+                    return finish(glider, u, fills, params, iterations);
+                }
+                return Err(not_converged(fills, r.amax()));
+            }
+        }
+    }
+    finish(glider, u, fills, params, iterations)
+}
+
+fn finish(
+    glider: &TwinEngineGlider<f64, QuadraticHydro>,
+    u: Vector3<f64>,
+    fills: (f64, f64),
+    params: &[Parameter],
+    iterations: usize,
+) -> Result<Trim, ModelError> {
+    let lu = jacobian_u(glider, &u, fills).lu();
+    let y = SVector::<f64, NS>::from([0.0, 0.0, u[0], 0.0, u[1], u[2]]).map(D1::from);
+    let d_state = params
+        .iter()
+        .map(|p| {
+            let (mut v, mut h) = (glider.vehicle.cast::<D1>(), glider.hydro.cast::<D1>());
+            let slot = p.slot(&mut v, &mut h);
+            *slot = D1::new(slot.re, Derivative::some([1.0].into()));
+            let g = TwinEngineGlider { vehicle: v, engines: glider.engines, hydro: h };
+            let f = g.rhs(&y, (D1::from(fills.0), D1::from(fills.1)));
+            let dfdp = Vector3::from_fn(|i, _| part(f[3 + i]));
+            let du = lu.solve(&-dfdp).ok_or_else(|| not_converged(fills, f64::NAN))?;
+            Ok([0.0, 0.0, du[0], 0.0, du[1], du[2]])
+        })
+        .collect::<Result<_, ModelError>>()?;
+    Ok(Trim { state: SVector::from([0.0, 0.0, u[0], 0.0, u[1], u[2]]), d_state, iterations })
+}
+
+fn part(x: D1) -> f64 {
+    x.eps.0.map_or(0.0, |e| e[0])
+}
+
+/// `dF/du` at `u = (theta, v1, v3)` by dual numbers, one column per direction.
+fn jacobian_u(glider: &TwinEngineGlider<f64, QuadraticHydro>, u: &Vector3<f64>, fills: (f64, f64)) -> Matrix3<f64> {
+    let g = TwinEngineGlider { vehicle: glider.vehicle.cast::<D1>(), engines: glider.engines, hydro: glider.hydro.cast::<D1>() };
+    let y = [0.0, 0.0, u[0], 0.0, u[1], u[2]];
+    let mut j = Matrix3::zeros();
+    for (c, slot) in [2, 4, 5].into_iter().enumerate() {
+        let yd = SVector::<D1, NS>::from_fn(|i, _| {
+            if i == slot { D1::new(y[i], Derivative::some([1.0].into())) } else { D1::from(y[i]) }
+        });
+        let f = g.rhs(&yd, (D1::from(fills.0), D1::from(fills.1)));
+        for r in 0..3 {
+            j[(r, c)] = part(f[3 + r]);
+        }
+    }
+    j
+}
+
+/// The closed-form glide (docs/model.md, "Steady glides") with the fills' excess mass whose
+/// movable-mass position `r_P1` is nearest the fills' one, from a scan of glide angles.
+fn initial_guess(
+    v: &Vehicle,
+    h: &QuadraticHydro,
+    engines: &TwinEngines,
+    fills: (f64, f64),
+) -> Result<Vector3<f64>, ModelError> {
+    let eq = engines.equivalent(fills.0, fills.1, v.movable_mass);
+    let m0 = eq.ballast - v.neutral_ballast();
+    if !(m0.abs() > 1e-9) {
+        return Err(ModelError::Infeasible {
+            field: "initial fills",
+            value: fills.0 + fills.1,
+            reason: format!(
+                "fills {} + {} kg make the glider neutrally buoyant: it holds no steady glide (trim needs a heavy or light glider)",
+                fills.0, fills.1
+            ),
+        });
+    }
+    // Heavy descends, light ascends; scan from the shallowest feasible angle to 85 deg.
+    let sign = -m0.signum();
+    let shallow = min_glide_angle(h, sign).abs() + 1e-6;
+    let steep = 85f64.to_radians();
+    let n = 400;
+    let mut best: Option<(f64, Vector3<f64>)> = None;
+    for k in 0..=n {
+        let xi = sign * (shallow + (steep - shallow) * k as f64 / n as f64);
+        if let Ok(g) = steady_glide(v, h, xi, GlideSpec::ExcessMass(m0)) {
+            let miss = (g.rp1 - eq.rp1).abs();
+            if best.as_ref().is_none_or(|b| miss < b.0) {
+                best = Some((miss, Vector3::new(g.theta, g.v1, g.v3)));
+            }
+        }
+    }
+    best.map(|b| b.1).ok_or_else(|| not_converged(fills, f64::NAN))
+}
+
+fn not_converged(fills: (f64, f64), residual: f64) -> ModelError {
+    ModelError::Infeasible {
+        field: "initial fills",
+        value: fills.0 + fills.1,
+        reason: format!(
+            "no steady glide found for the fills {} (fore), {} (aft) kg with these coefficients (Newton residual {residual:e}); check the fills and the coefficients",
+            fills.0, fills.1
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::steady::twin_fills;
+    use proptest::prelude::*;
+
+    fn glider(h: QuadraticHydro) -> TwinEngineGlider<f64, QuadraticHydro> {
+        TwinEngineGlider { vehicle: Vehicle::report(), engines: TwinEngines::new(0.5, -0.5, 1.0).unwrap(), hydro: h }
+    }
+
+    /// The fills of the closed-form -30 deg, 0.4 m/s glide give back that glide.
+    #[test]
+    fn recovers_the_closed_form_glide() {
+        let g = glider(QuadraticHydro::report());
+        let glide = steady_glide(&g.vehicle, &g.hydro, (-30f64).to_radians(), GlideSpec::Speed(0.4)).unwrap();
+        let fills = twin_fills(&g.vehicle, &g.engines, &glide).unwrap();
+        let t = trim_at_fills(&g, fills, &[]).unwrap();
+        let want = glide.twin_state();
+        assert!((t.state - want).amax() < 1e-12, "{:?} vs {:?}", t.state, want);
+        let e = trim_at_fills(&g, (0.5, 0.5), &[]).unwrap_err().to_string();
+        assert!(e.contains("neutrally buoyant"), "{e}");
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(32))]
+
+        /// The implicit-function derivative equals central finite differences of the steady
+        /// solver (step 1e-6 of max(|p|, 1); both the solver's rounding (1e-14 / 1e-6) and the
+        /// truncation are below 1e-7 of the derivative's scale).
+        #[test]
+        fn derivative_matches_finite_differences_of_the_solver(
+            xi_deg in -60.0f64..-15.0, speed in 0.25f64..0.6,
+            k in (110.0f64..150.0, 1.8f64..2.6, 20.0f64..35.0, -120.0f64..-80.0),
+        ) {
+            let h = QuadraticHydro { k_l0: 0.0, k_l: k.0, k_d0: k.1, k_d: k.2, k_m0: 0.0, k_m: k.3, k_omega2: 0.0 };
+            let g = glider(h);
+            let Ok(glide) = steady_glide(&g.vehicle, &h, xi_deg.to_radians(), GlideSpec::Speed(speed)) else { return Ok(()) };
+            let Ok(fills) = twin_fills(&g.vehicle, &g.engines, &glide) else { return Ok(()) };
+            let params = [Parameter::KL0, Parameter::KL, Parameter::KD0, Parameter::KD, Parameter::KM0, Parameter::KM,
+                Parameter::PitchInertia, Parameter::AddedMassNormal];
+            let t = trim_at_fills(&g, fills, &params).unwrap();
+            for (j, p) in params.iter().enumerate() {
+                let step = 1e-6 * p.get(&g.vehicle, &g.hydro).abs().max(1.0);
+                let at = |d: f64| {
+                    let (mut v, mut hh) = (g.vehicle, g.hydro);
+                    *p.slot(&mut v, &mut hh) += d;
+                    trim_at_fills(&TwinEngineGlider { vehicle: v, engines: g.engines, hydro: hh }, fills, &[]).unwrap().state
+                };
+                let fd = (at(step) - at(-step)) / (2.0 * step);
+                let scale = fd.amax().max(1e-6);
+                for i in 0..NS {
+                    prop_assert!((t.d_state[j][i] - fd[i]).abs() <= 1e-6 * scale,
+                        "{p} state {i}: {} vs {}", t.d_state[j][i], fd[i]);
+                }
+            }
+        }
+    }
+}
