@@ -24,7 +24,7 @@ fn bench(c: &mut Criterion) {
         .unwrap()
         .with_integrator(Dop853::new(cfg.search.search_rtol, cfg.search.search_rtol * 0.1).unwrap());
     let legal = legal_decisions(&cfg.grid, trim, engines.capacity);
-    let cp = exp.start(&s.twin_state(), trim);
+    let cp = exp.start(&s.twin_state(), trim).unwrap();
     eprintln!("{} legal decisions per stage", legal.len());
     c.bench_function("dp_stage_all_decisions_parallel", |b| {
         b.iter(|| {

@@ -2,13 +2,17 @@
 use crate::decision::{Decision, legal_decisions, schedule_of};
 use crate::{DesignConfig, DesignError, conventional, refine};
 use ballast_actuator::{Schedule, Stage};
+use glider_model::Parameter;
 use glider_model::VehicleFile;
 use glider_model::integrate::Dop853;
 use glider_model::steady::{steady_glide, twin_fills};
 use glider_model::{GlideSpec, ModelError, SteadyGlide};
 use nalgebra::{DMatrix, SVector};
 use rayon::prelude::*;
-use sensitivity::{AOptimal, Checkpoint, DOptimal, DesignCriterion, EOptimal, Experiment, FisherInfo, NoiseModel};
+use sensitivity::{
+    AOptimal, Checkpoint, DOptimal, DesignCriterion, EOptimal, Experiment, FisherInfo, InitialState, NoiseModel,
+    Sensors,
+};
 
 /// One stage of a result with the cost of the partial design ending there.
 #[derive(Debug, Clone, PartialEq)]
@@ -83,6 +87,22 @@ impl DesignResult {
     }
 }
 
+/// What the designed experiment observes and estimates: the sensors (default: the
+/// configuration's noise on `omega2, v1, v3`), how its initial state is defined and which
+/// parameters are estimated (default: the six K's).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Observation {
+    /// The sampled outputs and their noise; `None`: `omega2, v1, v3` with `experiment.noise`.
+    pub sensors: Option<Sensors>,
+    /// How the state at t = 0 is defined (the fills at t = 0 are the design's trim fills).
+    pub initial: InitialState,
+    /// Whether the depth at t = 0 is known (otherwise `depth0` is estimated when depth is an
+    /// output).
+    pub depth0_known: bool,
+    /// The estimated parameters; `None`: the six K's.
+    pub parameters: Option<Vec<Parameter>>,
+}
+
 /// Everything fixed during a design: vehicle, initial glide, experiments at both tolerances.
 pub(crate) struct Setup {
     pub glide: SteadyGlide,
@@ -96,7 +116,12 @@ pub(crate) struct Setup {
 }
 
 impl Setup {
+    #[cfg(test)]
     pub(crate) fn new(file: &VehicleFile, cfg: &DesignConfig) -> Result<Self, DesignError> {
+        Self::observed(file, cfg, &Observation::default())
+    }
+
+    pub(crate) fn observed(file: &VehicleFile, cfg: &DesignConfig, obs: &Observation) -> Result<Self, DesignError> {
         let e = &cfg.experiment;
         let engines = file.require_engines()?;
         let xi = e.glide_angle_deg.to_radians();
@@ -119,10 +144,18 @@ impl Setup {
         let mirror = steady_glide(&file.vehicle, &file.hydrodynamics, -xi, GlideSpec::Speed(e.speed))
             .map_err(|err| angle_error(err, "the mirrored glide of the conventional baseline"))?;
         let climb = twin_fills(&file.vehicle, &engines, &mirror)?;
-        let base = Experiment::from_file(file)?
+        let mut base = Experiment::from_file(file)?
             .with_noise(NoiseModel::new(e.noise)?)
             .with_sample_interval(e.sample_interval_s)?
-            .with_monitor_interval(Some(cfg.constraints.monitor_interval_s))?;
+            .with_monitor_interval(Some(cfg.constraints.monitor_interval_s))?
+            .with_depth0_known(obs.depth0_known);
+        if let Some(p) = &obs.parameters {
+            base = base.with_parameters(p)?;
+        }
+        if let Some(sensors) = &obs.sensors {
+            base = base.with_sensors(sensors.clone())?;
+        }
+        let base = base.with_initial_state(obs.initial)?;
         let search = base.clone().with_integrator(Dop853::new(cfg.search.search_rtol, cfg.search.search_rtol * 0.1)?);
         let exact = base.with_integrator(Dop853::new(cfg.search.final_rtol, cfg.search.final_rtol * 0.1)?);
         let criterion = criterion_by_name(&cfg.search.criterion)?;
@@ -159,7 +192,7 @@ impl Setup {
         duration: f64,
     ) -> Result<Evaluation, DesignError> {
         self.exact.check_samples(duration)?;
-        let cp = self.exact.advance(&self.exact.start(&self.y0(), self.trim), schedule.stages(), duration)?;
+        let cp = self.exact.advance(&self.exact.start(&self.y0(), self.trim)?, schedule.stages(), duration)?;
         let fim = FisherInfo::new(self.exact.names(), self.exact.nominal(), cp.info, cp.samples);
         let cost = self.criterion.cost(&fim)?;
         let constraints_ok = self.feasible(cfg, cp.max_abs_alpha, cp.depth_range)
@@ -226,7 +259,7 @@ pub(crate) fn search(
             ),
         });
     }
-    let start = setup.search.start(&setup.y0(), setup.trim);
+    let start = setup.search.start(&setup.y0(), setup.trim)?;
     let mut beam = vec![Node { stages: Vec::new(), cp: start, cost: f64::INFINITY }];
     let stages = cfg.grid.stages;
     let total_work = legal.len() * (1 + (stages - 1) * cfg.search.beam_width);
@@ -297,9 +330,19 @@ pub fn design(
     cfg: &DesignConfig,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<(DesignResult, DesignResult), DesignError> {
+    design_observed(file, cfg, &Observation::default(), progress)
+}
+
+/// [`design`] for an experiment that observes and estimates what `obs` says.
+pub fn design_observed(
+    file: &VehicleFile,
+    cfg: &DesignConfig,
+    obs: &Observation,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<(DesignResult, DesignResult), DesignError> {
     cfg.validate(cfg.source_name())?;
     let run = || -> Result<(DesignResult, DesignResult), DesignError> {
-        let setup = Setup::new(file, cfg)?;
+        let setup = Setup::observed(file, cfg, obs)?;
         let clock = std::time::Instant::now();
         let (finalists, evaluations) = search(&setup, cfg, progress)?;
         // Re-evaluate the finalists at the final tolerance and without the prior.
@@ -355,7 +398,18 @@ pub fn evaluate_schedule(
     schedule: &Schedule,
     duration: f64,
 ) -> Result<Evaluation, DesignError> {
-    Setup::new(file, cfg)?.evaluate(cfg, schedule, duration)
+    evaluate_schedule_observed(file, cfg, &Observation::default(), schedule, duration)
+}
+
+/// [`evaluate_schedule`] for an experiment that observes and estimates what `obs` says.
+pub fn evaluate_schedule_observed(
+    file: &VehicleFile,
+    cfg: &DesignConfig,
+    obs: &Observation,
+    schedule: &Schedule,
+    duration: f64,
+) -> Result<Evaluation, DesignError> {
+    Setup::observed(file, cfg, obs)?.evaluate(cfg, schedule, duration)
 }
 
 #[cfg(test)]

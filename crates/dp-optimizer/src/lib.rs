@@ -40,7 +40,10 @@ mod decision;
 mod error;
 mod refine;
 
-pub use beam::{DesignResult, Evaluation, StageRecord, design, evaluate_schedule};
+pub use beam::{
+    DesignResult, Evaluation, Observation, StageRecord, design, design_observed, evaluate_schedule,
+    evaluate_schedule_observed,
+};
 pub use config::{Constraints, DesignConfig, Grid, SearchConfig};
 pub use conventional::conventional;
 pub use decision::{Decision, legal_decisions, schedule_of};

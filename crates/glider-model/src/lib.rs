@@ -39,8 +39,8 @@ pub mod trim;
 pub mod twin;
 
 pub use error::ModelError;
-pub use observe::{ObservationModel, Output, OutputSet};
 pub use hydro::{HydroForces, HydroPartials, HydrodynamicModel, QuadraticHydro};
+pub use observe::{ObservationModel, Output, OutputSet};
 pub use parameter::Parameter;
 pub use params::{Vehicle, VehicleFile};
 pub use scalar::Scalar;

@@ -112,7 +112,11 @@ fn part(x: D1) -> f64 {
 
 /// `dF/du` at `u = (theta, v1, v3)` by dual numbers, one column per direction.
 fn jacobian_u(glider: &TwinEngineGlider<f64, QuadraticHydro>, u: &Vector3<f64>, fills: (f64, f64)) -> Matrix3<f64> {
-    let g = TwinEngineGlider { vehicle: glider.vehicle.cast::<D1>(), engines: glider.engines, hydro: glider.hydro.cast::<D1>() };
+    let g = TwinEngineGlider {
+        vehicle: glider.vehicle.cast::<D1>(),
+        engines: glider.engines,
+        hydro: glider.hydro.cast::<D1>(),
+    };
     let y = [0.0, 0.0, u[0], 0.0, u[1], u[2]];
     let mut j = Matrix3::zeros();
     for (c, slot) in [2, 4, 5].into_iter().enumerate() {

@@ -1,12 +1,14 @@
 //! The experiment: vehicle, parameter set, noise, sampling; checkpoints and stage-wise
 //! accumulation of the information.
-use crate::{FisherInfo, NoiseModel, SensitivityError, propagate};
+use crate::initial::{InitialState, InitialUnknown, initial_sensitivity};
+use crate::{FisherInfo, NoiseModel, SensitivityError, Sensors, propagate};
 use ballast_actuator::{FillTrajectory, Schedule, Stage, TwinEngines};
 use glider_model::integrate::{Dop853, Integrator};
-use glider_model::{Parameter, QuadraticHydro, Vehicle, VehicleFile};
+use glider_model::{Output, Parameter, QuadraticHydro, TwinEngineGlider, Vehicle, VehicleFile};
 use nalgebra::{DMatrix, SVector};
 
-/// The most parameters whose sensitivities are propagated at once.
+/// The most columns (parameters and initial-state unknowns) whose sensitivities are
+/// propagated at once.
 pub const MAX_PARAMETERS: usize = 14;
 
 /// The most samples (and, separately, the most monitoring points) of one propagation: the
@@ -26,7 +28,9 @@ pub struct Experiment<I = Dop853> {
     /// The buoyancy engines.
     pub engines: TwinEngines,
     params: Vec<Parameter>,
-    noise: NoiseModel,
+    sensors: Sensors,
+    initial: InitialState,
+    depth0_known: bool,
     sample_interval: f64,
     monitor_interval: Option<f64>,
     method: SensitivityMethod,
@@ -54,7 +58,8 @@ pub struct Checkpoint {
     pub t: f64,
     /// State `x, z, theta, Omega2, v1, v3`.
     pub state: [f64; 6],
-    /// State sensitivities d state / d p (6 x P).
+    /// State sensitivities d state / d p (6 x P, P the columns: parameters, then the
+    /// initial-state unknowns).
     pub sens: DMatrix<f64>,
     /// Engine fills at `t` [kg].
     pub fills: (f64, f64),
@@ -75,7 +80,10 @@ pub struct SensitivitySample {
     pub t: f64,
     /// State `x, z, theta, Omega2, v1, v3`.
     pub state: [f64; 6],
-    /// d(Omega2, v1, v3)/dp (3 x P).
+    /// The outputs of the experiment's sensors at `t`, in their order.
+    pub outputs: Vec<f64>,
+    /// d outputs / dp (one row per output, one column per parameter or initial-state
+    /// unknown; for the default sensors the rows are Omega2, v1, v3).
     pub sens: DMatrix<f64>,
 }
 
@@ -88,7 +96,9 @@ impl Experiment<Dop853> {
             hydro,
             engines,
             params: Parameter::SIX.to_vec(),
-            noise: NoiseModel::default(),
+            sensors: Sensors::default(),
+            initial: InitialState::Known,
+            depth0_known: false,
             sample_interval: 1.0,
             monitor_interval: None,
             method: SensitivityMethod::Auto,
@@ -105,7 +115,7 @@ impl Experiment<Dop853> {
 impl<I: Integrator> Experiment<I> {
     /// Chooses the parameters (1 to 14, no repeats).
     pub fn with_parameters(mut self, params: &[Parameter]) -> Result<Self, SensitivityError> {
-        if params.is_empty() || params.len() > MAX_PARAMETERS {
+        if params.is_empty() || params.len() + self.unknowns().len() > MAX_PARAMETERS {
             return Err(SensitivityError::Invalid {
                 field: "parameters",
                 value: params.len().to_string(),
@@ -136,10 +146,70 @@ impl<I: Integrator> Experiment<I> {
         self.method == SensitivityMethod::Auto && self.params.iter().all(|p| p.is_hydrodynamic())
     }
 
-    /// Sets the noise model.
+    /// Sets the noise model of the report's outputs `omega2, v1, v3`.
     pub fn with_noise(mut self, noise: NoiseModel) -> Self {
-        self.noise = noise;
+        self.sensors = noise.into();
         self
+    }
+
+    /// Sets the sampled outputs and their noise.
+    pub fn with_sensors(mut self, sensors: Sensors) -> Result<Self, SensitivityError> {
+        self.sensors = sensors;
+        self.check_columns()?;
+        Ok(self)
+    }
+
+    /// Sets how the state at t = 0 is defined ([`InitialState`]).
+    pub fn with_initial_state(mut self, initial: InitialState) -> Result<Self, SensitivityError> {
+        self.initial = initial;
+        self.check_columns()?;
+        Ok(self)
+    }
+
+    /// Whether the depth at t = 0 (the state z passed as the initial state) is known. When it
+    /// is not (the default) and depth is an output, `depth0` is an extra unknown.
+    pub fn with_depth0_known(mut self, known: bool) -> Self {
+        self.depth0_known = known;
+        self
+    }
+
+    /// The sensors.
+    pub fn sensors(&self) -> &Sensors {
+        &self.sensors
+    }
+
+    /// How the state at t = 0 is defined.
+    pub fn initial_state(&self) -> InitialState {
+        self.initial
+    }
+
+    /// The initial-state unknowns, after the parameters: `depth0` (depth an output and its
+    /// offset not known), then `omega2_0, v1_0, v3_0, theta_0` ([`InitialState::Estimate`]).
+    pub fn unknowns(&self) -> Vec<InitialUnknown> {
+        let mut u = Vec::new();
+        if self.sensors.outputs().contains(Output::Depth) && !self.depth0_known {
+            u.push(InitialUnknown::Depth0);
+        }
+        if self.initial == InitialState::Estimate {
+            u.extend(InitialUnknown::ESTIMATE);
+        }
+        u
+    }
+
+    /// The number of sensitivity columns: parameters and initial-state unknowns.
+    pub fn columns(&self) -> usize {
+        self.params.len() + self.unknowns().len()
+    }
+
+    fn check_columns(&self) -> Result<(), SensitivityError> {
+        if self.columns() > MAX_PARAMETERS {
+            return Err(SensitivityError::Invalid {
+                field: "parameters",
+                value: format!("{} parameters and {} initial-state unknowns", self.params.len(), self.unknowns().len()),
+                reason: format!("at most {MAX_PARAMETERS} columns in all"),
+            });
+        }
+        Ok(())
     }
 
     /// Samples every `dt` seconds, at t = dt, 2 dt, ... (t = 0 carries no information: S(0) = 0).
@@ -179,7 +249,9 @@ impl<I: Integrator> Experiment<I> {
             hydro: self.hydro,
             engines: self.engines,
             params: self.params,
-            noise: self.noise,
+            sensors: self.sensors,
+            initial: self.initial,
+            depth0_known: self.depth0_known,
             sample_interval: self.sample_interval,
             monitor_interval: self.monitor_interval,
             method: self.method,
@@ -192,19 +264,18 @@ impl<I: Integrator> Experiment<I> {
         &self.params
     }
 
-    /// The parameter names, in order.
+    /// The column names, in order: the parameters, then the initial-state unknowns.
     pub fn names(&self) -> Vec<String> {
-        self.params.iter().map(|p| p.name().to_string()).collect()
+        let p = self.params.iter().map(|p| p.name().to_string());
+        p.chain(self.unknowns().iter().map(|u| u.name().to_string())).collect()
     }
 
-    /// The nominal parameter values, in order.
+    /// The nominal values of the columns: the parameters' values, then 0 for each
+    /// initial-state unknown (so that the A-optimal scale `max(|p|, 1)` of an unknown is 1, in
+    /// its own unit: an error of 1 cm in the depth offset weighs the same at any depth).
     pub fn nominal(&self) -> Vec<f64> {
-        self.params.iter().map(|p| p.get(&self.vehicle, &self.hydro)).collect()
-    }
-
-    /// The noise model.
-    pub fn noise(&self) -> &NoiseModel {
-        &self.noise
+        let p = self.params.iter().map(|p| p.get(&self.vehicle, &self.hydro));
+        p.chain(self.unknowns().iter().map(|_| 0.0)).collect()
     }
 
     /// The sample interval [s].
@@ -262,19 +333,24 @@ impl<I: Integrator> Experiment<I> {
         Ok(())
     }
 
-    /// The checkpoint at t = 0: state `y0`, fills `fills0`, zero sensitivity and information.
-    pub fn start(&self, y0: &SVector<f64, 6>, fills0: (f64, f64)) -> Checkpoint {
-        let p = self.params.len();
-        Checkpoint {
+    /// The checkpoint at t = 0 with fills `fills0`, zero information and the initial state
+    /// as the experiment defines it ([`InitialState`]): `y0` itself (known, estimate: `y0`
+    /// is then the point at which the unknowns are evaluated) or, for a trim start, `y0`'s x
+    /// and z with the steady glide of `fills0` for the nominal parameters; `S(0)` accordingly.
+    pub fn start(&self, y0: &SVector<f64, 6>, fills0: (f64, f64)) -> Result<Checkpoint, SensitivityError> {
+        let p = self.columns();
+        let glider = TwinEngineGlider { vehicle: self.vehicle, engines: self.engines, hydro: self.hydro };
+        let (y, s0) = initial_sensitivity(self.initial, &glider, &self.params, &self.unknowns(), y0, fills0)?;
+        Ok(Checkpoint {
             t: 0.0,
-            state: (*y0).into(),
-            sens: DMatrix::zeros(6, p),
+            state: y.into(),
+            sens: s0,
             fills: fills0,
             info: DMatrix::zeros(p, p),
             samples: 0,
-            max_abs_alpha: y0[5].atan2(y0[4]).abs(),
-            depth_range: (y0[1], y0[1]),
-        }
+            max_abs_alpha: y[5].atan2(y[4]).abs(),
+            depth_range: (y[1], y[1]),
+        })
     }
 
     /// Evaluates `stages` (the first starting at `cp.t`) until `t_end` from the checkpoint,
@@ -295,7 +371,7 @@ impl<I: Integrator> Experiment<I> {
         t_end: f64,
     ) -> Result<FisherInfo, SensitivityError> {
         self.check_samples(t_end)?;
-        let cp = self.advance(&self.start(y0, fills0), schedule.stages(), t_end)?;
+        let cp = self.advance(&self.start(y0, fills0)?, schedule.stages(), t_end)?;
         Ok(FisherInfo::new(self.names(), self.nominal(), cp.info, cp.samples))
     }
 
@@ -310,7 +386,7 @@ impl<I: Integrator> Experiment<I> {
         times: &[f64],
     ) -> Result<Vec<SensitivitySample>, SensitivityError> {
         let fills = FillTrajectory::new(schedule, fills0, t_end)?;
-        let (_, hist) = propagate::advance(self, &self.start(y0, fills0), &fills, Some(times))?;
+        let (_, hist) = propagate::advance(self, &self.start(y0, fills0)?, &fills, Some(times))?;
         Ok(hist)
     }
 }

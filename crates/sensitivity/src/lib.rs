@@ -23,6 +23,7 @@ mod criteria;
 mod error;
 mod experiment;
 mod fisher;
+mod initial;
 mod noise;
 mod propagate;
 
@@ -31,5 +32,7 @@ pub use error::SensitivityError;
 pub use experiment::{Checkpoint, Experiment, MAX_SAMPLES, SensitivityMethod, SensitivitySample};
 pub use fisher::FisherInfo;
 pub use glider_model::Parameter;
-pub use noise::NoiseModel;
+pub use glider_model::{Output, OutputSet};
+pub use initial::{InitialState, InitialUnknown};
+pub use noise::{NoiseModel, Sensors};
 pub use propagate::{BaseFills, DirectionalInfo, information_directional};

@@ -1,5 +1,7 @@
-//! The measurement-noise model: white Gaussian noise on (Omega2, v1, v3), diagonal covariance.
+//! The measurement-noise model: white Gaussian noise on the sampled outputs, diagonal
+//! covariance ([`NoiseModel`] for the report's (Omega2, v1, v3), [`Sensors`] for any outputs).
 use crate::SensitivityError;
+use glider_model::OutputSet;
 
 /// Standard deviations of the measurement noise of the outputs `(Omega2, v1, v3)`
 /// [rad/s, m/s, m/s]. The default (1e-3, 5e-3, 5e-3) is an assumption: the report gives none.
@@ -37,5 +39,65 @@ impl NoiseModel {
     /// The inverse variances, the diagonal of R^-1.
     pub fn weights(&self) -> [f64; 3] {
         self.sigma.map(|s| 1.0 / (s * s))
+    }
+}
+
+/// The sensors of an experiment: which outputs are sampled ([`OutputSet`]) and the standard
+/// deviation of the white Gaussian noise on each, in the outputs' units (rad/s, m/s, rad, m).
+/// The default is the report's `omega2, v1, v3` with [`NoiseModel::default`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sensors {
+    outputs: OutputSet,
+    sigma: Vec<f64>,
+}
+
+impl Default for Sensors {
+    fn default() -> Self {
+        NoiseModel::default().into()
+    }
+}
+
+impl From<NoiseModel> for Sensors {
+    /// The report's outputs `omega2, v1, v3` with these standard deviations.
+    fn from(n: NoiseModel) -> Self {
+        Self { outputs: OutputSet::default(), sigma: n.sigma().to_vec() }
+    }
+}
+
+impl Sensors {
+    /// The outputs `outputs` with one standard deviation each (positive and finite).
+    pub fn new(outputs: OutputSet, sigma: &[f64]) -> Result<Self, SensitivityError> {
+        if sigma.len() != outputs.outputs().len() {
+            return Err(SensitivityError::Invalid {
+                field: "noise",
+                value: format!("{} values", sigma.len()),
+                reason: format!("give one standard deviation per output ({outputs}: {})", outputs.outputs().len()),
+            });
+        }
+        for (o, &s) in outputs.outputs().iter().zip(sigma) {
+            if !(s.is_finite() && s > 0.0) {
+                return Err(SensitivityError::Invalid {
+                    field: "noise",
+                    value: format!("{o} = {s}"),
+                    reason: format!("standard deviations must be positive and finite (in {})", o.unit()),
+                });
+            }
+        }
+        Ok(Self { outputs, sigma: sigma.to_vec() })
+    }
+
+    /// The outputs.
+    pub fn outputs(&self) -> &OutputSet {
+        &self.outputs
+    }
+
+    /// The standard deviations, one per output.
+    pub fn sigma(&self) -> &[f64] {
+        &self.sigma
+    }
+
+    /// The inverse variances, the diagonal of R^-1.
+    pub fn weights(&self) -> Vec<f64> {
+        self.sigma.iter().map(|s| 1.0 / (s * s)).collect()
     }
 }

@@ -9,7 +9,9 @@ use crate::{Checkpoint, Experiment, MAX_SAMPLES, SensitivityError, SensitivitySa
 use ballast_actuator::FillTrajectory;
 use glider_model::integrate::{Integrator, OdeSystem};
 use glider_model::twin::FillSource;
-use glider_model::{HydroForces, HydroPartials, Parameter, QuadraticHydro, Scalar, TwinEngineGlider};
+use glider_model::{
+    HydroForces, HydroPartials, ObservationModel, OutputSet, Parameter, QuadraticHydro, Scalar, TwinEngineGlider,
+};
 use nalgebra::{Const, DMatrix, SVector};
 use num_dual::{Derivative, Dual64, DualVec};
 
@@ -135,7 +137,7 @@ where
 {
     let a = (t0, state, sens, start_alpha, start_depth, fills, history);
     // The flat state holds 6 values and 6 N derivative parts: D = 6 (N + 1).
-    match exp.params().len() {
+    match exp.columns() {
         1 => run_n::<B, 1, 12, F, I>(exp, a),
         2 => run_n::<B, 2, 18, F, I>(exp, a),
         3 => run_n::<B, 3, 24, F, I>(exp, a),
@@ -160,7 +162,7 @@ where
 {
     let (t0, state, sens, start_alpha, start_depth, fills, history) = args;
     let params = exp.params();
-    let p = params.len();
+    let p = exp.columns();
     let zero = B::from(0.0);
     // The state carries its sensitivities from the checkpoint.
     let y0 = SVector::<B, D>::from_fn(|k, _| {
@@ -175,7 +177,8 @@ where
     let (times, obs) = observation_times(exp, t0, t_end, history)?;
     let mut acc = Accumulator {
         obs: &obs,
-        weights: exp.noise().weights(),
+        outputs: exp.sensors().outputs(),
+        weights: exp.sensors().weights(),
         p,
         info: vec![zero; p * p],
         samples: 0,
@@ -225,7 +228,8 @@ where
 /// constraint monitors.
 struct Accumulator<'a, B> {
     obs: &'a [Obs],
-    weights: [f64; 3],
+    outputs: &'a OutputSet,
+    weights: Vec<f64>,
     p: usize,
     info: Vec<B>,
     samples: usize,
@@ -245,10 +249,17 @@ impl<B: Scalar> Accumulator<'_, B> {
         if !(o.sample || o.history.is_some()) {
             return;
         }
-        let row = |i: usize| &y.as_slice()[i * (N + 1) + 1..i * (N + 1) + 1 + p];
-        let rows = [row(3), row(4), row(5)];
+        // Output sensitivities (dh/dy) S, one row per output.
+        let x: [B; 6] = std::array::from_fn(|i| y[i * (N + 1)]);
+        let zero = B::from(0.0);
+        let rows: Vec<Vec<B>> = (0..self.outputs.len())
+            .map(|r| {
+                let g = self.outputs.gradient(r, &x);
+                (0..p).map(|a| (0..6).fold(zero, |acc, i| acc + g[i] * y[i * (N + 1) + 1 + a])).collect()
+            })
+            .collect();
         if o.sample {
-            for (r, wr) in rows.iter().zip(self.weights) {
+            for (r, &wr) in rows.iter().zip(&self.weights) {
                 for a in 0..p {
                     let ra = r[a] * wr;
                     for b in a..p {
@@ -262,7 +273,8 @@ impl<B: Scalar> Accumulator<'_, B> {
             self.history[i] = Some(SensitivitySample {
                 t,
                 state: std::array::from_fn(value),
-                sens: DMatrix::from_fn(3, p, |r, c| rows[r][c].value()),
+                outputs: (0..self.outputs.len()).map(|r| self.outputs.value(r, &x).value()).collect(),
+                sens: DMatrix::from_fn(rows.len(), p, |r, c| rows[r][c].value()),
             });
         }
     }
@@ -351,7 +363,7 @@ pub(crate) fn advance<I: Integrator>(
     fills: &FillTrajectory,
     history: Option<&[f64]>,
 ) -> Result<(Checkpoint, Vec<SensitivitySample>), SensitivityError> {
-    let p = exp.params().len();
+    let p = exp.columns();
     let sens: Vec<f64> = (0..6).flat_map(|i| (0..p).map(move |j| (i, j))).map(|(i, j)| cp.sens[(i, j)]).collect();
     let r = run(exp, cp.t, &cp.state, &sens, cp.max_abs_alpha, cp.depth_range, fills, history)?;
     let next = Checkpoint {
@@ -367,8 +379,9 @@ pub(crate) fn advance<I: Integrator>(
     Ok((next, r.history))
 }
 
-/// The information of a run from the state `y0` at t = 0 along fills that carry a derivative
-/// with respect to one design direction, and the derivative of the information along it.
+/// The information of a run from the state `y0` at t = 0 (as [`Experiment::start`] defines
+/// it) along fills that carry a derivative with respect to one design direction, and the
+/// derivative of the information along it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DirectionalInfo {
     /// The information F.
@@ -391,11 +404,13 @@ pub fn information_directional<F: BaseFills<Dual64>, I: Integrator>(
     fills: &F,
 ) -> Result<DirectionalInfo, SensitivityError> {
     exp.check_samples(fills.end())?;
-    let p = exp.params().len();
-    let state: [Dual64; 6] = std::array::from_fn(|i| Dual64::from(y0[i]));
-    let sens = vec![Dual64::from(0.0); 6 * p];
-    let alpha = y0[5].atan2(y0[4]).abs();
-    let r = run(exp, 0.0, &state, &sens, alpha, (y0[1], y0[1]), fills, None)?;
+    let p = exp.columns();
+    // The initial state depends on the parameters, not on the design direction.
+    let (fore, aft) = fills.fills_at(0.0);
+    let cp = exp.start(y0, (fore.re, aft.re))?;
+    let state: [Dual64; 6] = std::array::from_fn(|i| Dual64::from(cp.state[i]));
+    let sens: Vec<Dual64> = (0..6 * p).map(|k| Dual64::from(cp.sens[(k / p, k % p)])).collect();
+    let r = run(exp, 0.0, &state, &sens, cp.max_abs_alpha, cp.depth_range, fills, None)?;
     Ok(DirectionalInfo {
         info: DMatrix::from_fn(p, p, |a, b| r.info[a * p + b].re),
         d_info: DMatrix::from_fn(p, p, |a, b| r.info[a * p + b].eps),

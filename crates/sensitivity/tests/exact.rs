@@ -174,7 +174,7 @@ fn information_is_additive_over_stages_from_checkpoints() {
     let (exp, sched, y0, f0) = report_experiment();
     let whole = exp.information(&sched, &y0, f0, 250.0).unwrap();
     let stages = sched.stages();
-    let mut cp = exp.start(&y0, f0);
+    let mut cp = exp.start(&y0, f0).unwrap();
     let mut parts = Vec::new();
     for k in 0..stages.len() {
         let end = stages.get(k + 1).map_or(250.0, |s| s.t_start);
