@@ -96,7 +96,7 @@ impl Measurements {
         let mut prev_t: Option<f64> = None;
         // Lines counted from the byte offsets (line feeds before the record), so that files
         // with CRLF endings are numbered as an editor shows them.
-        let mut lines = LineCounter { text: text.as_bytes(), offset: 0, line: 1 };
+        let mut lines = LineCounter::new(text.as_bytes());
         for rec in rdr.records() {
             let rec = rec.map_err(|e| {
                 let line = e.position().map_or(0, |p| lines.at(p.byte() as usize));
@@ -220,14 +220,19 @@ fn check_row(file: &str, line: usize, t: f64, y: &[f64; 3], prev: f64, first: bo
 }
 
 /// One-based line numbers of byte offsets, counted forward (offsets only increase).
-struct LineCounter<'a> {
+pub(crate) struct LineCounter<'a> {
     text: &'a [u8],
     offset: usize,
     line: usize,
 }
 
-impl LineCounter<'_> {
-    fn at(&mut self, byte: usize) -> usize {
+impl<'a> LineCounter<'a> {
+    /// A counter at the start of `text` (line 1).
+    pub(crate) fn new(text: &'a [u8]) -> Self {
+        Self { text, offset: 0, line: 1 }
+    }
+
+    pub(crate) fn at(&mut self, byte: usize) -> usize {
         // A record of a CRLF file can start at the line feed of the line before it.
         let mut byte = byte.min(self.text.len());
         while byte < self.text.len() && matches!(self.text[byte], b'\r' | b'\n') {
@@ -241,11 +246,11 @@ impl LineCounter<'_> {
     }
 }
 
-fn line_error(file: &str, line: usize, message: &str) -> IdentError {
+pub(crate) fn line_error(file: &str, line: usize, message: &str) -> IdentError {
     IdentError::Line { file: file.to_string(), line, message: message.to_string() }
 }
 
-fn csv_message(e: &csv::Error) -> String {
+pub(crate) fn csv_message(e: &csv::Error) -> String {
     match e.kind() {
         csv::ErrorKind::UnequalLengths { expected_len, len, .. } => {
             format!("{len} fields, expected {expected_len} (as many as the header)")

@@ -95,12 +95,12 @@ pub struct Identification {
     pub std_error_corrected: Vec<f64>,
     /// What the residuals are: the outputs `omega2, v1, v3` (output error) or the equations
     /// `lift, drag, moment` (equation error).
-    pub residual_names: [&'static str; 3],
+    pub residual_names: Vec<String>,
     /// RMS of the residuals, per entry of `residual_names` [rad/s, m/s, m/s] or [N, N, N m].
-    pub residual_rms: [f64; 3],
+    pub residual_rms: Vec<f64>,
     /// Estimated noise standard deviations, per entry of `residual_names` (output error: the
     /// maximum-likelihood `sqrt(R_jj)`; equation error: `s_j = |r_j| / sqrt(N - 2)`).
-    pub noise_sd: [f64; 3],
+    pub noise_sd: Vec<f64>,
     /// Number of samples used.
     pub samples: usize,
     /// Gauss-Newton iterations (1 for the linear equation-error solve).

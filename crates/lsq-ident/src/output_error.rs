@@ -22,21 +22,23 @@
 //! Standard errors at the estimate: conventional `sqrt(diag M^-1)`, `M = sum_i S_i^T R^-1 S_i`
 //! (the Cramer-Rao bound at the estimated R), and the colored-residual sandwich
 //! ([`crate::colored_covariance_output_error`]).
-use crate::std_errors::{colored_covariance_output_error, sqrt_diag};
-use crate::{IdentError, IdentProblem, Identification, LagWindow, LeastSquares, Measurements};
+use crate::std_errors::{colored_middle, sqrt_diag};
+use crate::{IdentError, IdentProblem, Identification, LagWindow, LeastSquares, Measurements, ObservedData};
 use glider_model::Parameter;
 use glider_model::integrate::Dop853;
 use nalgebra::{DMatrix, DVector};
-use sensitivity::{Experiment, NoiseModel};
+use sensitivity::{Experiment, InitialState, InitialUnknown, NoiseModel, Sensors};
 
 /// The noise covariance R of the cost.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub enum NoiseWeighting {
     /// Estimated from the residuals (maximum likelihood with unknown R).
     #[default]
     Estimated,
-    /// Known standard deviations.
+    /// Known standard deviations of the report's outputs `omega2, v1, v3`.
     Fixed(NoiseModel),
+    /// Known standard deviations, one per output of the data, in its order.
+    Sigma(Vec<f64>),
 }
 
 /// The output-error method and its settings.
@@ -58,6 +60,13 @@ pub struct OutputError {
     pub noise: NoiseWeighting,
     /// Lags of the colored-residual correction.
     pub lags: LagWindow,
+    /// How the state at t = 0 is defined (the problem's `y0` is the known state, or the
+    /// starting point of the estimated initial unknowns; a trim start replaces its attitude
+    /// and speed by the steady glide of `fills0` at every iterate).
+    pub initial: InitialState,
+    /// Whether the depth at t = 0 (`y0`'s z) is known; otherwise, when depth is an output,
+    /// `depth0` is estimated per experiment.
+    pub depth0_known: bool,
 }
 
 impl Default for OutputError {
@@ -71,6 +80,7 @@ impl Default for OutputError {
     /// quadratically on noiseless data and with a contraction of about 1e-2 per iteration on
     /// noisy data, so a last step below 1e-6 leaves an optimisation error near 1e-8 of
     /// max(|K|, 1), far below the statistical spread (about 1e-2 of it for the default noise).
+    /// The initial state is known and the depth offset estimated (when depth is an output).
     fn default() -> Self {
         Self {
             parameters: Parameter::SIX.to_vec(),
@@ -81,35 +91,93 @@ impl Default for OutputError {
             cost_tol: 1e-12,
             noise: NoiseWeighting::Estimated,
             lags: LagWindow::Auto,
+            initial: InitialState::Known,
+            depth0_known: false,
         }
     }
 }
 
-/// Outputs and sensitivities at the data times for one value of the parameters.
+/// Outputs and sensitivities at the data times for one value of the unknowns, all
+/// experiments in order.
 struct Eval {
-    resid: Vec<[f64; 3]>,
+    /// Residuals `z - y`, one vector of the outputs per sample.
+    resid: Vec<Vec<f64>>,
+    /// `dy/d(unknowns)` per sample (outputs x all unknowns).
     sens: Vec<DMatrix<f64>>,
 }
 
+/// The unknowns of a joint fit: the parameters, then each experiment's initial-state unknowns.
+struct Layout {
+    /// Per experiment: its unknowns and the index of the first in the vector of all.
+    blocks: Vec<(Vec<InitialUnknown>, usize)>,
+    total: usize,
+}
+
 impl OutputError {
-    /// Identifies the parameters from `data`, starting from the problem's values.
+    /// Identifies the parameters from the outputs `omega2, v1, v3` of `data`, starting from
+    /// the problem's values.
     pub fn identify<S: LeastSquares>(
         &self,
         problem: &IdentProblem,
         data: &Measurements,
         solver: &S,
     ) -> Result<Identification, IdentError> {
-        data.check_span(problem.t_end)?;
+        self.identify_observed(&[(problem.clone(), ObservedData::from(data))], solver)
+    }
+
+    /// Identifies the parameters jointly from several experiments (each its problem and its
+    /// data, all with the same outputs), starting from the first problem's values of the
+    /// parameters and each problem's `y0` for its initial-state unknowns. The estimates are
+    /// the parameters, then each experiment's unknowns (`depth0`, `omega2_0`, `v1_0`, `v3_0`,
+    /// `theta_0`; suffixed `[k]` for experiment k when there are several).
+    pub fn identify_observed<S: LeastSquares>(
+        &self,
+        experiments: &[(IdentProblem, ObservedData)],
+        solver: &S,
+    ) -> Result<Identification, IdentError> {
+        let Some((first, first_data)) = experiments.first() else {
+            return Err(IdentError::Invalid {
+                field: "experiments",
+                value: "0".into(),
+                reason: "give at least one".into(),
+            });
+        };
+        let outputs = first_data.outputs.clone();
+        for (p, d) in experiments {
+            d.check_span(p.t_end)?;
+            if d.outputs != outputs {
+                return Err(IdentError::Invalid {
+                    field: "outputs",
+                    value: format!("{} has {}", d.source, d.outputs),
+                    reason: format!("every experiment of a joint fit must measure the same outputs ({outputs})"),
+                });
+            }
+        }
+        let m = outputs.outputs().len();
+        if let NoiseWeighting::Sigma(s) = &self.noise {
+            Sensors::new(outputs.clone(), s)?;
+        }
+        if matches!(self.noise, NoiseWeighting::Fixed(_)) && !outputs.is_report() {
+            return Err(IdentError::Invalid {
+                field: "noise",
+                value: "three values for omega2, v1, v3".into(),
+                reason: format!("the data measure {outputs}: give one standard deviation per output"),
+            });
+        }
         let params = &self.parameters;
-        let names: Vec<String> = params.iter().map(|p| p.name().to_string()).collect();
+        let layout = self.layout(experiments, &outputs)?;
+        let names = self.names(&layout, experiments.len());
         let name_refs: Vec<&str> = names.iter().map(String::as_str).collect();
-        let np = params.len();
-        let n = data.len();
-        if 3 * n < np {
+        let n: usize = experiments.iter().map(|(_, d)| d.len()).sum();
+        if m * n < layout.total {
             return Err(IdentError::Invalid {
                 field: "samples",
                 value: n.to_string(),
-                reason: format!("{np} parameters need at least {} samples", np.div_ceil(3)),
+                reason: format!(
+                    "{} unknowns need at least {} samples of {m} outputs",
+                    layout.total,
+                    layout.total.div_ceil(m)
+                ),
             });
         }
         // Far from the optimum the steps need no 1e-10 accuracy: iterate at a tolerance 1e3
@@ -121,10 +189,14 @@ impl OutputError {
             Dop853::new((self.rtol * 1e3).min(1e-7).max(self.rtol), (self.atol * 1e3).min(1e-9).max(self.atol))?;
         let mut fine_mode = coarse == fine;
         let mut integrator = if fine_mode { fine } else { coarse };
-        let mut k: Vec<f64> = params.iter().map(|p| p.get(&problem.vehicle, &problem.hydro)).collect();
+        let mut k: Vec<f64> = params.iter().map(|p| p.get(&first.vehicle, &first.hydro)).collect();
+        for ((problem, _), (unknowns, _)) in experiments.iter().zip(&layout.blocks) {
+            k.extend(unknowns.iter().map(|u| problem.y0[u.state_index()]));
+        }
+        debug_assert_eq!(k.len(), layout.total);
         let scale: Vec<f64> = k.iter().map(|v| v.abs().max(1.0)).collect();
-        let floor = noise_floor(data);
-        let mut ev = self.evaluate(problem, data, &k, &integrator)?;
+        let floor = noise_floor(experiments, m);
+        let mut ev = self.evaluate(experiments, &layout, &k, &integrator)?;
         let mut r = self.covariance(&ev.resid, &floor);
         let mut cost = cost_of(&ev.resid, &r);
         let (mut lambda, mut iterations, mut converged) = (0.0_f64, 0usize, false);
@@ -135,7 +207,7 @@ impl OutputError {
             loop {
                 let step = damped_step(solver, &a, &b, &d, lambda, &name_refs)?;
                 let trial: Vec<f64> = k.iter().zip(step.iter()).map(|(x, s)| x + s).collect();
-                let next = self.evaluate(problem, data, &trial, &integrator).ok();
+                let next = self.evaluate(experiments, &layout, &trial, &integrator).ok();
                 let trial_cost = next.as_ref().map_or(f64::INFINITY, |e| cost_of(&e.resid, &r));
                 let rel_step = step.iter().zip(&scale).map(|(s, c)| (s / c).abs()).fold(0.0, f64::max);
                 // A Gauss-Newton step below the step tolerance changes the cost by less than its
@@ -154,7 +226,7 @@ impl OutputError {
                         if rel_step < 1e-3 {
                             fine_mode = true;
                             integrator = fine;
-                            ev = self.evaluate(problem, data, &k, &integrator)?;
+                            ev = self.evaluate(experiments, &layout, &k, &integrator)?;
                             r = self.covariance(&ev.resid, &floor);
                             cost = cost_of(&ev.resid, &r);
                         }
@@ -174,7 +246,7 @@ impl OutputError {
         }
         if !fine_mode {
             // Stopped before reaching the full tolerance: the statistics use it all the same.
-            ev = self.evaluate(problem, data, &k, &fine)?;
+            ev = self.evaluate(experiments, &layout, &k, &fine)?;
             r = self.covariance(&ev.resid, &floor);
             cost = cost_of(&ev.resid, &r);
         }
@@ -182,22 +254,33 @@ impl OutputError {
         let (a, _) = weighted_system(&ev, &r);
         let sol = solver.solve(&a, &DVector::zeros(a.nrows()), &name_refs)?;
         let m_inv = sol.cov_unscaled;
-        let rinv: [f64; 3] = std::array::from_fn(|j| 1.0 / r[j]);
+        let rinv: Vec<f64> = r.iter().map(|x| 1.0 / x).collect();
         let weighted: Vec<DMatrix<f64>> =
-            ev.sens.iter().map(|s| DMatrix::from_fn(3, np, |row, c| s[(row, c)] * rinv[row])).collect();
-        let lags = self.lags.lags(n);
-        let corrected = colored_covariance_output_error(&weighted, &ev.resid, &m_inv, lags);
-        let rms: [f64; 3] =
-            std::array::from_fn(|j| (ev.resid.iter().map(|v| v[j] * v[j]).sum::<f64>() / n as f64).sqrt());
+            ev.sens.iter().map(|s| DMatrix::from_fn(m, layout.total, |row, c| s[(row, c)] * rinv[row])).collect();
+        // The residuals' autocorrelation within each experiment (never across two).
+        let mut middle = DMatrix::zeros(layout.total, layout.total);
+        let mut offset = 0;
+        let mut lags = 0;
+        for (_, d) in experiments {
+            let l = self.lags.lags(d.len());
+            lags = lags.max(l);
+            let resid: Vec<DVector<f64>> =
+                ev.resid[offset..offset + d.len()].iter().map(|v| DVector::from_column_slice(v)).collect();
+            middle += colored_middle(&weighted[offset..offset + d.len()], &resid, l);
+            offset += d.len();
+        }
+        let corrected = &m_inv * middle * &m_inv;
+        let rms: Vec<f64> =
+            (0..m).map(|j| (ev.resid.iter().map(|v| v[j] * v[j]).sum::<f64>() / n as f64).sqrt()).collect();
         Ok(Identification {
             method: "output-error",
             names,
             estimate: k,
             std_error: sqrt_diag(&m_inv),
             std_error_corrected: sqrt_diag(&corrected),
-            residual_names: ["omega2", "v1", "v3"],
+            residual_names: outputs.names().iter().map(|s| s.to_string()).collect(),
             residual_rms: rms,
-            noise_sd: r.map(f64::sqrt),
+            noise_sd: r.iter().map(|x| x.sqrt()).collect(),
             samples: n,
             iterations,
             converged,
@@ -206,59 +289,128 @@ impl OutputError {
         })
     }
 
-    /// Residuals and sensitivities at the parameter values `k`.
-    fn evaluate(
+    /// The experiment that evaluates one problem's outputs and sensitivities.
+    fn experiment(
         &self,
         problem: &IdentProblem,
-        data: &Measurements,
+        outputs: &glider_model::OutputSet,
+        integrator: &Dop853,
+    ) -> Result<Experiment<Dop853>, IdentError> {
+        let sensors = Sensors::new(outputs.clone(), &vec![1.0; outputs.outputs().len()])?;
+        // No information is accumulated (sample interval beyond the end): only the history.
+        Ok(Experiment::new(problem.vehicle, problem.hydro, problem.engines)
+            .with_parameters(&self.parameters)?
+            .with_sensors(sensors)?
+            .with_initial_state(self.initial)?
+            .with_depth0_known(self.depth0_known)
+            .with_sample_interval(2.0 * problem.t_end)?
+            .with_integrator(*integrator))
+    }
+
+    fn layout(
+        &self,
+        experiments: &[(IdentProblem, ObservedData)],
+        outputs: &glider_model::OutputSet,
+    ) -> Result<Layout, IdentError> {
+        let mut total = self.parameters.len();
+        let mut blocks = Vec::new();
+        for (p, _) in experiments {
+            let unknowns = self.experiment(p, outputs, &Dop853::new(self.rtol, self.atol)?)?.unknowns();
+            blocks.push((unknowns.clone(), total));
+            total += unknowns.len();
+        }
+        Ok(Layout { blocks, total })
+    }
+
+    fn names(&self, layout: &Layout, count: usize) -> Vec<String> {
+        let mut names: Vec<String> = self.parameters.iter().map(|p| p.name().to_string()).collect();
+        for (e, (unknowns, _)) in layout.blocks.iter().enumerate() {
+            names.extend(
+                unknowns.iter().map(
+                    |u| {
+                        if count > 1 { format!("{}[{}]", u.name(), e + 1) } else { u.name().to_string() }
+                    },
+                ),
+            );
+        }
+        names
+    }
+
+    /// Residuals and sensitivities at the unknowns `k`.
+    fn evaluate(
+        &self,
+        experiments: &[(IdentProblem, ObservedData)],
+        layout: &Layout,
         k: &[f64],
         integrator: &Dop853,
     ) -> Result<Eval, IdentError> {
-        let (mut vehicle, mut hydro) = (problem.vehicle, problem.hydro);
-        for (p, &x) in self.parameters.iter().zip(k) {
-            *p.slot(&mut vehicle, &mut hydro) = x;
+        let np = self.parameters.len();
+        let mut ev = Eval { resid: Vec::new(), sens: Vec::new() };
+        for ((problem, data), (unknowns, at)) in experiments.iter().zip(&layout.blocks) {
+            let (mut vehicle, mut hydro) = (problem.vehicle, problem.hydro);
+            for (p, &x) in self.parameters.iter().zip(k) {
+                *p.slot(&mut vehicle, &mut hydro) = x;
+            }
+            let mut y0 = problem.y0;
+            for (j, u) in unknowns.iter().enumerate() {
+                y0[u.state_index()] = k[at + j];
+            }
+            let p = IdentProblem { vehicle, hydro, ..problem.clone() };
+            let exp = self.experiment(&p, &data.outputs, integrator)?;
+            let hist = exp.history(&problem.schedule, &y0, problem.fills0, problem.t_end, &data.t)?;
+            for (h, z) in hist.into_iter().zip(&data.y) {
+                ev.resid.push(z.iter().zip(&h.outputs).map(|(z, y)| z - y).collect());
+                let mut s = DMatrix::zeros(z.len(), layout.total);
+                for r in 0..z.len() {
+                    for c in 0..np {
+                        s[(r, c)] = h.sens[(r, c)];
+                    }
+                    for j in 0..unknowns.len() {
+                        s[(r, at + j)] = h.sens[(r, np + j)];
+                    }
+                }
+                ev.sens.push(s);
+            }
         }
-        // No information is accumulated (sample interval beyond the end): only the history.
-        let exp = Experiment::new(vehicle, hydro, problem.engines)
-            .with_parameters(&self.parameters)?
-            .with_sample_interval(2.0 * problem.t_end)?
-            .with_integrator(*integrator);
-        let hist = exp.history(&problem.schedule, &problem.y0, problem.fills0, problem.t_end, &data.t)?;
-        let resid = hist.iter().zip(&data.y).map(|(h, z)| [z[0] - h.state[3], z[1] - h.state[4], z[2] - h.state[5]]);
-        Ok(Eval { resid: resid.collect(), sens: hist.into_iter().map(|h| h.sens).collect() })
+        Ok(ev)
     }
 
     /// The diagonal of R: fixed, or the mean squared residuals (not below `floor`).
-    fn covariance(&self, resid: &[[f64; 3]], floor: &[f64; 3]) -> [f64; 3] {
-        match self.noise {
-            NoiseWeighting::Fixed(m) => m.sigma().map(|s| s * s),
-            NoiseWeighting::Estimated => std::array::from_fn(|j| {
-                (resid.iter().map(|v| v[j] * v[j]).sum::<f64>() / resid.len() as f64).max(floor[j])
-            }),
+    fn covariance(&self, resid: &[Vec<f64>], floor: &[f64]) -> Vec<f64> {
+        match &self.noise {
+            NoiseWeighting::Fixed(m) => m.sigma().map(|s| s * s).to_vec(),
+            NoiseWeighting::Sigma(s) => s.iter().map(|s| s * s).collect(),
+            NoiseWeighting::Estimated => (0..floor.len())
+                .map(|j| (resid.iter().map(|v| v[j] * v[j]).sum::<f64>() / resid.len() as f64).max(floor[j]))
+                .collect(),
         }
     }
 }
 
 /// Smallest variance an estimated R may take: (1e-14 rms(z_j))^2, so that noiseless data keep
 /// finite weights with the outputs' relative scales.
-fn noise_floor(data: &Measurements) -> [f64; 3] {
-    std::array::from_fn(|j| {
-        let ms = data.y.iter().map(|y| y[j] * y[j]).sum::<f64>() / data.len() as f64;
-        (1e-28 * ms).max(f64::MIN_POSITIVE)
-    })
+fn noise_floor(experiments: &[(IdentProblem, ObservedData)], m: usize) -> Vec<f64> {
+    let n: usize = experiments.iter().map(|(_, d)| d.len()).sum();
+    (0..m)
+        .map(|j| {
+            let ms = experiments.iter().flat_map(|(_, d)| d.y.iter().map(move |y| y[j] * y[j])).sum::<f64>() / n as f64;
+            (1e-28 * ms).max(f64::MIN_POSITIVE)
+        })
+        .collect()
 }
 
-fn cost_of(resid: &[[f64; 3]], r: &[f64; 3]) -> f64 {
-    0.5 * resid.iter().map(|v| (0..3).map(|j| v[j] * v[j] / r[j]).sum::<f64>()).sum::<f64>()
+fn cost_of(resid: &[Vec<f64>], r: &[f64]) -> f64 {
+    0.5 * resid.iter().map(|v| v.iter().zip(r).map(|(x, r)| x * x / r).sum::<f64>()).sum::<f64>()
 }
 
-/// `A = R^-1/2 S` (3N x P) and `b = R^-1/2 v`.
-fn weighted_system(ev: &Eval, r: &[f64; 3]) -> (DMatrix<f64>, DVector<f64>) {
+/// `A = R^-1/2 S` (m N x P) and `b = R^-1/2 v`.
+fn weighted_system(ev: &Eval, r: &[f64]) -> (DMatrix<f64>, DVector<f64>) {
+    let m = r.len();
     let n = ev.resid.len();
     let np = ev.sens[0].ncols();
-    let w: [f64; 3] = r.map(|x| 1.0 / x.sqrt());
-    let a = DMatrix::from_fn(3 * n, np, |row, c| ev.sens[row / 3][(row % 3, c)] * w[row % 3]);
-    let b = DVector::from_fn(3 * n, |row, _| ev.resid[row / 3][row % 3] * w[row % 3]);
+    let w: Vec<f64> = r.iter().map(|x| 1.0 / x.sqrt()).collect();
+    let a = DMatrix::from_fn(m * n, np, |row, c| ev.sens[row / m][(row % m, c)] * w[row % m]);
+    let b = DVector::from_fn(m * n, |row, _| ev.resid[row / m][row % m] * w[row % m]);
     (a, b)
 }
 

@@ -45,7 +45,7 @@ impl LagWindow {
 }
 
 /// The middle of the sandwich, `sum_(|k| <= L) w_k sum_i A_i^T R_vv(k) A_(i+k)` (P x P).
-fn middle(rows: &[DMatrix<f64>], resid: &[DVector<f64>], lags: usize) -> DMatrix<f64> {
+pub(crate) fn colored_middle(rows: &[DMatrix<f64>], resid: &[DVector<f64>], lags: usize) -> DMatrix<f64> {
     let n = rows.len();
     assert_eq!(n, resid.len(), "one residual per row block");
     let p = rows.first().map_or(0, |r| r.ncols());
@@ -81,7 +81,7 @@ pub fn colored_covariance_equation_error(
 ) -> DMatrix<f64> {
     let rows: Vec<DMatrix<f64>> = (0..x.nrows()).map(|i| x.rows(i, 1).into_owned()).collect();
     let resid: Vec<DVector<f64>> = v.iter().map(|&r| DVector::from_element(1, r)).collect();
-    xtx_inv * middle(&rows, &resid, lags) * xtx_inv
+    xtx_inv * colored_middle(&rows, &resid, lags) * xtx_inv
 }
 
 /// The corrected covariance of an output-error estimate: weighted sensitivities
@@ -93,7 +93,7 @@ pub fn colored_covariance_output_error(
     lags: usize,
 ) -> DMatrix<f64> {
     let resid: Vec<DVector<f64>> = v.iter().map(|r| DVector::from_row_slice(r)).collect();
-    m_inv * middle(a, &resid, lags) * m_inv
+    m_inv * colored_middle(a, &resid, lags) * m_inv
 }
 
 /// Square roots of a covariance's diagonal.

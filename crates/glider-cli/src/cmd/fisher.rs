@@ -1,11 +1,11 @@
 //! `glider fisher`: the Fisher information of an input schedule, its Cramer-Rao bounds and the
 //! A/D/E design criteria, from exact output sensitivities.
 use crate::common::{InitialGlide, ParamsArg, print_json};
+use crate::observe::{InitialArg, ObserveArgs, parse_parameters};
 use anyhow::{Context, Result, bail};
 use ballast_actuator::Schedule;
-use glider_model::Parameter;
 use glider_model::integrate::Dop853;
-use sensitivity::{AOptimal, DOptimal, DesignCriterion, EOptimal, Experiment, NoiseModel};
+use sensitivity::{AOptimal, DOptimal, DesignCriterion, EOptimal, Experiment};
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -14,8 +14,12 @@ use std::path::PathBuf;
 #[command(
     allow_negative_numbers = true,
     after_help = "Example:\n  glider fisher --params params/report-glider.toml --schedule examples/pulses.csv --duration 250 --json\n\n\
-The outputs (Omega2, v1, v3) are sampled at t = dt, 2 dt, ..., T with white Gaussian noise of\n\
-the given standard deviations. The A-optimal cost is sum_i (F^-1)_ii / max(|p_i|, 1)^2."
+The outputs (default Omega2, v1, v3; any of --outputs) are sampled at t = dt, 2 dt, ..., T with\n\
+white Gaussian noise of the given standard deviations. The A-optimal cost is\n\
+sum_i (F^-1)_ii / max(|p_i|, 1)^2 over the parameters and the initial-state unknowns (depth0,\n\
+omega2_0, ...: scale 1 in their units). From a real experiment's sensors:\n  \
+glider fisher --schedule examples/pulses.csv --duration 250 --outputs theta,depth,speed \\\n    \
+--noise 2e-3,0.02,0.01 --initial-state trim --json"
 )]
 pub struct Args {
     #[command(flatten)]
@@ -29,13 +33,25 @@ pub struct Args {
     /// Interval between samples [s].
     #[arg(long, value_name = "DT", default_value_t = 1.0)]
     sample_interval: f64,
-    /// Noise standard deviations of Omega2 [rad/s], v1 and v3 [m/s].
-    #[arg(long, value_name = "S1,S2,S3", default_value = "1e-3,5e-3,5e-3", allow_hyphen_values = true)]
-    noise: String,
+    /// Noise standard deviations, one per output of --outputs, in its units (default for
+    /// omega2,v1,v3: 1e-3,5e-3,5e-3 in rad/s, m/s, m/s; required for other outputs).
+    #[arg(long, value_name = "S1,S2,...", allow_hyphen_values = true)]
+    noise: Option<String>,
+    #[command(flatten)]
+    observe: ObserveArgs,
+    /// How the state at t = 0 is defined: known (the steady glide of --glide-angle-deg/--speed
+    /// or of --initial-fills, independent of the parameters), trim (the steady glide of those
+    /// fills for the current parameters) or estimate (Omega2, v1, v3, theta at t = 0 unknown).
+    #[arg(long, value_enum, default_value_t = InitialArg::Known)]
+    initial_state: InitialArg,
+    /// Initial fore and aft fills [kg]: the glider starts in their steady glide (instead of the
+    /// one of --glide-angle-deg/--speed).
+    #[arg(long, value_name = "F,A", allow_hyphen_values = true)]
+    initial_fills: Option<String>,
     /// Parameters to compute the information for (comma separated; any of k_l0, k_l, k_d0,
     /// k_d, k_m0, k_m, k_omega2, pitch_inertia, added_mass_axial, added_mass_normal,
     /// movable_mass, movable_mass_z, displaced_mass, hull_mass).
-    #[arg(long, value_name = "LIST", default_value = "k_l0,k_l,k_d0,k_d,k_m0,k_m")]
+    #[arg(long, alias = "estimate", value_name = "LIST", default_value = "k_l0,k_l,k_d0,k_d,k_m0,k_m")]
     parameters: String,
     #[command(flatten)]
     initial: InitialGlide,
@@ -59,22 +75,21 @@ pub fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>> {
 pub fn run(a: Args) -> Result<()> {
     let file = a.params.load()?;
     let engines = file.require_engines()?;
-    let (glide, fills0) = a.initial.solve(&file)?;
-    let fills0 = fills0.expect("engines present");
     let sched = Schedule::from_csv_path(&a.schedule, engines.capacity)?;
-    let noise = parse_list("--noise", &a.noise)?;
-    let [s1, s2, s3] = noise[..] else { bail!("--noise: expected three values (Omega2, v1, v3), got {}", noise.len()) };
-    let params: Vec<Parameter> =
-        a.parameters.split(',').map(|s| s.parse::<Parameter>().context("--parameters")).collect::<Result<_>>()?;
+    let sensors = a.observe.sensors(a.noise.as_deref())?;
+    let params = parse_parameters("--parameters", &a.parameters)?;
+    let (y0, fills0) = initial(&a, &file, &engines)?;
     let exp = Experiment::from_file(&file)?
         .with_parameters(&params)?
-        .with_noise(NoiseModel::new([s1, s2, s3])?)
+        .with_sensors(sensors.clone())?
+        .with_initial_state(a.initial_state.into())?
+        .with_depth0_known(a.observe.initial_depth.is_some())
         .with_sample_interval(a.sample_interval)?
         .with_integrator(Dop853::new(a.rtol, a.atol)?);
     if !(a.duration.is_finite() && a.duration > 0.0) {
         bail!("--duration {}: must be a positive time in s", a.duration);
     }
-    let fim = exp.information(&sched, &glide.twin_state(), fills0, a.duration)?;
+    let fim = exp.information(&sched, &y0, fills0, a.duration)?;
     let crb = fim.crb_sd()?;
     let (ca, cd, ce) = (AOptimal.cost(&fim)?, DOptimal.cost(&fim)?, EOptimal.cost(&fim)?);
     let names = exp.names();
@@ -88,7 +103,9 @@ pub fn run(a: Args) -> Result<()> {
             "criteria": { "a_optimal": ca, "d_optimal": cd, "e_optimal": ce },
             "samples": fim.samples,
             "sample_interval": a.sample_interval,
-            "noise": [s1, s2, s3],
+            "noise": sensors.sigma(),
+            "outputs": ObserveArgs::json(&sensors),
+            "initial_state": exp.initial_state().name(),
             "duration": a.duration,
         }));
     }
@@ -100,4 +117,31 @@ pub fn run(a: Args) -> Result<()> {
     }
     outln!("  A-optimal cost {ca:.6e}   D-optimal {cd:.6}   E-optimal {ce:.6e}")?;
     Ok(())
+}
+
+/// The state and fills at t = 0: the steady glide of --initial-fills (at the vehicle file's
+/// coefficients) or of --glide-angle-deg/--speed, at the depth of --initial-depth (or 0).
+pub fn initial(
+    a: &Args,
+    file: &glider_model::VehicleFile,
+    engines: &ballast_actuator::TwinEngines,
+) -> Result<(nalgebra::SVector<f64, 6>, (f64, f64))> {
+    let (mut y0, fills0) = match &a.initial_fills {
+        Some(text) => {
+            let v = parse_list("--initial-fills", text)?;
+            let [f, af] = v[..] else { bail!("--initial-fills: expected two values F,A [kg]") };
+            engines.check_fill("fore", f).context("--initial-fills")?;
+            engines.check_fill("aft", af).context("--initial-fills")?;
+            let glider =
+                glider_model::TwinEngineGlider { vehicle: file.vehicle, engines: *engines, hydro: file.hydrodynamics };
+            let trim = glider_model::trim::trim_at_fills(&glider, (f, af), &[]).context("--initial-fills")?;
+            (trim.state, (f, af))
+        }
+        None => {
+            let (glide, fills0) = a.initial.solve(file)?;
+            (glide.twin_state(), fills0.expect("engines present"))
+        }
+    };
+    y0[1] = a.observe.depth()?.unwrap_or(0.0);
+    Ok((y0, fills0))
 }

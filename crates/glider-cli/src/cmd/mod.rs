@@ -4,5 +4,6 @@ pub mod fisher;
 pub mod flight_fit;
 pub mod hull;
 pub mod identify;
+mod identify_oe;
 pub mod simulate;
 pub mod steady;
