@@ -96,9 +96,9 @@ pub struct Observation {
     pub sensors: Option<Sensors>,
     /// How the state at t = 0 is defined (the fills at t = 0 are the design's trim fills).
     pub initial: InitialState,
-    /// Whether the depth at t = 0 is known (otherwise `depth0` is estimated when depth is an
-    /// output).
-    pub depth0_known: bool,
+    /// The depth at t = 0 (m) when it is known; otherwise it is 0 and, when depth is an
+    /// output, its offset `depth0` is estimated.
+    pub initial_depth: Option<f64>,
     /// The estimated parameters; `None`: the six K's.
     pub parameters: Option<Vec<Parameter>>,
 }
@@ -113,6 +113,8 @@ pub(crate) struct Setup {
     pub exact: Experiment,
     pub criterion: Box<dyn DesignCriterion>,
     pub prior: DMatrix<f64>,
+    /// Depth at t = 0 (m).
+    pub depth0: f64,
 }
 
 impl Setup {
@@ -148,7 +150,7 @@ impl Setup {
             .with_noise(NoiseModel::new(e.noise)?)
             .with_sample_interval(e.sample_interval_s)?
             .with_monitor_interval(Some(cfg.constraints.monitor_interval_s))?
-            .with_depth0_known(obs.depth0_known);
+            .with_depth0_known(obs.initial_depth.is_some());
         if let Some(p) = &obs.parameters {
             base = base.with_parameters(p)?;
         }
@@ -164,11 +166,14 @@ impl Setup {
         let prior = DMatrix::from_fn(nominal.len(), nominal.len(), |i, j| {
             if i == j { 1.0 / (100.0 * nominal[i].abs().max(1.0)).powi(2) } else { 0.0 }
         });
-        Ok(Self { glide, trim, climb, capacity: engines.capacity, search, exact, criterion, prior })
+        let depth0 = obs.initial_depth.unwrap_or(0.0);
+        Ok(Self { glide, trim, climb, capacity: engines.capacity, search, exact, criterion, prior, depth0 })
     }
 
     pub(crate) fn y0(&self) -> SVector<f64, 6> {
-        self.glide.twin_state()
+        let mut y = self.glide.twin_state();
+        y[1] = self.depth0;
+        y
     }
 
     /// The ranking cost of a partial design (information plus the weak prior).

@@ -1,9 +1,10 @@
 //! `glider design`: the optimal input by dynamic programming over stages and gradient
 //! refinement, and the conventional yo-yo baseline over the same duration.
 use crate::common::{Outputs, ParamsArg, print_json};
+use crate::observe::{InitialArg, ObserveArgs, parse_parameters};
 use anyhow::Result;
 use ballast_actuator::Schedule;
-use dp_optimizer::{DesignConfig, DesignResult, design};
+use dp_optimizer::{DesignConfig, DesignResult, Observation, design_observed};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::{Value, json};
 use std::io::IsTerminal;
@@ -21,7 +22,9 @@ The configuration file (TOML; every key optional, defaults = the report's grid) 
 min_depth_m, max_depth_m, max_duration_s, monitor_interval_s; [search] beam_width, criterion,\n\
 search_rtol, final_rtol, refine, refine_iterations, threads; [experiment] sample_interval_s,\n\
 noise, glide_angle_deg, speed; [conventional] half_periods, rate_g_per_s.\n\
-`glider fisher` on the written schedules reproduces the reported costs."
+`glider fisher` on the written schedules reproduces the reported costs (give it the same\n\
+--outputs, --noise, --initial-state, --initial-depth and --estimate). For a real sensor set:\n  \
+glider design --outputs theta,depth,speed --noise 2e-3,0.02,0.01 --initial-state trim --out-optimal opt.csv"
 )]
 pub struct Args {
     #[command(flatten)]
@@ -35,6 +38,20 @@ pub struct Args {
     /// Where to write the conventional schedule (CSV).
     #[arg(long, value_name = "conv.csv")]
     out_conventional: Option<PathBuf>,
+    #[command(flatten)]
+    observe: ObserveArgs,
+    /// Noise standard deviations, one per output of --outputs, in its units (default for
+    /// omega2,v1,v3: [experiment] noise of the configuration; required for other outputs).
+    #[arg(long, value_name = "S1,S2,...", allow_hyphen_values = true)]
+    noise: Option<String>,
+    /// How the state at t = 0 is defined: known (the configuration's steady glide,
+    /// independent of the parameters), trim (the steady glide of its fills for the current
+    /// parameters) or estimate (Omega2, v1, v3, theta at t = 0 unknown).
+    #[arg(long, value_enum, default_value_t = InitialArg::Known)]
+    initial_state: InitialArg,
+    /// The parameters the experiment is designed to estimate, comma separated.
+    #[arg(long, value_name = "LIST", default_value = "k_l0,k_l,k_d0,k_d,k_m0,k_m")]
+    estimate: String,
     /// Print one JSON object instead of a summary.
     #[arg(long)]
     json: bool,
@@ -100,7 +117,16 @@ pub fn run(a: Args) -> Result<()> {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
     };
-    let (opt, conv) = design(&file, &cfg, &progress)?;
+    let output_set = a.observe.output_set()?;
+    let sensors =
+        if output_set.is_report() && a.noise.is_none() { None } else { Some(a.observe.sensors(a.noise.as_deref())?) };
+    let obs = Observation {
+        sensors: sensors.clone(),
+        initial: a.initial_state.into(),
+        initial_depth: a.observe.depth()?,
+        parameters: Some(parse_parameters("--estimate", &a.estimate)?),
+    };
+    let (opt, conv) = design_observed(&file, &cfg, &obs, &progress)?;
     bar.finish_and_clear();
     if a.out_optimal.is_some() {
         outputs.put("--out-optimal", opt.schedule.to_csv_string().into_bytes());
@@ -120,6 +146,12 @@ pub fn run(a: Args) -> Result<()> {
         .collect();
     let out = json!({
         "criterion": cfg.search.criterion,
+        "parameters": opt.fim.names,
+        "outputs": match &sensors {
+            Some(s) => ObserveArgs::json(s),
+            None => json!({ "names": ["omega2", "v1", "v3"], "noise": cfg.experiment.noise }),
+        },
+        "initial_state": sensitivity::InitialState::from(a.initial_state).name(),
         "optimal": result_json(&opt),
         "conventional": result_json(&conv),
         "constraints_ok": opt.constraints_ok,
