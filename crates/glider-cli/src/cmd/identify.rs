@@ -69,7 +69,8 @@ meas.csv: header with t and one column per output of --outputs (default omega2,v
 extra columns allowed), SI units, times increasing; samples at t > 0 are fitted. Repeat\n\
 --schedule S --data D to fit several experiments jointly (output error).\n\
 --initial-state (default: known when every data file has a full t = 0 row with theta, omega2,\n\
-v1, v3, fore_fill, aft_fill, as `glider simulate` writes; trim otherwise):\n  \
+v1, v3, fore_fill, aft_fill, as `glider simulate` writes; else trim when the fills are known;\n\
+else known from the steady glide of --glide-angle-deg/--speed, with a warning):\n  \
 known: the t = 0 row, else --initial-theta-deg/--initial-fills, else the steady glide of\n         \
 --glide-angle-deg/--speed with the vehicle file's coefficients (a warning says so: biased\n         \
 when those coefficients are a guess);\n  \
@@ -91,7 +92,7 @@ pub struct Args {
     #[command(flatten)]
     pub(crate) observe: ObserveArgs,
     /// Output error: how the state at t = 0 is defined (see below; default known with a full
-    /// t = 0 row, trim otherwise).
+    /// t = 0 row, else trim when the initial fills are known).
     #[arg(long, value_enum)]
     pub(crate) initial_state: Option<InitialArg>,
     /// Output error: the parameters to estimate, comma separated (the others keep the vehicle

@@ -28,11 +28,14 @@ pub(crate) fn run<S: LeastSquares>(a: &Args, file: &VehicleFile, outputs: &Outpu
     };
     let datas: Vec<ObservedData> =
         a.data.iter().map(|d| ObservedData::from_csv_path(d, outputs)).collect::<Result<_, _>>()?;
-    // Known when every file carries the whole state at t = 0, trim otherwise.
+    // Known when every file carries the whole state at t = 0, trim when the fills are known;
+    // with neither, known from the steady glide of --glide-angle-deg/--speed, with a warning.
+    let fills_known = flag_fills.is_some() || datas.iter().all(|d| d.initial.is_some_and(|i| i.fills.is_some()));
     let mode: InitialState = match a.initial_state {
         Some(m) => m.into(),
         None if datas.iter().all(|d| d.initial.is_some_and(|i| i.full_state().is_some())) => InitialState::Known,
-        None => InitialState::Trim,
+        None if fills_known => InitialState::Trim,
+        None => InitialState::Known,
     };
     let depth_flag = a.observe.depth()?;
     let depth_is_output = outputs.contains(Output::Depth);
