@@ -14,6 +14,7 @@ macro_rules! outln {
 mod cmd;
 mod common;
 mod plot;
+mod observe;
 
 /// Underwater-glider dynamics, input design and parameter identification.
 #[derive(Debug, Parser)]

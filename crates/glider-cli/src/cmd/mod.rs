@@ -8,5 +8,6 @@ pub mod flight_model;
 pub mod hull;
 pub mod identify;
 pub mod noise;
+mod identify_oe;
 pub mod simulate;
 pub mod steady;
