@@ -34,7 +34,7 @@ pub struct Trim {
     pub iterations: usize,
 }
 
-/// The steady glide of `glider` at the fills `(fore, aft)` [kg] and its derivative with
+/// The steady glide of `glider` at the fills `(fore, aft)` (kg) and its derivative with
 /// respect to `params`; an error when the fills hold no steady glide (e.g. neutral buoyancy)
 /// or Newton's method does not converge.
 pub fn trim_at_fills(
