@@ -77,8 +77,9 @@ pub(crate) fn run<S: LeastSquares>(a: &Args, file: &VehicleFile, outputs: &Outpu
             }
             (_, None) => bail!(
                 "--initial-state {}: the initial fills of {shown} are needed (--initial-fills F,A or fore_fill, aft_fill \
-                 columns in a t = 0 row); a trim start from --glide-angle-deg/--speed alone, whose fills would follow \
-                 the coefficients, is not supported",
+                 columns in a t = 0 row): a start known only by --glide-angle-deg/--speed, whose fills would follow \
+                 the coefficients, is not supported (or use --initial-state known, biased when the coefficients are a \
+                 guess)",
                 mode.name()
             ),
         };
