@@ -12,9 +12,11 @@
 //!   the guessed coefficients, held fixed: `known`) is the regression test of why `trim`
 //!   exists: its estimates are biased by many standard errors.
 //!
-//! Runs: 400 per mode. The relative standard deviation of a sample standard deviation of n
-//! normal draws is 1 / sqrt(2 (n - 1)) = 3.5 %, so 0.9-1.1 is 2.8 of those for each of the six
-//! coefficients (with 200 runs it would be 2.0, failing one coefficient in four by chance).
+//! Runs: 1000 per mode (seeds 30000, 30001, ...). The relative standard deviation of a sample
+//! standard deviation of n normal draws is 1 / sqrt(2 (n - 1)), 2.2 % for n = 1000, so 0.9-1.1
+//! is 4.5 of those for each coefficient (with 200 runs it would be 2.0: one coefficient in four
+//! would fail by chance; the first 300 runs alone gave sd/CRB 0.88 for k_l0 in both modes).
+//! Cost: about 70 s of CPU in the dev profile (docs/performance.md), on two cores by rayon.
 mod common;
 use common::*;
 use glider_model::integrate::Dop853;
