@@ -101,3 +101,22 @@ impl Sensors {
         self.sigma.iter().map(|s| 1.0 / (s * s)).collect()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One positive standard deviation per output; the report's noise model is the default.
+    #[test]
+    fn sensors_need_one_positive_sigma_per_output() {
+        let set: OutputSet = "theta,depth,speed".parse().unwrap();
+        let s = Sensors::new(set.clone(), &[2e-3, 0.02, 0.01]).unwrap();
+        assert_eq!(s.weights(), vec![1.0 / 4e-6, 1.0 / 4e-4, 1.0 / 1e-4]);
+        let e = Sensors::new(set.clone(), &[2e-3, 0.02]).unwrap_err().to_string();
+        assert!(e.contains("one standard deviation per output") && e.contains("theta,depth,speed"), "{e}");
+        let e = Sensors::new(set, &[2e-3, 0.0, 0.01]).unwrap_err().to_string();
+        assert!(e.contains("depth = 0") && e.contains("(in m)"), "{e}");
+        assert_eq!(Sensors::default().sigma(), NoiseModel::default().sigma());
+        assert!(Sensors::default().outputs().is_report());
+    }
+}
