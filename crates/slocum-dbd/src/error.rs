@@ -94,6 +94,14 @@ pub enum DbdError {
         /// What was expected and found.
         what: String,
     },
+    /// The file does not write its computer's clock, so its cycles have no time.
+    #[error("{}: the file does not write its clock {sensor}, so its data cycles have no time", path.display())]
+    NoClock {
+        /// The file.
+        path: PathBuf,
+        /// The clock sensor (`m_present_time` or `sci_m_present_time`).
+        sensor: &'static str,
+    },
     /// A requested sensor is in none of the files.
     #[error("sensor {name} is in none of the files read")]
     UnknownSensor {

@@ -174,6 +174,9 @@ impl DbdFile {
     ) -> Result<()> {
         let mut slots = vec![usize::MAX; self.sensors.cycle.len()];
         let time = self.kind.computer.time_sensor();
+        if self.sensors.cycle_position(time).is_none() {
+            return Err(DbdError::NoClock { path: self.path.clone(), sensor: time });
+        }
         for (slot, name) in std::iter::once(&time).chain(names).enumerate() {
             if let Some(k) = self.sensors.cycle_position(name) {
                 // A name asked twice shares the first slot; the caller copies it.

@@ -34,7 +34,8 @@ impl SensorList {
     /// file); returns the list and the offset after its last line. `sensors_per_cycle` is the
     /// header's count, checked against the lines.
     pub fn parse(path: &Path, bytes: &[u8], count: usize, sensors_per_cycle: usize) -> Result<(Self, usize)> {
-        let mut sensors = Vec::with_capacity(count);
+        // A sensor line has at least 14 bytes: do not trust a corrupt count with the allocation.
+        let mut sensors = Vec::with_capacity(count.min(bytes.len() / 14));
         let mut pos = 0usize;
         let err = |line: usize, message: String| DbdError::SensorList { path: path.to_path_buf(), line, message };
         for line_no in 1..=count {

@@ -272,6 +272,16 @@ fn an_unknown_extension_and_an_unknown_sensor_are_errors() {
     let q = write(&dir, "a.dbd", &three_cycles("m_present_time"));
     let e = Mission::open(&[q], opts(None)).unwrap().series(&["m_nothing"]).unwrap_err();
     assert_eq!(e.to_string(), "sensor m_nothing is in none of the files read");
+    // A science file whose list lacks the science clock.
+    let r = write(&dir, "a.ebd", &three_cycles("m_present_time"));
+    let e = Mission::open(std::slice::from_ref(&r), opts(None)).unwrap().series(&["m_pitch"]).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "{}: the file does not write its clock sci_m_present_time, so its data cycles have no time",
+            r.display()
+        )
+    );
 }
 
 proptest! {
