@@ -167,6 +167,14 @@ fn per_dive_fit_of_the_comet_log() {
     assert!(seg.iter().all(|s| s["std_error"].as_f64().unwrap() > 0.0 && s["samples"].as_u64().unwrap() > 300));
     assert!(std::fs::read(&fig).unwrap().starts_with(b"\x89PNG"));
     let _ = std::fs::remove_file(fig);
+    // Periods of one hour: the last 8 minutes (from 4 h on) have no sample in the window.
+    let o = glider(&["flight-fit", "--data", &comet(), "--per", "hours:1", "--fit", "cd0", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let labels: Vec<&str> =
+        v["per_segment"]["segments"].as_array().unwrap().iter().map(|s| s["label"].as_str().unwrap()).collect();
+    assert_eq!(labels, ["hours 0-1", "hours 1-2", "hours 2-3", "hours 3-4"]);
+    assert_eq!(v["warnings"][0], "segments without a sample in the depth window were not fitted: hours 4-5");
     let o = glider(&["flight-fit", "--data", &comet(), "--per", "hours:0", "--fit", "cd0"]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("--per hours: 0: must be > 0 hours"));
     let o = glider(&["flight-fit", "--data", &comet(), "--per", "profile", "--fit", "cd0,vg"]);

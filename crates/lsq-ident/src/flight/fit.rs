@@ -189,6 +189,17 @@ fn fit<S: LeastSquares>(
 ) -> Result<FlightFit, FlightError> {
     check_config(config, per.map(|(q, _)| q))?;
     let w_all = log.observed_vertical_speed(config.rho0);
+    let in_depth = |i: usize| w_all[i].is_finite() && (config.min_depth..=config.max_depth).contains(&log.depth_m(i));
+    // Segments without a sample in the depth window (a short last period, a shallow dive) are
+    // left out and named in the warnings.
+    let mut left_out: Vec<String> = Vec::new();
+    let kept: Option<(FlightParam, Vec<Segment>)> = per.map(|(q, segments)| {
+        let (keep, out): (Vec<Segment>, Vec<Segment>) =
+            segments.iter().cloned().partition(|s| (s.start..=s.end.min(log.len().saturating_sub(1))).any(in_depth));
+        left_out = out.into_iter().map(|s| s.label).collect();
+        (q, keep)
+    });
+    let per = kept.as_ref().map(|(q, s)| (*q, s.as_slice()));
     let mut segment_of_sample: Vec<Option<usize>> = Vec::new();
     if let Some((_, segments)) = per {
         if segments.is_empty() {
@@ -202,11 +213,7 @@ fn fit<S: LeastSquares>(
         }
     }
     let in_segment = |i: usize| per.is_none() || segment_of_sample[i].is_some();
-    let window: Vec<usize> = (0..log.len())
-        .filter(|&i| {
-            w_all[i].is_finite() && (config.min_depth..=config.max_depth).contains(&log.depth_m(i)) && in_segment(i)
-        })
-        .collect();
+    let window: Vec<usize> = (0..log.len()).filter(|&i| in_depth(i) && in_segment(i)).collect();
     let n = config.fit.len();
     let unknowns = n + per.map_or(0, |(_, s)| s.len());
     if window.len() <= unknowns {
@@ -306,6 +313,10 @@ fn fit<S: LeastSquares>(
         segment_params = ps;
     }
     let mut warnings = Vec::new();
+    if !left_out.is_empty() {
+        warnings
+            .push(format!("segments without a sample in the depth window were not fitted: {}", left_out.join(", ")));
+    }
     match (dives, climbs) {
         (0, _) => warnings.push(coverage_warning("dives", "climbs")),
         (_, 0) => warnings.push(coverage_warning("climbs", "dives")),

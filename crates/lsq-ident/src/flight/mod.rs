@@ -119,8 +119,8 @@ pub enum FlightError {
         /// rms of dh/dt over them (m/s).
         rms: f64,
     },
-    /// A per-segment fit with no segment (no dive found, or an empty period list).
-    #[error("no segment to fit (no dive or climb was found in the log)")]
+    /// A per-segment fit with no segment (no dive found, or none with window samples).
+    #[error("no segment to fit (no dive or climb was found, or none has a sample in the depth window)")]
     NoSegments,
     /// A segment without samples in the depth window.
     #[error("segment `{label}` has no sample in the depth window {min}..{max} m: its constant cannot be fitted")]
