@@ -25,7 +25,7 @@
 //!            0,1.0,-0.45,-230,1006\n1,1.001,-0.45,-230,1006\n2,1.002,-0.45,-230,1006\n";
 //! let log = FlightLog::from_csv_str(csv, "dive.csv").unwrap();
 //! let w = log.observed_vertical_speed(1004.0);
-//! assert!((w(1) + 100.0 / (1004.0 * 9.81)).abs() < 1e-12); // 100 Pa/s down
+//! assert!((w[1] + 100.0 / (1004.0 * 9.81)).abs() < 1e-12); // 100 Pa/s down
 //! ```
 mod calibration;
 pub mod clean;
