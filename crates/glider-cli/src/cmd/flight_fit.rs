@@ -94,8 +94,8 @@ pub struct Args {
 #[derive(Debug, Clone, clap::Args)]
 pub struct ColumnsArg {
     /// Column names of the log when they differ from the canonical ones (name=column, comma
-    /// separated), e.g. time_s=sci_m_present_time,pressure_bar=sci_water_pressure,pitch_rad=m_pitch,
-    /// buoyancy_change_cc=m_ballast_pumped.
+    /// separated; the names are those of the required columns and u_adcp_m_s), e.g.
+    /// time_s=sci_m_present_time,pressure_bar=sci_water_pressure,pitch_rad=m_pitch
     #[arg(long, value_name = "MAP")]
     columns: Option<String>,
 }
