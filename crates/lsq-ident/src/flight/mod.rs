@@ -25,7 +25,7 @@
 //!            0,1.0,-0.45,-230,1006\n1,1.001,-0.45,-230,1006\n2,1.002,-0.45,-230,1006\n";
 //! let log = FlightLog::from_csv_str(csv, "dive.csv").unwrap();
 //! let w = log.observed_vertical_speed(1004.0);
-//! assert!((w(1) + 100.0 / (1004.0 * 9.81)).abs() < 1e-12); // 100 Pa/s down
+//! assert!((w[1] + 100.0 / (1004.0 * 9.81)).abs() < 1e-12); // 100 Pa/s down
 //! ```
 mod calibration;
 pub mod clean;
@@ -119,8 +119,8 @@ pub enum FlightError {
         /// rms of dh/dt over them (m/s).
         rms: f64,
     },
-    /// A per-segment fit with no segment (no dive found, or an empty period list).
-    #[error("no segment to fit (no dive or climb was found in the log)")]
+    /// A per-segment fit with no segment (no dive found, or none with window samples).
+    #[error("no segment to fit (no dive or climb was found, or none has a sample in the depth window)")]
     NoSegments,
     /// A segment without samples in the depth window.
     #[error("segment `{label}` has no sample in the depth window {min}..{max} m: its constant cannot be fitted")]
