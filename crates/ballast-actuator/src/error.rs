@@ -43,7 +43,7 @@ pub enum ActuatorError {
         file: String,
     },
     /// An invalid engine configuration.
-    #[error("ballast.{field} = {value}: {reason}")]
+    #[error("ballast.{field} = {}: {reason}", crate::show_number(*.value))]
     Engine {
         /// The configuration key.
         field: &'static str,
@@ -83,7 +83,7 @@ pub enum ActuatorError {
         amplitude: f64,
     },
     /// A generator parameter is out of range.
-    #[error("{field} = {value}: {reason}")]
+    #[error("{field} = {}: {reason}", crate::show_number(*.value))]
     Generator {
         /// The parameter name.
         field: &'static str,

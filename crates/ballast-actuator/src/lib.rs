@@ -17,9 +17,13 @@ mod engines;
 mod error;
 mod fill;
 pub mod generators;
+mod number;
 mod schedule;
+mod text;
 
 pub use engines::{EquivalentMass, TwinEngines};
 pub use error::ActuatorError;
 pub use fill::FillTrajectory;
+pub use number::show_number;
 pub use schedule::{Schedule, Stage};
+pub use text::{MAX_TEXT_BYTES, read_text};

@@ -124,8 +124,8 @@ impl Schedule {
     /// Reads a schedule file.
     pub fn from_csv_path(path: &Path, capacity: f64) -> Result<Self, ActuatorError> {
         let source = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ActuatorError::Io { file: source.clone(), message: e.to_string() })?;
+        let text =
+            crate::read_text(path).map_err(|e| ActuatorError::Io { file: source.clone(), message: e.to_string() })?;
         Self::from_csv_str(&text, capacity, &source)
     }
 

@@ -21,7 +21,7 @@ pub enum ModelError {
         message: String,
     },
     /// A parameter is out of its valid range.
-    #[error("{file}: {field} = {value}: {range}")]
+    #[error("{file}: {field} = {}: {range}", ballast_actuator::show_number(*.value))]
     Invalid {
         /// The file (or `<parameters>` for values built in code).
         file: String,
@@ -45,7 +45,7 @@ pub enum ModelError {
         direction: &'static str,
     },
     /// A request that is inconsistent (wrong sign of excess mass, |xi| >= 90 deg, ...).
-    #[error("{field} = {value}: {reason}")]
+    #[error("{field} = {}: {reason}", ballast_actuator::show_number(*.value))]
     Infeasible {
         /// The argument.
         field: &'static str,
@@ -75,7 +75,9 @@ pub enum ModelError {
     },
     /// An output grid with more rows than the limit.
     #[error(
-        "duration = {duration} s at output_interval = {interval} s gives {rows} output rows, more than the limit of {limit}: use a longer output interval or a shorter duration"
+        "duration = {} s at output_interval = {} s gives {rows} output rows, more than the limit of {limit}: use a longer output interval or a shorter duration",
+        ballast_actuator::show_number(*.duration),
+        ballast_actuator::show_number(*.interval)
     )]
     TooManyRows {
         /// The duration [s].
@@ -94,7 +96,7 @@ pub enum ModelError {
         file: String,
     },
     /// The integration failed.
-    #[error("integration failed at t = {t} s: {reason}")]
+    #[error("integration failed at t = {} s: {reason}", ballast_actuator::show_number(*.t))]
     Integration {
         /// Time reached.
         t: f64,

@@ -184,7 +184,7 @@ impl VehicleFile {
     /// Reads and validates a vehicle file.
     pub fn from_path(path: &Path) -> Result<Self, ModelError> {
         let source = path.display().to_string();
-        let text = std::fs::read_to_string(path)
+        let text = ballast_actuator::read_text(path)
             .map_err(|e| ModelError::Io { file: source.clone(), message: e.to_string() })?;
         Self::from_toml_str(&text, &source)
     }

@@ -78,18 +78,26 @@ pub fn run<I: Integrator, H: HydrodynamicModel<f64>>(
     outputs: &[f64],
     integrator: &I,
 ) -> Result<(Vec<Sample>, Stats), ModelError> {
-    let sys = glider.system(fills);
     let mut samples = Vec::with_capacity(outputs.len());
-    let (_, stats) = integrator.integrate(&sys, 0.0, y0, fills.end(), &fills.breakpoints(), outputs, |_, t, y| {
-        samples.push(Sample {
-            t,
-            state: (*y).into(),
-            alpha: y[5].atan2(y[4]),
-            speed: y[4].hypot(y[5]),
-            fills: fills.fills(t),
-        })
-    })?;
+    let stats = run_with(glider, fills, y0, outputs, integrator, |s| samples.push(*s))?;
     Ok((samples, stats))
+}
+
+/// [`run`] handing each sample to `sink` as it is computed, in time order, instead of keeping
+/// them (memory independent of the number of outputs).
+pub fn run_with<I: Integrator, H: HydrodynamicModel<f64>>(
+    glider: &TwinEngineGlider<f64, H>,
+    fills: &FillTrajectory,
+    y0: &SVector<f64, NS>,
+    outputs: &[f64],
+    integrator: &I,
+    mut sink: impl FnMut(&Sample),
+) -> Result<Stats, ModelError> {
+    let sys = glider.system(fills);
+    let (_, stats) = integrator.integrate(&sys, 0.0, y0, fills.end(), &fills.breakpoints(), outputs, |_, t, y| {
+        sink(&Sample { t, state: (*y).into(), alpha: y[5].atan2(y[4]), speed: y[4].hypot(y[5]), fills: fills.fills(t) })
+    })?;
+    Ok(stats)
 }
 
 #[cfg(test)]

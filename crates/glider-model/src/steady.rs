@@ -52,6 +52,11 @@ pub fn min_glide_angle(h: &QuadraticHydro, sign: f64) -> f64 {
     let (a, b, c) = (h.k_l * h.k_l, -4.0 * h.k_l0 * h.k_d, -4.0 * h.k_d0 * h.k_d);
     let disc = (b * b - 4.0 * a * c).max(0.0).sqrt();
     let t = if sign < 0.0 { (-b - disc) / (2.0 * a) } else { (-b + disc) / (2.0 * a) };
+    if t.is_nan() {
+        // K_L^2 underflows (a lift slope like 1e-300): without lift no glide is shallower
+        // than vertical.
+        return sign.signum() * std::f64::consts::FRAC_PI_2;
+    }
     t.atan()
 }
 

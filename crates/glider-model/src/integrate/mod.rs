@@ -67,6 +67,16 @@ pub trait Integrator {
     ) -> Result<(SVector<T, N>, Stats), ModelError>;
 }
 
+/// The most steps (accepted and rejected) one integration may take, for every integrator: the
+/// adaptive ones stop with an error when they reach it, RK4 refuses a step that would need more.
+pub const MAX_STEPS: usize = 1_000_000;
+
+/// The tightest relative tolerance of the adaptive integrators (rounding of a double is 1.1e-16).
+pub const MIN_RTOL: f64 = 1e-14;
+/// The tightest absolute tolerance: at 1e-40 the report's run already fails with a step-size
+/// underflow, and at 1e-200 the first step is not even a number.
+pub const MIN_ATOL: f64 = 1e-30;
+
 /// Tolerances and limits shared by the adaptive integrators.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Control {
@@ -81,14 +91,26 @@ pub(crate) struct Control {
 }
 
 impl Control {
-    /// Tolerances in (0, 1), no step limit, a million steps at most.
+    /// Tolerances below 1 and at least [`MIN_RTOL`] (relative) and [`MIN_ATOL`] (absolute),
+    /// no step limit, [`MAX_STEPS`] steps at most.
     pub(crate) fn new(rtol: f64, atol: f64) -> Result<Self, ModelError> {
         for (field, v) in [("rtol", rtol), ("atol", atol)] {
             if !(v.is_finite() && v > 0.0 && v < 1.0) {
                 return Err(ModelError::Infeasible { field, value: v, reason: "tolerance must be in (0, 1)".into() });
             }
         }
-        Ok(Self { rtol, atol, max_steps: 1_000_000, h_max: f64::INFINITY })
+        for (field, v, min) in [("rtol", rtol, MIN_RTOL), ("atol", atol, MIN_ATOL)] {
+            if v < min {
+                return Err(ModelError::Infeasible {
+                    field,
+                    value: v,
+                    reason: format!(
+                        "tolerance must be at least {min:e}: a tighter one asks for more than a double resolves (the position starts at exactly 0, where only atol bounds the error)"
+                    ),
+                });
+            }
+        }
+        Ok(Self { rtol, atol, max_steps: MAX_STEPS, h_max: f64::INFINITY })
     }
 
     /// With a largest step [s].

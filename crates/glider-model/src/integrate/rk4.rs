@@ -1,6 +1,6 @@
 //! Classic fourth-order Runge-Kutta with a fixed step, adjusted in each segment between
 //! breakpoints so that it lands on them exactly; outputs by cubic Hermite interpolation.
-use super::{Integrator, OdeSystem, Stats, check_finite, check_span, observe_until, segments};
+use super::{Integrator, MAX_STEPS, OdeSystem, Stats, check_finite, check_span, observe_until, segments};
 use crate::{ModelError, Scalar};
 use nalgebra::SVector;
 
@@ -40,9 +40,24 @@ impl Integrator for Rk4 {
         check_span(t0, t_end, outputs)?;
         let mut stats = Stats::default();
         let mut y = *y0;
+        let segments = segments(t0, t_end, breakpoints);
+        // The step count, checked in floating point before the first step (it may overflow).
+        let steps_of = |a: f64, b: f64| ((b - a) / self.h - 1e-9).ceil().max(1.0);
+        let total: f64 = segments.iter().map(|&(a, b)| steps_of(a, b)).sum();
+        if !(total <= MAX_STEPS as f64) {
+            return Err(ModelError::Infeasible {
+                field: "dt",
+                value: self.h,
+                reason: format!(
+                    "RK4 over {} s would take {total:e} steps, more than the limit of {MAX_STEPS} steps that every integrator keeps: use a step of at least {:e} s",
+                    t_end - t0,
+                    (t_end - t0) / MAX_STEPS as f64
+                ),
+            });
+        }
         let mut next_out = observe_until(outputs, 0, t0, &y, &mut observe);
-        for (a, b) in segments(t0, t_end, breakpoints) {
-            let n = ((b - a) / self.h - 1e-9).ceil().max(1.0) as usize;
+        for (a, b) in segments {
+            let n = steps_of(a, b) as usize;
             let h = (b - a) / n as f64;
             let mut f0 = sys.rhs(a, &y);
             stats.rhs_evals += 1;

@@ -67,3 +67,30 @@ fn divergence_is_an_error_not_a_nan() {
     );
     assert!(e.is_err());
 }
+
+/// RK4 keeps the adaptive integrators' step budget: `simulate --integrator rk4 --dt 1e-12`
+/// over 250 s (2.5e14 steps) is refused before the first step, naming the step and the limit;
+/// the budget itself is allowed.
+#[test]
+fn rk4_refuses_more_steps_than_the_budget() {
+    let y0 = SVector::<f64, 2>::new(1.0, 0.0);
+    let start = std::time::Instant::now();
+    let e = Rk4::new(1e-12).unwrap().integrate(&oscillator, 0.0, &y0, 250.0, &[1.3], &[], |_, _, _| {}).unwrap_err();
+    assert!(start.elapsed().as_secs_f64() < 1.0);
+    let text = e.to_string();
+    assert!(text.starts_with("dt = ") && text.contains("2.5e14 steps") && text.contains("1000000"), "{text}");
+    let (_, stats) = Rk4::new(1e-6).unwrap().integrate(&oscillator, 0.0, &y0, 1.0, &[], &[], |_, _, _| {}).unwrap();
+    assert_eq!(stats.steps, MAX_STEPS);
+    assert!(Rk4::new(1e-6).unwrap().integrate(&oscillator, 0.0, &y0, 1.0 + 2e-6, &[], &[], |_, _, _| {}).is_err());
+}
+
+/// Tolerances below what a double resolves are refused by name (`--atol 1e-200` gave
+/// "state became non-finite at t = NaN").
+#[test]
+fn tolerances_below_the_rounding_are_refused() {
+    let e = Dop853::new(1e-8, 1e-200).unwrap_err().to_string();
+    assert!(e.starts_with("atol = 1e-200: tolerance must be at least 1e-30"), "{e}");
+    let e = Dopri5::new(1e-300, 1e-9).unwrap_err().to_string();
+    assert!(e.starts_with("rtol = 1e-300: tolerance must be at least 1e-14"), "{e}");
+    assert!(Dop853::new(MIN_RTOL, MIN_ATOL).is_ok());
+}
