@@ -14,8 +14,18 @@ impl Default for NoiseModel {
     }
 }
 
+/// The range of a standard deviation is [`NoiseModel::MIN_SIGMA`] to [`NoiseModel::MAX_SIGMA`]
+/// in SI units: far beyond any sensor, and narrow enough that the information `S^T R^-1 S`,
+/// its inverse and the design costs (which scale with `sigma^2`) stay inside the range of a
+/// double (at `sigma = 1e154` the weights `1 / sigma^2` underflow and the bounds overflow).
 impl NoiseModel {
-    /// A noise model with standard deviations `sigma` (all positive and finite).
+    /// The smallest standard deviation accepted (SI units).
+    pub const MIN_SIGMA: f64 = 1e-30;
+    /// The largest standard deviation accepted (SI units).
+    pub const MAX_SIGMA: f64 = 1e30;
+
+    /// A noise model with standard deviations `sigma`, each from [`Self::MIN_SIGMA`] to
+    /// [`Self::MAX_SIGMA`].
     pub fn new(sigma: [f64; 3]) -> Result<Self, SensitivityError> {
         for (name, s) in ["omega2", "v1", "v3"].iter().zip(sigma) {
             if !(s.is_finite() && s > 0.0) {
@@ -23,6 +33,17 @@ impl NoiseModel {
                     field: "noise",
                     value: format!("{name} = {s}"),
                     reason: "standard deviations must be positive and finite".into(),
+                });
+            }
+            if !(Self::MIN_SIGMA..=Self::MAX_SIGMA).contains(&s) {
+                return Err(SensitivityError::Invalid {
+                    field: "noise",
+                    value: format!("{name} = {s:e}"),
+                    reason: format!(
+                        "standard deviations must be in [{:e}, {:e}] (SI units): beyond that the information matrix and its bounds leave the range of a double",
+                        Self::MIN_SIGMA,
+                        Self::MAX_SIGMA
+                    ),
                 });
             }
         }
