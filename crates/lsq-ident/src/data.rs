@@ -72,7 +72,7 @@ impl Measurements {
     /// Reads a measurement file.
     pub fn from_csv_path(path: &Path) -> Result<Self, IdentError> {
         let source = path.display().to_string();
-        let text = std::fs::read_to_string(path)
+        let text = ballast_actuator::read_text(path)
             .map_err(|e| IdentError::Io { file: source.clone(), message: e.to_string() })?;
         Self::from_csv_str(&text, &source)
     }

@@ -33,9 +33,20 @@ impl Default for SavitzkyGolay {
 }
 
 impl SavitzkyGolay {
+    /// The largest half width accepted: windows of up to 2001 samples.
+    pub const MAX_HALF_WIDTH: usize = 1000;
+
     /// A fit of degree `degree` (1 to 6) over `2 half_width + 1` samples (more samples than
-    /// coefficients: `2 half_width + 1 > degree + 1`).
+    /// coefficients: `2 half_width + 1 > degree + 1`; `half_width` at most
+    /// [`Self::MAX_HALF_WIDTH`]).
     pub fn new(half_width: usize, degree: usize) -> Result<Self, IdentError> {
+        if half_width > Self::MAX_HALF_WIDTH {
+            return Err(IdentError::Invalid {
+                field: "differentiator half width",
+                value: half_width.to_string(),
+                reason: format!("must be at most {} (a window of 2 h + 1 samples)", Self::MAX_HALF_WIDTH),
+            });
+        }
         if !(1..=6).contains(&degree) {
             return Err(IdentError::Invalid {
                 field: "differentiator degree",
@@ -80,6 +91,8 @@ impl SavitzkyGolay {
         // The weights depend only on the times; on a uniform grid they repeat, so cache them
         // by the (normalised) window offsets.
         let mut cache: Option<(Vec<f64>, usize, Vec<f64>)> = None;
+        // Windows whose times are too unevenly spread for a fit (first and last sample index).
+        let mut unfit: Vec<(usize, usize)> = Vec::new();
         for i in 0..n {
             let start = i.saturating_sub(h).min(n - w);
             let scale = t[start + w - 1] - t[start];
@@ -87,29 +100,60 @@ impl SavitzkyGolay {
             let pos = i - start;
             let weights = match &cache {
                 Some((o, p, wts)) if *p == pos && same(o, &offsets) => wts.clone(),
-                _ => {
-                    let wts = self.weights(&offsets);
-                    cache = Some((offsets, pos, wts.clone()));
-                    wts
-                }
+                _ => match self.weights(&offsets) {
+                    Some(wts) => {
+                        cache = Some((offsets, pos, wts.clone()));
+                        wts
+                    }
+                    None => {
+                        unfit.push((start, start + w - 1));
+                        out.push(f64::NAN);
+                        continue;
+                    }
+                },
             };
             out.push(weights.iter().zip(&y[start..start + w]).map(|(a, b)| a * b).sum::<f64>() / scale);
+        }
+        unfit.dedup();
+        if let (Some(&(a, b)), Some(&last)) = (unfit.first(), unfit.last()) {
+            let gap = (a..b).map(|k| t[k + 1] - t[k]).fold(0.0, f64::max);
+            let step = (a..b).map(|k| t[k + 1] - t[k]).fold(f64::INFINITY, f64::min);
+            return Err(IdentError::Invalid {
+                field: "sample times",
+                value: format!("t = {} .. {} s", t[a], t[b]),
+                reason: format!(
+                    "the degree-{} Savitzky-Golay window of these {w} samples cannot be fitted: its times are too unevenly spread (a gap of {gap} s beside steps of {step} s); {} window(s) cannot be fitted, from t = {} s to t = {} s: split the data at the gap, or end the fit before it (--duration)",
+                    self.degree,
+                    unfit.len(),
+                    t[a],
+                    t[last.1],
+                ),
+            });
         }
         Ok(out)
     }
 
     /// Weights `g` with `c1 = sum_k g_k y_k` for the normalised offsets `s_k` (in [-1, 1]): the
-    /// second row of the pseudo-inverse of the Vandermonde matrix `V_kj = s_k^j`.
-    fn weights(&self, s: &[f64]) -> Vec<f64> {
+    /// second row of the pseudo-inverse of the Vandermonde matrix `V_kj = s_k^j`; `None` when
+    /// the Gram matrix is numerically singular (times clustered with a wide gap between them).
+    fn weights(&self, s: &[f64]) -> Option<Vec<f64>> {
         let m = self.degree + 1;
         let v = DMatrix::from_fn(s.len(), m, |k, j| s[k].powi(j as i32));
-        // c = (V^T V)^-1 V^T y; row 1 of (V^T V)^-1 V^T by solving (V^T V) x = e_1 (the normal
-        // equations are well conditioned for d <= 6 on [-1, 1]).
+        // c = (V^T V)^-1 V^T y; row 1 of (V^T V)^-1 V^T by solving (V^T V) x = e_1. The normal
+        // equations are well conditioned for d <= 6 on [-1, 1] when the times are spread over
+        // the window; a squared pivot ratio below 1e-10 (a condition number above about 1e10,
+        // whose weights would lose most of their digits) means they are not.
         let vtv = v.transpose() * &v;
+        let chol = vtv.cholesky()?;
+        let pivots: Vec<f64> = (0..m).map(|j| chol.l_dirty()[(j, j)].powi(2)).collect();
+        let (lo, hi) = pivots.iter().fold((f64::INFINITY, 0.0_f64), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+        if !(lo > 1e-10 * hi) {
+            return None;
+        }
         let mut e1 = DVector::zeros(m);
         e1[1] = 1.0;
-        let x = vtv.cholesky().expect("distinct times give a positive-definite Gram matrix").solve(&e1);
-        (v * x).iter().copied().collect()
+        let x = chol.solve(&e1);
+        Some((v * x).iter().copied().collect())
     }
 }
 
@@ -163,6 +207,32 @@ mod tests {
         }
         let expect = 3.0 / (h * (h + 1) * (2 * h + 1)) as f64 / 4.0;
         assert!((gain / expect - 1.0).abs() < 1e-12, "{gain} vs {expect}");
+    }
+
+    /// One long gap (t = 1..11 s, then 100000 s): the windows across it are named by time,
+    /// not a panic; uniform and mildly irregular times are still fitted.
+    #[test]
+    fn windows_across_a_long_gap_are_named() {
+        let mut t: Vec<f64> = (0..=11).map(f64::from).collect();
+        t.push(100000.0);
+        let y: Vec<f64> = t.iter().map(|t| t.sin()).collect();
+        let e = SavitzkyGolay::default().derivative(&t, &y).unwrap_err().to_string();
+        assert!(
+            e.starts_with("sample times = t = 2 .. 100000 s: the degree-3 Savitzky-Golay window of these 11 samples cannot be fitted")
+                && e.contains("a gap of 99989 s beside steps of 1 s"),
+            "{e}"
+        );
+        let t: Vec<f64> = (0..30).map(|k| f64::from(k) + 0.4 * (f64::from(k) * 1.7).sin()).collect();
+        assert!(SavitzkyGolay::default().derivative(&t, &t.clone()).is_ok());
+    }
+
+    /// Half widths are bounded before 2 h + 1 is formed (9223372036854775810 wrapped to 5).
+    #[test]
+    fn huge_half_widths_are_refused() {
+        let e = SavitzkyGolay::new(9223372036854775810, 3).unwrap_err().to_string();
+        assert!(e.starts_with("differentiator half width = 9223372036854775810: must be at most 1000"), "{e}");
+        assert!(SavitzkyGolay::new(usize::MAX, 3).is_err());
+        assert!(SavitzkyGolay::new(1000, 3).is_ok());
     }
 
     #[test]

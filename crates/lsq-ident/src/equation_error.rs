@@ -114,6 +114,7 @@ impl EquationError {
             let (v_sq, alpha) = (v1 * v1 + v3 * v3, v3.atan2(v1));
             let rows = [[v_sq, v_sq * alpha], [v_sq, v_sq * alpha * alpha], [v_sq, v_sq * alpha]];
             let rhs = [f.lift, f.drag, f.moment - problem.hydro.k_omega2 * om];
+            crate::finite::check_row(data, k, &[v_sq, v_sq * alpha * alpha, rhs[0], rhs[1], rhs[2]])?;
             for e in 0..3 {
                 x[e][(k, 0)] = rows[e][0];
                 x[e][(k, 1)] = rows[e][1];
@@ -132,6 +133,8 @@ impl EquationError {
             rms[e] = sol.residual_norm / (n as f64).sqrt();
             sd[e] = sol.noise_variance().sqrt();
             cost += 0.5 * sol.residual_norm * sol.residual_norm;
+            let fit = [rms[e], sd[e], cost].into_iter().chain(se.iter().copied()).chain(sec.iter().copied());
+            crate::finite::check_fit(data, &r, &fit.collect::<Vec<f64>>())?;
         }
         Ok(Identification {
             method: "equation-error",

@@ -35,6 +35,8 @@ mod differentiate;
 mod equation_error;
 mod error;
 mod faer_backend;
+mod fft;
+mod finite;
 pub mod flight;
 mod identification;
 mod monte_carlo;

@@ -126,6 +126,7 @@ impl OutputError {
         let floor = noise_floor(data);
         let mut ev = self.evaluate(problem, data, &k, &integrator)?;
         let mut r = self.covariance(&ev.resid, &floor);
+        crate::finite::check_residuals(data, &ev.resid, &r)?;
         let mut cost = cost_of(&ev.resid, &r);
         let (mut lambda, mut iterations, mut converged) = (0.0_f64, 0usize, false);
         'outer: while iterations < self.max_iterations {

@@ -21,7 +21,8 @@
 //! semi-definite. The default `L = ceil(sqrt(N))` grows with N (so the estimate stays
 //! consistent), while `L / N -> 0`; for N >= 100 it covers the 2h = 10-sample correlation
 //! length that the default differentiator gives the equation error.
-use nalgebra::{DMatrix, DVector};
+use crate::fft::Fft;
+use nalgebra::{Complex, DMatrix, DVector};
 
 /// How many lags the correction sums.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -45,30 +46,127 @@ impl LagWindow {
 }
 
 /// The middle of the sandwich, `sum_(|k| <= L) w_k sum_i A_i^T R_vv(k) A_(i+k)` (P x P).
+///
+/// Computed as `S + S^T - T_0` with `S = sum_(k=0..L) c_k T_k` (`c_0 = 1`, `c_k = w_k`) and
+/// `T_k = sum_i A_i^T R_vv(k) A_(i+k)`, and `S` in turn as
+/// `S[p, p'] = sum_a sum_i A_i[a, p] Z_(a, p')(i)` with the lagged sums
+/// `Z_(a, p')(i) = sum_b sum_k c_k R_ab(k) A_(i+k)[b, p']`. Both `R_vv(k)` and `Z` are
+/// correlations of series of length N with lags up to L: summed directly (`O(N L)`) for few
+/// lags, by the fast Fourier transform (`O(N log N)`) from [`FFT_FROM_LAGS`] lags on.
 fn middle(rows: &[DMatrix<f64>], resid: &[DVector<f64>], lags: usize) -> DMatrix<f64> {
     let n = rows.len();
     assert_eq!(n, resid.len(), "one residual per row block");
     let p = rows.first().map_or(0, |r| r.ncols());
-    let mut mid = DMatrix::zeros(p, p);
-    for k in 0..=lags.min(n.saturating_sub(1)) {
-        let q = resid[0].len();
-        let mut r = DMatrix::zeros(q, q);
-        for i in 0..n - k {
-            r += &resid[i] * resid[i + k].transpose();
+    if n == 0 {
+        return DMatrix::zeros(p, p);
+    }
+    let lags = lags.min(n - 1);
+    let method = if lags >= FFT_FROM_LAGS { Correlation::Fft } else { Correlation::Direct };
+    middle_with(rows, resid, lags, method)
+}
+
+/// From this many lags on, the correlations are computed by the fast Fourier transform (below
+/// it the direct sums are cheaper: about `q^2 P (L + 1)` multiply-adds per sample against
+/// about 60 transforms of `O(log N)` each per sample).
+const FFT_FROM_LAGS: usize = 128;
+
+/// How the lagged correlations are summed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Correlation {
+    Direct,
+    Fft,
+}
+
+/// [`middle`] by the given method (both give the same matrix to rounding).
+fn middle_with(rows: &[DMatrix<f64>], resid: &[DVector<f64>], lags: usize, method: Correlation) -> DMatrix<f64> {
+    let n = rows.len();
+    let p = rows[0].ncols();
+    let q = resid[0].len();
+    // Series: residual component a, and A[b, c] over the samples.
+    let v: Vec<Vec<f64>> = (0..q).map(|a| resid.iter().map(|r| r[a]).collect()).collect();
+    let col = |b: usize, c: usize| rows.iter().map(move |r| r[(b, c)]);
+    let weight = |k: usize| if k == 0 { 1.0 } else { 1.0 - k as f64 / (lags as f64 + 1.0) };
+    // g[a][b][k] = c_k R_ab(k), R_ab(k) = 1/N sum_i v_a(i) v_b(i + k).
+    let mut g = vec![vec![vec![0.0; lags + 1]; q]; q];
+    // z[a][c][i] = Z_(a, c)(i).
+    let mut z = vec![vec![vec![0.0; n]; p]; q];
+    match method {
+        Correlation::Direct => {
+            for a in 0..q {
+                for b in 0..q {
+                    for k in 0..=lags {
+                        let r: f64 = (0..n - k).map(|i| v[a][i] * v[b][i + k]).sum::<f64>() / n as f64;
+                        g[a][b][k] = weight(k) * r;
+                    }
+                }
+            }
+            let series: Vec<Vec<Vec<f64>>> = (0..q).map(|b| (0..p).map(|c| col(b, c).collect()).collect()).collect();
+            for a in 0..q {
+                for c in 0..p {
+                    let za = &mut z[a][c];
+                    for b in 0..q {
+                        let (gab, x) = (&g[a][b], &series[b][c]);
+                        for (i, zi) in za.iter_mut().enumerate() {
+                            let kmax = lags.min(n - 1 - i);
+                            *zi += (0..=kmax).map(|k| gab[k] * x[i + k]).sum::<f64>();
+                        }
+                    }
+                }
+            }
         }
-        r /= n as f64;
-        let mut t = DMatrix::zeros(p, p);
-        for i in 0..n - k {
-            t += rows[i].transpose() * (&r * &rows[i + k]);
-        }
-        if k == 0 {
-            mid += t;
-        } else {
-            let w = 1.0 - k as f64 / (lags as f64 + 1.0);
-            mid += (&t + t.transpose()) * w;
+        Correlation::Fft => {
+            let fft = Fft::at_least(n + lags + 1);
+            let vf: Vec<Vec<Complex<f64>>> = v.iter().map(|s| fft.forward_real(s.iter().copied())).collect();
+            let mut gf = Vec::with_capacity(q);
+            for a in 0..q {
+                let mut row = Vec::with_capacity(q);
+                for b in 0..q {
+                    // sum_i v_a(i) v_b(i + k): the inverse of conj(V_a) V_b at k.
+                    let prod: Vec<Complex<f64>> = vf[a].iter().zip(&vf[b]).map(|(x, y)| x.conj() * y).collect();
+                    let r = fft.inverse_real(prod);
+                    for k in 0..=lags {
+                        g[a][b][k] = weight(k) * r[k] / n as f64;
+                    }
+                    row.push(fft.forward_real(g[a][b].iter().copied()));
+                }
+                gf.push(row);
+            }
+            let xf: Vec<Vec<Vec<Complex<f64>>>> =
+                (0..q).map(|b| (0..p).map(|c| fft.forward_real(col(b, c))).collect()).collect();
+            for a in 0..q {
+                for c in 0..p {
+                    // sum_k g(k) x(i + k): the inverse of conj(G) X at i, summed over b.
+                    let mut acc = vec![Complex::new(0.0, 0.0); fft.len()];
+                    for b in 0..q {
+                        for ((s, gv), xv) in acc.iter_mut().zip(&gf[a][b]).zip(&xf[b][c]) {
+                            *s += gv.conj() * xv;
+                        }
+                    }
+                    let full = fft.inverse_real(acc);
+                    z[a][c].copy_from_slice(&full[..n]);
+                }
+            }
         }
     }
-    mid
+    let mut s = DMatrix::zeros(p, p);
+    let mut t0 = DMatrix::zeros(p, p);
+    for (i, r) in rows.iter().enumerate() {
+        for p1 in 0..p {
+            for a in 0..q {
+                let x = r[(a, p1)];
+                if x == 0.0 {
+                    continue;
+                }
+                for p2 in 0..p {
+                    s[(p1, p2)] += x * z[a][p2][i];
+                    let lag0: f64 = (0..q).map(|b| g[a][b][0] * r[(b, p2)]).sum();
+                    t0[(p1, p2)] += x * lag0;
+                }
+            }
+        }
+    }
+    let st = s.transpose();
+    s + st - t0
 }
 
 /// The corrected covariance of an equation-error estimate: regressors `x` (N x P), residuals
@@ -111,6 +209,63 @@ mod tests {
         assert_eq!(LagWindow::Auto.lags(250), 16);
         assert_eq!(LagWindow::Auto.lags(2500), 50);
         assert_eq!(LagWindow::Lags(10).lags(5), 4);
+    }
+
+    /// The definition, `sum_(|k| <= L) w_k sum_i A_i^T R_vv(k) A_(i+k)`, summed term by term.
+    fn middle_by_definition(rows: &[DMatrix<f64>], resid: &[DVector<f64>], lags: usize) -> DMatrix<f64> {
+        let (n, p, q) = (rows.len(), rows[0].ncols(), resid[0].len());
+        let mut mid = DMatrix::zeros(p, p);
+        for k in 0..=lags.min(n - 1) {
+            let mut r = DMatrix::zeros(q, q);
+            for i in 0..n - k {
+                r += &resid[i] * resid[i + k].transpose();
+            }
+            r /= n as f64;
+            let mut t = DMatrix::zeros(p, p);
+            for i in 0..n - k {
+                t += rows[i].transpose() * (&r * &rows[i + k]);
+            }
+            let w = 1.0 - k as f64 / (lags as f64 + 1.0);
+            mid += if k == 0 { t } else { (&t + t.transpose()) * w };
+        }
+        mid
+    }
+
+    /// Both ways of summing the lagged correlations (direct and by the FFT) equal the
+    /// definition term by term, for q = 1 and q = 3 outputs, few and many lags.
+    #[test]
+    fn fast_sums_equal_the_definition() {
+        for (n, q, p, lags) in [(40, 1, 2, 7), (300, 3, 6, 17), (500, 3, 4, 150), (257, 1, 2, 256)] {
+            let z = standard_normals(n as u64, n * (q + q * p));
+            let resid: Vec<DVector<f64>> = (0..n).map(|i| DVector::from_fn(q, |a, _| z[i * q + a])).collect();
+            let off = n * q;
+            let rows: Vec<DMatrix<f64>> =
+                (0..n).map(|i| DMatrix::from_fn(q, p, |a, c| z[off + i * q * p + a * p + c] + 0.5)).collect();
+            let reference = middle_by_definition(&rows, &resid, lags);
+            let scale = reference.abs().max();
+            for method in [Correlation::Direct, Correlation::Fft] {
+                let got = middle_with(&rows, &resid, lags, method);
+                let err = (&got - &reference).abs().max() / scale;
+                assert!(err < 1e-12, "n {n} q {q} p {p} L {lags} {method:?}: relative error {err:e}");
+            }
+        }
+    }
+
+    /// The correction of 200 000 samples of three outputs and six parameters at the default
+    /// ceil(sqrt(N)) = 448 lags takes seconds, not minutes (it was O(N^1.5) with an allocation
+    /// per term).
+    #[test]
+    fn many_samples_are_corrected_in_seconds() {
+        let n = 200_000;
+        let z = standard_normals(5, 3 * n);
+        let resid: Vec<[f64; 3]> = (0..n).map(|i| [z[3 * i], z[3 * i + 1], z[3 * i + 2]]).collect();
+        let a: Vec<DMatrix<f64>> =
+            (0..n).map(|i| DMatrix::from_fn(3, 6, |r, c| ((i + r * 7 + c) % 11) as f64)).collect();
+        let start = std::time::Instant::now();
+        let c = colored_covariance_output_error(&a, &resid, &DMatrix::identity(6, 6), LagWindow::Auto.lags(n));
+        assert!(c.iter().all(|v| v.is_finite()));
+        let secs = start.elapsed().as_secs_f64();
+        assert!(secs < 20.0, "{secs} s");
     }
 
     #[test]
