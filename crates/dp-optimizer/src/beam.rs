@@ -162,6 +162,14 @@ impl Setup {
         let cp = self.exact.advance(&self.exact.start(&self.y0(), self.trim), schedule.stages(), duration)?;
         let fim = FisherInfo::new(self.exact.names(), self.exact.nominal(), cp.info, cp.samples);
         let cost = self.criterion.cost(&fim)?;
+        if !cost.is_finite() {
+            return Err(DesignError::Infeasible {
+                reason: format!(
+                    "the {} cost of a {duration} s schedule is {cost}: the information or its inverse leaves the range of a double (check experiment.noise)",
+                    cfg.search.criterion
+                ),
+            });
+        }
         let constraints_ok = self.feasible(cfg, cp.max_abs_alpha, cp.depth_range)
             && cfg.constraints.max_duration_s.is_none_or(|d| duration <= d + 1e-9);
         Ok(Evaluation {
@@ -300,6 +308,10 @@ pub fn design(
     cfg.validate(cfg.source_name())?;
     let run = || -> Result<(DesignResult, DesignResult), DesignError> {
         let setup = Setup::new(file, cfg)?;
+        // The baseline first, over the shortest schedule of the grid: a baseline that cannot
+        // be evaluated is named before the search, not after it.
+        let shortest = cfg.grid.stages as f64 * cfg.grid.durations_s.iter().copied().fold(f64::INFINITY, f64::min);
+        baseline(&setup, cfg, shortest)?;
         let clock = std::time::Instant::now();
         let (finalists, evaluations) = search(&setup, cfg, progress)?;
         // Re-evaluate the finalists at the final tolerance and without the prior.
@@ -326,15 +338,7 @@ pub fn design(
         let t_search = clock.elapsed().as_secs_f64();
         let mut optimal = if cfg.search.refine { refine(&setup, cfg, best)? } else { best };
         optimal.timings = (t_search, clock.elapsed().as_secs_f64() - t_search);
-        let conv = conventional(
-            setup.trim,
-            setup.climb,
-            optimal.duration,
-            cfg.conventional.half_periods,
-            cfg.conventional.rate_g_per_s * 1e-3,
-            setup.capacity,
-        )?;
-        let e = setup.evaluate(cfg, &conv, optimal.duration)?;
+        let (conv, e) = baseline(&setup, cfg, optimal.duration)?;
         let conventional = DesignResult::new(Vec::new(), conv, optimal.duration, e, 0);
         Ok((optimal, conventional))
     };
@@ -346,6 +350,23 @@ pub fn design(
     } else {
         run()
     }
+}
+
+/// The conventional baseline over `duration` and its evaluation; any failure is
+/// [`DesignError::Baseline`], naming the baseline's keys.
+fn baseline(setup: &Setup, cfg: &DesignConfig, duration: f64) -> Result<(Schedule, Evaluation), DesignError> {
+    let cv = &cfg.conventional;
+    let fail = |reason: String| DesignError::Baseline {
+        file: cfg.source_name().to_string(),
+        half_periods: cv.half_periods,
+        rate_g_per_s: cv.rate_g_per_s,
+        duration,
+        reason,
+    };
+    let conv = conventional(setup.trim, setup.climb, duration, cv.half_periods, cv.rate_g_per_s * 1e-3, setup.capacity)
+        .map_err(|e| fail(e.to_string()))?;
+    let e = setup.evaluate(cfg, &conv, duration).map_err(|e| fail(e.to_string()))?;
+    Ok((conv, e))
 }
 
 /// Evaluates any schedule for a vehicle and configuration at the final tolerance.

@@ -133,6 +133,25 @@ impl Default for ConventionalConfig {
     }
 }
 
+/// The most search threads per available core (`search.threads`): more only adds switching.
+pub const MAX_THREADS_PER_CORE: usize = 4;
+/// The most partial designs kept per stage (`search.beam_width`).
+pub const MAX_BEAM_WIDTH: usize = 1000;
+/// The most entries of each list of `[grid]`.
+pub const MAX_GRID_LIST: usize = 100;
+/// The most candidate runs of a search, legal decisions x (1 + (stages - 1) x beam_width): a
+/// million runs take about two minutes on two cores (the report's grid takes 5328).
+pub const MAX_CANDIDATES: f64 = 1e6;
+/// The most gradient iterations of the refinement (`search.refine_iterations`; each costs about
+/// a dozen Fisher propagations).
+pub const MAX_REFINE_ITERATIONS: usize = 1000;
+/// The most half periods of the conventional baseline (`conventional.half_periods`).
+pub const MAX_HALF_PERIODS: usize = 1000;
+/// The tightest integration tolerance accepted (`search.search_rtol`, `search.final_rtol`):
+/// below it the 8th-order integrator's error test asks for more than the rounding of a double
+/// allows.
+pub const MIN_RTOL: f64 = 1e-13;
+
 /// The whole `design.toml`.
 #[derive(Debug, Clone, PartialEq, Default, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -172,7 +191,7 @@ impl DesignConfig {
     /// Reads a configuration file.
     pub fn from_path(path: &Path) -> Result<Self, DesignError> {
         let source = path.display().to_string();
-        let text = std::fs::read_to_string(path)
+        let text = ballast_actuator::read_text(path)
             .map_err(|e| DesignError::Config { file: source.clone(), message: e.to_string() })?;
         Self::from_toml_str(&text, &source)
     }
@@ -185,6 +204,27 @@ impl DesignConfig {
             value,
             reason: reason.into(),
         };
+        // Every number is finite (an infinite or NaN value would pass some range checks).
+        let (c, e, cv, s) = (&self.constraints, &self.experiment, &self.conventional, &self.search);
+        let optional = |v: Option<f64>| v.unwrap_or(0.0);
+        for (field, v) in [
+            ("constraints.max_abs_alpha_deg", c.max_abs_alpha_deg),
+            ("constraints.min_depth_m", optional(c.min_depth_m)),
+            ("constraints.max_depth_m", optional(c.max_depth_m)),
+            ("constraints.max_duration_s", optional(c.max_duration_s)),
+            ("constraints.monitor_interval_s", c.monitor_interval_s),
+            ("constraints.alpha_margin_deg", c.alpha_margin_deg),
+            ("search.search_rtol", s.search_rtol),
+            ("search.final_rtol", s.final_rtol),
+            ("experiment.sample_interval_s", e.sample_interval_s),
+            ("experiment.glide_angle_deg", e.glide_angle_deg),
+            ("experiment.speed", e.speed),
+            ("conventional.rate_g_per_s", cv.rate_g_per_s),
+        ] {
+            if !v.is_finite() {
+                return Err(bad(field, v.to_string(), "must be a finite number"));
+            }
+        }
         let g = &self.grid;
         if !(1..=12).contains(&g.stages) {
             return Err(bad("grid.stages", g.stages.to_string(), "must be between 1 and 12"));
@@ -194,11 +234,17 @@ impl DesignConfig {
             ("grid.amplitudes_kg", &g.amplitudes_kg),
             ("grid.durations_s", &g.durations_s),
         ] {
+            if list.len() > MAX_GRID_LIST {
+                return Err(bad(
+                    field,
+                    format!("a list of {} numbers", list.len()),
+                    &format!("must have at most {MAX_GRID_LIST} entries"),
+                ));
+            }
             if list.is_empty() || list.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
                 return Err(bad(field, format!("{list:?}"), "must be a non-empty list of positive numbers"));
             }
         }
-        let c = &self.constraints;
         if !(c.max_abs_alpha_deg > 0.0 && c.max_abs_alpha_deg < 90.0) {
             return Err(bad("constraints.max_abs_alpha_deg", c.max_abs_alpha_deg.to_string(), "must be in (0, 90)"));
         }
@@ -249,19 +295,54 @@ impl DesignConfig {
                 ),
             ));
         }
-        let s = &self.search;
-        if s.beam_width == 0 {
-            return Err(bad("search.beam_width", "0".into(), "must be at least 1"));
+        if !(1..=MAX_BEAM_WIDTH).contains(&s.beam_width) {
+            return Err(bad("search.beam_width", s.beam_width.to_string(), &format!("must be 1 to {MAX_BEAM_WIDTH}")));
+        }
+        // Checked in floating point: the product of the counts may overflow.
+        let decisions = 4.0 * (g.rates_g_per_s.len() * g.amplitudes_kg.len() * g.durations_s.len()) as f64;
+        let candidates = decisions * (1.0 + (g.stages - 1) as f64 * s.beam_width as f64);
+        if candidates > MAX_CANDIDATES {
+            return Err(bad(
+                "search.beam_width",
+                s.beam_width.to_string(),
+                &format!(
+                    "the search would run up to {candidates:e} candidates ({decisions} decisions per stage x (1 + {} stages x beam_width)), more than the limit of {MAX_CANDIDATES:e}: use a smaller beam or grid",
+                    g.stages - 1
+                ),
+            ));
+        }
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let max_threads = MAX_THREADS_PER_CORE * cores;
+        if s.threads > max_threads {
+            return Err(bad(
+                "search.threads",
+                s.threads.to_string(),
+                &format!(
+                    "must be at most {max_threads} ({MAX_THREADS_PER_CORE} x the {cores} available cores; 0 uses all cores)"
+                ),
+            ));
+        }
+        if s.refine_iterations > MAX_REFINE_ITERATIONS {
+            return Err(bad(
+                "search.refine_iterations",
+                s.refine_iterations.to_string(),
+                &format!("must be at most {MAX_REFINE_ITERATIONS}"),
+            ));
         }
         if !["a_optimal", "d_optimal", "e_optimal"].contains(&s.criterion.as_str()) {
             return Err(bad("search.criterion", s.criterion.clone(), "must be a_optimal, d_optimal or e_optimal"));
         }
         for (field, v) in [("search.search_rtol", s.search_rtol), ("search.final_rtol", s.final_rtol)] {
-            if !(v > 0.0 && v < 1e-2) {
-                return Err(bad(field, v.to_string(), "must be in (0, 1e-2)"));
+            if !(MIN_RTOL..1e-2).contains(&v) {
+                return Err(bad(
+                    field,
+                    format!("{v:e}"),
+                    &format!(
+                        "must be in [{MIN_RTOL:e}, 1e-2) (a tighter tolerance asks for more than the rounding of a double allows)"
+                    ),
+                ));
             }
         }
-        let e = &self.experiment;
         if !(e.sample_interval_s.is_finite() && e.sample_interval_s > 0.0) {
             return Err(bad("experiment.sample_interval_s", e.sample_interval_s.to_string(), "must be positive"));
         }
@@ -284,8 +365,12 @@ impl DesignConfig {
                 ),
             ));
         }
-        if e.noise.iter().any(|s| !(*s > 0.0 && s.is_finite())) {
-            return Err(bad("experiment.noise", format!("{:?}", e.noise), "standard deviations must be positive"));
+        if let Err(err) = sensitivity::NoiseModel::new(e.noise) {
+            let reason = match err {
+                sensitivity::SensitivityError::Invalid { value, reason, .. } => format!("{value}: {reason}"),
+                other => other.to_string(),
+            };
+            return Err(bad("experiment.noise", format!("{:?}", e.noise), &reason));
         }
         if !(e.glide_angle_deg.is_finite() && e.glide_angle_deg != 0.0 && e.glide_angle_deg.abs() < 90.0) {
             return Err(bad(
@@ -297,12 +382,11 @@ impl DesignConfig {
         if !(e.speed.is_finite() && e.speed > 0.0) {
             return Err(bad("experiment.speed", e.speed.to_string(), "must be a positive speed in m/s"));
         }
-        let cv = &self.conventional;
-        if cv.half_periods == 0 {
+        if !(1..=MAX_HALF_PERIODS).contains(&cv.half_periods) {
             return Err(bad(
                 "conventional.half_periods",
-                "0".into(),
-                "must be at least 1 (the number of dives and climbs of the baseline)",
+                cv.half_periods.to_string(),
+                &format!("must be 1 to {MAX_HALF_PERIODS} (the number of dives and climbs of the baseline)"),
             ));
         }
         if !(cv.rate_g_per_s.is_finite() && cv.rate_g_per_s > 0.0) {
@@ -366,7 +450,7 @@ mod tests {
     #[test]
     fn conventional_keys_are_named() {
         let e = error("[conventional]\nhalf_periods = 0\n");
-        assert!(e.starts_with("d.toml: conventional.half_periods = 0: must be at least 1"), "{e}");
+        assert!(e.starts_with("d.toml: conventional.half_periods = 0: must be 1 to 1000"), "{e}");
         assert!(!e.contains("ConventionalConfig"), "{e}");
         let e = error("[conventional]\nrate_g_per_s = -6.0\n");
         assert!(e.starts_with("d.toml: conventional.rate_g_per_s = -6: must be a positive"), "{e}");
@@ -388,5 +472,74 @@ mod tests {
         let e = error("[constraints]\nmonitor_interval_s = 1e-6\n");
         assert!(e.starts_with("d.toml: constraints.monitor_interval_s = 0.000001: the longest possible"), "{e}");
         assert!(e.contains("(240 s)") && e.contains("10000000"), "{e}");
+    }
+
+    /// Every count that sizes an allocation or a thread pool is checked against its stated
+    /// limit before anything is allocated or started, at 1e9 and at the largest TOML integer.
+    #[test]
+    fn counts_are_bounded_before_allocating() {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        for (text, start) in [
+            ("[search]\nthreads = 100000", "d.toml: search.threads = 100000: must be at most"),
+            (
+                "[search]\nthreads = 9223372036854775807",
+                "d.toml: search.threads = 9223372036854775807: must be at most",
+            ),
+            ("[search]\nbeam_width = 1000000000", "d.toml: search.beam_width = 1000000000: must be 1 to 1000"),
+            (
+                "[search]\nbeam_width = 9223372036854775807",
+                "d.toml: search.beam_width = 9223372036854775807: must be 1",
+            ),
+            (
+                "[search]\nrefine_iterations = 1000000000",
+                "d.toml: search.refine_iterations = 1000000000: must be at most 1000",
+            ),
+            (
+                "[conventional]\nhalf_periods = 1000000000",
+                "d.toml: conventional.half_periods = 1000000000: must be 1 to 1000",
+            ),
+            (
+                "[conventional]\nhalf_periods = 9223372036854775807",
+                "d.toml: conventional.half_periods = 9223372036854775807: must be 1 to 1000",
+            ),
+        ] {
+            let e = error(text);
+            assert!(e.starts_with(start), "{text}: {e}");
+        }
+        assert!(error("[search]\nthreads = 100000").contains(&format!("{} available cores", cores)));
+        let e = error("[grid]\nstages = 12\n[search]\nbeam_width = 1000");
+        assert!(e.contains("up to 2.64024e6 candidates") && e.contains("more than the limit of 1e6"), "{e}");
+        let e = error(&format!("[grid]\nrates_g_per_s = [{}]", vec!["3.0"; 101].join(", ")));
+        assert!(e.starts_with("d.toml: grid.rates_g_per_s = a list of 101 numbers: must have at most 100"), "{e}");
+        // The limits themselves are allowed.
+        let ok = format!(
+            "[search]\nthreads = {}\nrefine_iterations = 1000\n[conventional]\nhalf_periods = 1000\n",
+            4 * cores
+        );
+        DesignConfig::from_toml_str(&ok, "d.toml").unwrap();
+    }
+
+    /// Non-finite numbers name their key; tolerances below the rounding of a double say so
+    /// (not "no feasible design"); noise beyond the range of the information is refused.
+    #[test]
+    fn non_finite_and_extreme_values_name_the_key() {
+        for (text, start) in [
+            ("[constraints]\nmin_depth_m = nan", "d.toml: constraints.min_depth_m = NaN: must be a finite number"),
+            (
+                "[constraints]\nmonitor_interval_s = inf",
+                "d.toml: constraints.monitor_interval_s = inf: must be a finite",
+            ),
+            ("[constraints]\nmax_depth_m = -inf", "d.toml: constraints.max_depth_m = -inf: must be a finite"),
+            ("[conventional]\nrate_g_per_s = nan", "d.toml: conventional.rate_g_per_s = NaN: must be a finite"),
+            ("[search]\nsearch_rtol = 1e-300", "d.toml: search.search_rtol = 1e-300: must be in [1e-13, 1e-2)"),
+            ("[search]\nfinal_rtol = 1e-14", "d.toml: search.final_rtol = 1e-14: must be in [1e-13, 1e-2)"),
+            (
+                "[experiment]\nnoise = [1e154, 1e154, 1e154]",
+                "d.toml: experiment.noise = [1e154, 1e154, 1e154]: omega2 = 1e154: standard deviations must be in [1e-30, 1e30]",
+            ),
+        ] {
+            let e = error(text);
+            assert!(e.starts_with(start), "{text}: {e}");
+        }
     }
 }

@@ -30,6 +30,24 @@ pub enum DesignError {
         /// Why.
         reason: String,
     },
+    /// The conventional baseline cannot be evaluated (checked before the search, on the
+    /// shortest schedule of the grid, and again over the optimal design's duration).
+    #[error(
+        "{file}: the conventional baseline (conventional.half_periods = {half_periods}, conventional.rate_g_per_s = {}) fails over {duration} s: {reason}",
+        glider_model::ballast_actuator::show_number(*.rate_g_per_s)
+    )]
+    Baseline {
+        /// The configuration file (or `<config>`).
+        file: String,
+        /// Its half periods.
+        half_periods: usize,
+        /// Its pumping rate [g/s].
+        rate_g_per_s: f64,
+        /// The duration it was evaluated over [s].
+        duration: f64,
+        /// Why it fails.
+        reason: String,
+    },
     /// The model or the sensitivities failed.
     #[error(transparent)]
     Sensitivity(#[from] sensitivity::SensitivityError),
