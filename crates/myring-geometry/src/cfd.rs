@@ -175,7 +175,7 @@ impl CfdTable {
     /// Reads a table from a file.
     pub fn from_path(path: &std::path::Path) -> Result<Self, CfdError> {
         let source = path.display().to_string();
-        let text = std::fs::read_to_string(path)
+        let text = glider_model::ballast_actuator::read_text(path)
             .map_err(|e| CfdError::Io { source_name: source.clone(), message: e.to_string() })?;
         Self::from_csv_str(&text, &source)
     }

@@ -6,7 +6,7 @@ use thiserror::Error;
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum HullError {
     /// A parameter is outside its valid range.
-    #[error("{parameter} = {value}: {condition}")]
+    #[error("{parameter} = {}: {condition}", glider_model::ballast_actuator::show_number(*.value))]
     Invalid {
         /// The parameter, with its symbol, e.g. `nose_length a`.
         parameter: &'static str,

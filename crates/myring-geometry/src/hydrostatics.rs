@@ -9,10 +9,42 @@
 //! in the parameter `u` of `x = a u^n`, in which `r = D/2 u (2 - u^n)^(1/n)` is smooth and both
 //! integrands, `pi r^2 x_u` and `2 pi r sqrt(x_u^2 + r_u^2)`, are bounded for every `n > 0`.
 //! The body and the tail are smooth in `x`.
+//!
+//! **Blunt noses.** For a large nose index the parametrisation crowds every `x` into
+//! `u -> 1` (`x = a u^n`), and the profile becomes a cylinder with a flat disc at the tip: at
+//! `n = 3e5`, `r` reaches `0.9977 R` at `t = x / a = 1e-300`. Above [`U_PARAM_MAX_INDEX`] the
+//! nose is therefore integrated in `x` for the volume and the moment (the integrand
+//! `pi r^2 = pi R^2 (t (2 - t))^(2/n)` is bounded), and its surface in two parts split where the
+//! slope is 1: the steep tip in `r` (`ds = sqrt(1 + x_r^2) dr`, `x_r <= 1`), the rest in `x`
+//! (`ds = sqrt(1 + r_x^2) dx`, `r_x <= 1`). As `n -> infinity` the volume tends to `pi R^2 a`
+//! and the area to `2 pi R a + pi R^2`, which the tests check.
+//!
+//! **Sharp noses.** [`crate::Myring::new`] refuses `n` below `0.01`: `(2 - u^n)^(1/n)`
+//! overflows near `n = 1e-3`, and such a nose is a needle ending in a flat face at `x = a`.
 use crate::quadrature::{Estimate, Quadrature};
 use crate::{HullError, Myring, Section};
 use serde::Serialize;
 use std::f64::consts::PI;
+
+/// Above this nose index the nose is integrated in `x` and `r` instead of `u` (module docs).
+pub const U_PARAM_MAX_INDEX: f64 = 64.0;
+
+/// The two sums of estimates.
+fn sum(a: Estimate, b: Estimate) -> Estimate {
+    Estimate { value: a.value + b.value, error: a.error + b.error, intervals: a.intervals + b.intervals }
+}
+
+/// For a blunt nose (`n > 1`): the `x` in `(0, a)` where the slope `dr/dx` is 1 (it falls
+/// monotonically from infinity at the tip to 0 at the joint), by bisection in `ln x`.
+fn unit_slope_x(hull: &Myring) -> f64 {
+    let a = hull.nose_length();
+    let (mut lo, mut hi) = ((1e-300_f64).ln(), a.ln());
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if hull.slope(mid.exp()) > 1.0 { lo = mid } else { hi = mid }
+    }
+    (0.5 * (lo + hi)).exp().min(a)
+}
 
 /// `∫ pi r(x)^2 w(x) dx` over one section: the volume for `w = 1`, the first moment for
 /// `w = x`, the strip-theory pitch inertia per unit density for `w = (x - x_cb)^2`.
@@ -24,6 +56,15 @@ pub fn disc_integral<W: Fn(f64) -> f64>(
     quantity: &'static str,
 ) -> Result<Estimate, HullError> {
     match section {
+        Section::Nose if hull.nose_index() > U_PARAM_MAX_INDEX => {
+            // In x, split at the unit slope so that each piece sees one scale.
+            let f = |x: f64| PI * hull.radius(x).powi(2) * weight(x);
+            let xs = unit_slope_x(hull);
+            Ok(sum(
+                quadrature.integrate(f, 0.0, xs, quantity)?,
+                quadrature.integrate(f, xs, hull.nose_length(), quantity)?,
+            ))
+        }
         Section::Nose => quadrature.integrate(
             |u| {
                 let p = hull.nose_point(u);
@@ -52,6 +93,30 @@ pub fn disc_integral<W: Fn(f64) -> f64>(
 /// Wetted (lateral surface) area `∫ 2 pi r ds` of one section [m^2].
 pub fn area_integral(hull: &Myring, section: Section, quadrature: &Quadrature) -> Result<Estimate, HullError> {
     match section {
+        Section::Nose if hull.nose_index() > U_PARAM_MAX_INDEX => {
+            let (a, big_r, n) = (hull.nose_length(), 0.5 * hull.diameter(), hull.nose_index());
+            let xs = unit_slope_x(hull);
+            let rs = hull.radius(xs);
+            // The tip in r: x = a (1 - sqrt(1 - rho^n)), x_r = a n rho^(n-1) / (2 R sqrt(1 - rho^n)).
+            let tip = quadrature.integrate(
+                |r| {
+                    let rho = r / big_r;
+                    let rn = rho.powf(n);
+                    let x_r = a * n * rho.powf(n - 1.0) / (2.0 * big_r * (1.0 - rn).sqrt());
+                    2.0 * PI * r * x_r.hypot(1.0)
+                },
+                0.0,
+                rs,
+                "nose wetted area",
+            )?;
+            let rest = quadrature.integrate(
+                |x| 2.0 * PI * hull.radius(x) * hull.slope(x).hypot(1.0),
+                xs,
+                a,
+                "nose wetted area",
+            )?;
+            Ok(sum(tip, rest))
+        }
         Section::Nose => quadrature.integrate(
             |u| {
                 let p = hull.nose_point(u);

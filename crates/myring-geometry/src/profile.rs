@@ -22,6 +22,9 @@ use crate::HullError;
 use crate::error::{check, positive};
 use serde::Serialize;
 
+/// The smallest nose index accepted (see [`crate::hydrostatics`], "Sharp noses").
+pub const MIN_NOSE_INDEX: f64 = 0.01;
+
 /// The three sections of a Myring hull.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -67,14 +70,19 @@ pub(crate) struct NosePoint {
 
 impl Myring {
     /// Validates and builds a hull: nose length `a`, mid-body length `b`, tail length `c`,
-    /// diameter `D` [m] (all > 0), nose index `n > 0` and tail half-angle `theta_t` [rad] in
+    /// diameter `D` [m] (all > 0), nose index `n >= 0.01` and tail half-angle `theta_t` [rad] in
     /// `(0, pi/2)` with `tan(theta_t) <= 3D/(2c)` (module docs).
     pub fn new(a: f64, b: f64, c: f64, d: f64, n: f64, theta_t: f64) -> Result<Self, HullError> {
         positive("nose_length a", a)?;
         positive("body_length b", b)?;
         positive("tail_length c", c)?;
         positive("diameter D", d)?;
-        positive("nose_index n", n)?;
+        check(
+            "nose_index n",
+            n,
+            n >= MIN_NOSE_INDEX,
+            "must be at least 0.01 (a sharper nose is a needle ending in a flat face, whose profile power 1/n overflows)",
+        )?;
         check(
             "tail_angle theta_t [rad]",
             theta_t,

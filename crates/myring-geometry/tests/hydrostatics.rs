@@ -143,3 +143,81 @@ fn disc_integral_of_a_weight_matches_the_polynomial_n2_hull() {
         assert_relative_eq!(ours, exact, max_relative = 1e-12);
     }
 }
+
+/// Blunt noses (issue input `--nose-index 3e5`): the volume keeps its nose. Against the
+/// closed form (the Lanczos gamma, relative error ~1e-15) for indices on both sides of the
+/// switch to the x and r parametrisations, and against the limit: as n -> infinity the nose
+/// volume is pi R^2 a (1 + (2 ln 2 - 2) 2 / n + O(1/n^2)) and its area 2 pi R a + pi R^2 (the
+/// side of a cylinder and the flat disc at its tip).
+#[test]
+fn blunt_noses_keep_their_volume_and_area() {
+    let (a, d) = (0.042, 0.085);
+    let r = d / 2.0;
+    for n in [50.0, 64.0, 64.5, 100.0, 1e3, 1e4, 3e5, 1e8] {
+        let h = Myring::new(a, 0.688, 0.1, d, n, 25f64.to_radians()).unwrap();
+        let s = *Hydrostatics::new(&h).unwrap().section(Section::Nose);
+        assert_relative_eq!(s.volume, common::nose_volume(a, d, n), max_relative = 1e-10);
+        if n >= 1e4 {
+            let limit = PI * r * r * a * (1.0 + (2.0 * 2f64.ln() - 2.0) * 2.0 / n);
+            // The expansion's remainder is O(1/n^2).
+            assert_relative_eq!(s.volume, limit, max_relative = 10.0 / (n * n) + 1e-12);
+            // The area approaches its limit like ln(n) / n.
+            let area_limit = 2.0 * PI * r * a + PI * r * r;
+            assert_relative_eq!(s.wetted_area, area_limit, max_relative = 20.0 * n.ln() / n);
+        }
+    }
+    // The whole hull at n = 3e5: nose, body and tail (was 0.0041599 m^3, the nose lost).
+    let h = Myring::new(a, 0.688, 0.1, d, 3e5, 25f64.to_radians()).unwrap();
+    let v = Hydrostatics::new(&h).unwrap().volume;
+    assert!((v - 0.0044).abs() < 1e-4, "{v}");
+}
+
+/// The two nose parametrisations agree where both are accurate (n = 10, 30, 60): the area by
+/// the split x/r integrals against the u integral the default path uses.
+#[test]
+fn blunt_nose_parametrisation_agrees_with_the_default_one() {
+    for n in [10.0, 30.0, 60.0] {
+        let h = Myring::new(0.042, 0.688, 0.1, 0.085, n, 25f64.to_radians()).unwrap();
+        let by_u = area_integral(&h, Section::Nose, &Quadrature::default()).unwrap().value;
+        // The same surface integral split at the unit slope, in r and x, written out here.
+        let (a, big_r) = (0.042f64, 0.0425);
+        let q = Quadrature { rel_tol: 1e-13, abs_tol: 0.0, max_intervals: 20_000 };
+        let (mut lo, mut hi) = (1e-300f64.ln(), a.ln());
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if h.slope(mid.exp()) > 1.0 { lo = mid } else { hi = mid }
+        }
+        let xs = (0.5 * (lo + hi)).exp();
+        let tip = q
+            .integrate(
+                |r| {
+                    let rho = r / big_r;
+                    let x_r = a * n * rho.powf(n - 1.0) / (2.0 * big_r * (1.0 - rho.powf(n)).sqrt());
+                    2.0 * PI * r * x_r.hypot(1.0)
+                },
+                0.0,
+                h.radius(xs),
+                "tip",
+            )
+            .unwrap()
+            .value;
+        let rest = q.integrate(|x| 2.0 * PI * h.radius(x) * h.slope(x).hypot(1.0), xs, a, "rest").unwrap().value;
+        assert_relative_eq!(by_u, tip + rest, max_relative = 1e-10);
+    }
+}
+
+/// Sharp noses below n = 0.01 are refused with the reason (was "error estimate inf >
+/// tolerance inf").
+#[test]
+fn sharp_noses_are_refused_with_the_reason() {
+    let e = Myring::new(0.042, 0.688, 0.1, 0.085, 1e-5, 25f64.to_radians()).unwrap_err().to_string();
+    assert!(e.starts_with("nose_index n = 1e-5: must be at least 0.01"), "{e}");
+    let nose = |n: f64| {
+        let h = Myring::new(0.042, 0.688, 0.1, 0.085, n, 25f64.to_radians()).unwrap();
+        *Hydrostatics::new(&h).unwrap().section(Section::Nose)
+    };
+    assert_relative_eq!(nose(0.05).volume, common::nose_volume(0.042, 0.085, 0.05), max_relative = 1e-9);
+    // At the limit itself (the closed form's gamma overflows there): finite, positive, below n = 0.05.
+    let s = nose(0.01);
+    assert!(s.volume > 0.0 && s.volume < nose(0.05).volume && s.wetted_area.is_finite(), "{s:?}");
+}
