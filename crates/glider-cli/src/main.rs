@@ -13,6 +13,7 @@ macro_rules! outln {
 
 mod cmd;
 mod common;
+mod outputs;
 
 /// Underwater-glider dynamics, input design and parameter identification.
 #[derive(Debug, Parser)]

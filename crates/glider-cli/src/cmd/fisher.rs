@@ -72,12 +72,20 @@ pub fn run(a: Args) -> Result<()> {
         .with_sample_interval(a.sample_interval)?
         .with_integrator(Dop853::new(a.rtol, a.atol)?);
     if !(a.duration.is_finite() && a.duration > 0.0) {
-        bail!("--duration {}: must be a positive time in s", a.duration);
+        bail!("--duration {}: must be a positive time in s", ballast_actuator::show_number(a.duration));
     }
     let fim = exp.information(&sched, &glide.twin_state(), fills0, a.duration)?;
     let crb = fim.crb_sd()?;
     let (ca, cd, ce) = (AOptimal.cost(&fim)?, DOptimal.cost(&fim)?, EOptimal.cost(&fim)?);
     let names = exp.names();
+    crate::common::ensure_finite(
+        "fisher",
+        names.iter().zip(&crb).map(|(n, v)| (format!("the CRB sd of {n}"), *v)).chain([
+            ("the A-optimal cost".to_string(), ca),
+            ("the D-optimal cost".to_string(), cd),
+            ("the E-optimal cost".to_string(), ce),
+        ]),
+    )?;
     let rows: Vec<Vec<f64>> = (0..names.len()).map(|i| fim.matrix.row(i).iter().copied().collect()).collect();
     if a.json {
         return print_json(&json!({

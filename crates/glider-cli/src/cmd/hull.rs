@@ -74,7 +74,17 @@ pub fn run(a: Args) -> Result<()> {
         a.nose_index,
         a.tail_angle_deg.to_radians(),
     )
-    .with_context(|| format!("--tail-angle-deg {} is {:.6} rad", a.tail_angle_deg, a.tail_angle_deg.to_radians()))?;
+    .map_err(|e| {
+        // The angle in radians helps only with an error about the tail angle.
+        let about_tail = matches!(e, myring_geometry::HullError::TailNotMonotone { .. })
+            || matches!(e, myring_geometry::HullError::Invalid { parameter, .. } if parameter.starts_with("tail_angle"));
+        let e = anyhow::Error::new(e);
+        if about_tail {
+            e.context(format!("--tail-angle-deg {} is {:.6} rad", a.tail_angle_deg, a.tail_angle_deg.to_radians()))
+        } else {
+            e
+        }
+    })?;
     let flow = match (a.speed, a.density, a.viscosity) {
         (Some(v), Some(rho), Some(mu)) => Some(FlowConditions::new(v, rho, mu, a.y_plus)?),
         (None, None, None) => None,

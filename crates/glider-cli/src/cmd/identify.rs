@@ -85,7 +85,7 @@ pub struct Args {
     #[arg(long, value_name = "T")]
     duration: Option<f64>,
     /// Initial pitch [deg], when the data have no t = 0 row with a theta column.
-    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
     initial_theta_deg: Option<f64>,
     /// Initial fore and aft fills [kg], when the data have no t = 0 row with fill columns.
     #[arg(long, value_name = "F,A", allow_hyphen_values = true)]
@@ -105,20 +105,21 @@ pub struct Args {
     /// Output error: absolute tolerance of the integration.
     #[arg(long, default_value_t = 1e-12)]
     atol: f64,
-    /// Output error: the most Gauss-Newton iterations.
-    #[arg(long, default_value_t = 50)]
+    /// Output error: the most Gauss-Newton iterations (1 to 10000).
+    #[arg(long, default_value_t = 50, value_parser = counted(1, 10_000))]
     max_iterations: usize,
-    /// Equation error: half width h of the Savitzky-Golay window (2h + 1 samples).
-    #[arg(long, default_value_t = 5)]
+    /// Equation error: half width h of the Savitzky-Golay window (2h + 1 samples; 1 to 1000).
+    #[arg(long, default_value_t = 5, value_parser = counted(1, SavitzkyGolay::MAX_HALF_WIDTH as u64))]
     sg_half_width: usize,
-    /// Equation error: degree of the Savitzky-Golay polynomial.
-    #[arg(long, default_value_t = 3)]
+    /// Equation error: degree of the Savitzky-Golay polynomial (1 to 6).
+    #[arg(long, default_value_t = 3, value_parser = counted(1, 6))]
     sg_degree: usize,
     /// Equation error: where theta comes from.
     #[arg(long, value_enum, default_value_t = ThetaArg::Auto)]
     theta: ThetaArg,
-    /// Lags summed by the colored-residual correction (default ceil(sqrt(N))).
-    #[arg(long, value_name = "L")]
+    /// Lags summed by the colored-residual correction (default ceil(sqrt(N)); 0 to 10000000,
+    /// clipped to N - 1).
+    #[arg(long, value_name = "L", value_parser = counted(0, sensitivity::MAX_SAMPLES as u64))]
     lags: Option<usize>,
     /// Least-squares backend.
     #[arg(long, value_enum, default_value_t = SolverArg::Faer)]
@@ -126,6 +127,11 @@ pub struct Args {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
+}
+
+/// A parser of an integer flag in `lo..=hi` (clap names the flag, the value and the range).
+fn counted(lo: u64, hi: u64) -> clap::builder::RangedU64ValueParser<usize> {
+    clap::builder::RangedU64ValueParser::<usize>::new().range(lo..=hi)
 }
 
 /// Runs the command.
@@ -143,7 +149,9 @@ fn run_with<S: LeastSquares>(a: &Args, solver: &S) -> Result<()> {
     let data = Measurements::from_csv_path(&a.data)?;
     let last = data.last_time();
     let t_end = match a.duration {
-        Some(t) if !(t.is_finite() && t > 0.0) => bail!("--duration {t}: must be a positive time in s"),
+        Some(t) if !(t.is_finite() && t > 0.0) => {
+            bail!("--duration {}: must be a positive time in s", ballast_actuator::show_number(t))
+        }
         Some(t) if t > last * (1.0 + 1e-12) => bail!(
             "--duration {t} s runs past the data ({} ends at t = {last} s): what the input does after {last} s \
              would not be identified from; give --duration {last} or data that cover the run",
@@ -162,6 +170,9 @@ fn run_with<S: LeastSquares>(a: &Args, solver: &S) -> Result<()> {
     }
     let problem = IdentProblem::new(file.vehicle, file.hydrodynamics, engines, schedule, y0, fills0, t_end)
         .context("identification problem")?;
+    // Samples after the end are named as such before the fills are compared (a shorter
+    // --duration would otherwise read as data from another input).
+    data.check_span(t_end).with_context(|| format!("--duration {t_end}"))?;
     // Data written by `glider simulate` carry the fills: they must be the schedule's.
     let fills = problem.fills()?;
     data.check_fills(|t| fills.fills(t), 1e-6, &format!("--schedule {}", a.schedule.display()))?;
@@ -268,6 +279,18 @@ fn initial_state(
 }
 
 fn report(a: &Args, id: &Identification, p: &IdentProblem, source: &str) -> Result<()> {
+    let named = |what: &'static str, v: &[f64]| -> Vec<(String, f64)> {
+        id.names.iter().zip(v).map(|(n, x)| (format!("{what} of {n}"), *x)).collect()
+    };
+    crate::common::ensure_finite(
+        id.method,
+        named("the estimate", &id.estimate)
+            .into_iter()
+            .chain(named("the standard error", &id.std_error))
+            .chain(named("the corrected standard error", &id.std_error_corrected))
+            .chain(id.residual_names.iter().zip(id.residual_rms).map(|(n, r)| (format!("the {n} residual rms"), r)))
+            .chain([("the cost".to_string(), id.cost)]),
+    )?;
     if a.json {
         return print_json(&json!({
             "method": id.method,

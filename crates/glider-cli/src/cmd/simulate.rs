@@ -1,13 +1,15 @@
 //! `glider simulate`: the twin-engine glider under a ballast schedule, from the steady glide,
 //! integrated adaptively (default) or by fixed-step RK4, sampled on an output grid.
 use crate::common::{InitialGlide, Outputs, ParamsArg, print_json};
+use crate::outputs::Stream;
 use anyhow::{Context, Result};
 use ballast_actuator::{FillTrajectory, Schedule};
 use glider_model::integrate::{Dop853, Dopri5, Integrator, Rk4, Stats};
-use glider_model::simulate::{Sample, output_grid, run as simulate};
+use glider_model::simulate::{Sample, output_grid, run_with as simulate_with};
 use glider_model::{QuadraticHydro, TwinEngineGlider};
 use serde_json::json;
 use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::PathBuf;
 
 /// The integrator to use.
@@ -79,10 +81,10 @@ pub struct Args {
     model: Model,
     /// Roll input of the six-dof model: lateral offset rP2 of the equivalent movable mass [m]
     /// (starboard positive; default 0).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     rp2: Option<f64>,
     /// Initial heading of the six-dof model [deg] (default 0).
-    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
     heading_deg: Option<f64>,
     /// Also write an SVG figure of the 3D path (oblique view and plan view; six-dof only).
     #[arg(long, value_name = "FILE.svg")]
@@ -92,18 +94,53 @@ pub struct Args {
 /// The CSV header of a trajectory.
 pub const HEADER: &str = "t,x,z,theta,omega2,v1,v3,alpha,speed,fore_fill,aft_fill";
 
-fn to_csv(samples: &[Sample]) -> String {
-    let mut s = String::with_capacity(samples.len() * 160);
-    s.push_str(HEADER);
-    s.push('\n');
-    for r in samples {
-        let _ = write!(s, "{}", r.t);
-        for v in r.state.iter().chain([r.alpha, r.speed, r.fills.0, r.fills.1].iter()) {
-            let _ = write!(s, ",{v}");
-        }
-        s.push('\n');
+/// One CSV row of a sample (into `line`, cleared first).
+fn csv_row(line: &mut String, r: &Sample) {
+    line.clear();
+    let _ = write!(line, "{}", r.t);
+    for v in r.state.iter().chain([r.alpha, r.speed, r.fills.0, r.fills.1].iter()) {
+        let _ = write!(line, ",{v}");
     }
-    s
+    line.push('\n');
+}
+
+/// What the JSON summary needs, gathered as the rows stream by.
+#[derive(Debug, Default)]
+struct Summary {
+    rows: usize,
+    last: Option<Sample>,
+    max_abs_alpha: f64,
+    depth_range: Option<(f64, f64)>,
+}
+
+impl Summary {
+    fn add(&mut self, s: &Sample) {
+        self.rows += 1;
+        self.last = Some(*s);
+        self.max_abs_alpha = self.max_abs_alpha.max(s.alpha.abs());
+        let z = s.state[1];
+        self.depth_range = Some(self.depth_range.map_or((z, z), |(lo, hi)| (lo.min(z), hi.max(z))));
+    }
+}
+
+/// Where the planar rows go.
+enum Destination {
+    /// The temporary file of `--out`.
+    File(Stream),
+    /// Standard output.
+    Stdout(std::io::BufWriter<std::io::Stdout>),
+    /// Nowhere (`--json` without `--out`).
+    Nowhere,
+}
+
+impl Destination {
+    fn write(&mut self, bytes: &[u8]) -> std::io::Result<()> {
+        match self {
+            Self::File(f) => f.write_all(bytes),
+            Self::Stdout(o) => o.write_all(bytes),
+            Self::Nowhere => Ok(()),
+        }
+    }
 }
 
 /// Runs the command.
@@ -120,7 +157,7 @@ pub fn run(a: Args) -> Result<()> {
         }
         None => {
             if !(a.duration.is_finite() && a.duration > 0.0) {
-                anyhow::bail!("--duration {}: must be a positive time in s", a.duration);
+                anyhow::bail!("--duration {}: must be a positive time in s", ballast_actuator::show_number(a.duration));
             }
             FillTrajectory::constant(fills0, a.duration)
         }
@@ -138,22 +175,52 @@ pub fn run(a: Args) -> Result<()> {
     let glider = TwinEngineGlider { vehicle: file.vehicle, engines, hydro: file.hydrodynamics };
     let grid = output_grid(a.duration, a.output_interval).context("--duration and --output-interval")?;
     let y0 = glide.twin_state();
-    let (samples, stats) = with_integrator(&a, Planar { glider: &glider, fills: &fills, y0: &y0, grid: &grid })?;
-    let csv = to_csv(&samples);
-    if a.out.is_some() {
-        outputs.put("--out", csv.into_bytes());
-        outputs.commit()?;
+    // The rows are streamed to the temporary file of --out (or to stdout) as they are computed,
+    // so memory does not grow with the number of rows.
+    let mut dest = if a.out.is_some() {
+        Destination::File(outputs.stream("--out")?)
     } else if !a.json {
-        crate::common::print_stdout(&csv)?;
+        Destination::Stdout(std::io::BufWriter::with_capacity(1 << 16, std::io::stdout()))
+    } else {
+        Destination::Nowhere
+    };
+    let mut failed: Option<std::io::Error> = dest.write(format!("{HEADER}\n").as_bytes()).err();
+    let mut summary = Summary::default();
+    let mut line = String::with_capacity(256);
+    let mut sink = |s: &Sample| {
+        summary.add(s);
+        if failed.is_none() {
+            csv_row(&mut line, s);
+            failed = dest.write(line.as_bytes()).err();
+        }
+    };
+    let stats = with_integrator(&a, Planar { glider: &glider, fills: &fills, y0: &y0, grid: &grid, sink: &mut sink })?;
+    let failed = match dest {
+        Destination::File(f) if failed.is_none() => {
+            outputs.finish(f)?;
+            outputs.commit()?;
+            None
+        }
+        Destination::Stdout(mut o) => failed.or_else(|| o.flush().err()),
+        _ => failed,
+    };
+    if let Some(e) = failed {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        let shown = a.out.as_ref().map_or("stdout".to_string(), |p| p.display().to_string());
+        return Err(e).with_context(|| format!("{shown}: cannot write"));
+    }
+    if let Some((top, _)) = summary.depth_range {
+        warn_above_surface(top);
     }
     if a.json {
-        let last = samples.last().context("no output samples")?;
-        let max_alpha = samples.iter().map(|s| s.alpha.abs()).fold(0.0, f64::max);
-        let max_depth = samples.iter().map(|s| s.state[1]).fold(f64::NEG_INFINITY, f64::max);
-        let min_depth = samples.iter().map(|s| s.state[1]).fold(f64::INFINITY, f64::min);
+        let last = summary.last.as_ref().context("no output samples")?;
+        let max_alpha = summary.max_abs_alpha;
+        let (min_depth, max_depth) = summary.depth_range.context("no output samples")?;
         print_json(&json!({
             "out": a.out.as_ref().map(|p| p.display().to_string()),
-            "rows": samples.len(),
+            "rows": summary.rows,
             "duration": a.duration,
             "final": {
                 "t": last.t, "x": last.state[0], "z": last.state[1], "theta": last.state[2],
@@ -169,6 +236,17 @@ pub fn run(a: Args) -> Result<()> {
         }))?;
     }
     Ok(())
+}
+
+/// Warns when the run leaves the water (z < 0 is above the surface, which the model does
+/// not know): the trajectory is then not physical.
+fn warn_above_surface(min_depth: f64) {
+    if min_depth < 0.0 {
+        eprintln!(
+            "warning: the glider rises {:.3} m above the surface (z = {min_depth} m; z is positive down): the model has no free surface, so the run is not physical from there on",
+            -min_depth
+        );
+    }
 }
 
 /// Runs `job` with the integrator the flags choose.
@@ -202,18 +280,20 @@ trait IntegratorJob {
     fn run<I: Integrator>(self, integ: &I) -> Result<Self::Out>;
 }
 
-/// The planar run.
+/// The planar run, handing each sample to `sink`.
 struct Planar<'a> {
     glider: &'a TwinEngineGlider<f64, QuadraticHydro>,
     fills: &'a FillTrajectory,
     y0: &'a nalgebra::SVector<f64, 6>,
     grid: &'a [f64],
+    sink: &'a mut dyn FnMut(&Sample),
 }
 
 impl IntegratorJob for Planar<'_> {
-    type Out = (Vec<Sample>, Stats);
+    type Out = Stats;
     fn run<I: Integrator>(self, integ: &I) -> Result<Self::Out> {
-        Ok(simulate(self.glider, self.fills, self.y0, self.grid, integ)?)
+        let sink = self.sink;
+        Ok(simulate_with(self.glider, self.fills, self.y0, self.grid, integ, |s| sink(s))?)
     }
 }
 
@@ -268,6 +348,7 @@ mod six_dof {
         let grid = output_grid(a.duration, a.output_interval).context("--duration and --output-interval")?;
         let y0 = from_planar(&glide.twin_state(), heading.to_radians());
         let (samples, stats) = with_integrator(a, Spatial { glider: &glider, fills, y0: &y0, grid: &grid })?;
+        super::warn_above_surface(samples.iter().map(|s| s.position[2]).fold(f64::INFINITY, f64::min));
         let csv = to_csv(&samples);
         let svg =
             a.svg.as_ref().map(|_| spiral_svg(&samples, &format!("6-DOF glide, rP2 = {rp2} m, {} s", a.duration)));
