@@ -41,9 +41,9 @@ pub enum DesignError {
         file: String,
         /// Its half periods.
         half_periods: usize,
-        /// Its pumping rate [g/s].
+        /// Its pumping rate (g/s).
         rate_g_per_s: f64,
-        /// The duration it was evaluated over [s].
+        /// The duration it was evaluated over (s).
         duration: f64,
         /// Why it fails.
         reason: String,

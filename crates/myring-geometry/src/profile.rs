@@ -70,7 +70,7 @@ pub(crate) struct NosePoint {
 
 impl Myring {
     /// Validates and builds a hull: nose length `a`, mid-body length `b`, tail length `c`,
-    /// diameter `D` [m] (all > 0), nose index `n >= 0.01` and tail half-angle `theta_t` [rad] in
+    /// diameter `D` (m) (all > 0), nose index `n >= 0.01` and tail half-angle `theta_t` (rad) in
     /// `(0, pi/2)` with `tan(theta_t) <= 3D/(2c)` (module docs).
     pub fn new(a: f64, b: f64, c: f64, d: f64, n: f64, theta_t: f64) -> Result<Self, HullError> {
         positive("nose_length a", a)?;
