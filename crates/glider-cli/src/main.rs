@@ -15,6 +15,7 @@ mod cmd;
 mod common;
 mod plot;
 mod observe;
+mod outputs;
 
 /// Underwater-glider dynamics, input design and parameter identification.
 #[derive(Debug, Parser)]

@@ -198,6 +198,7 @@ impl OutputError {
         let floor = noise_floor(experiments, m);
         let mut ev = self.evaluate(experiments, &layout, &k, &integrator)?;
         let mut r = self.covariance(&ev.resid, &floor);
+        crate::finite::check_residuals(experiments, &ev.resid, &r)?;
         let mut cost = cost_of(&ev.resid, &r);
         let (mut lambda, mut iterations, mut converged) = (0.0_f64, 0usize, false);
         'outer: while iterations < self.max_iterations {
