@@ -77,21 +77,21 @@ enum Correlation {
     Fft,
 }
 
-/// [`middle`] by the given method (both give the same matrix to rounding).
+/// [`middle`] by the given method (both give the same matrix to rounding). `S` is built one
+/// column `p'` at a time, so that besides the rows only a few series of length N are held.
 fn middle_with(rows: &[DMatrix<f64>], resid: &[DVector<f64>], lags: usize, method: Correlation) -> DMatrix<f64> {
     let n = rows.len();
     let p = rows[0].ncols();
     let q = resid[0].len();
     // Series: residual component a, and A[b, c] over the samples.
     let v: Vec<Vec<f64>> = (0..q).map(|a| resid.iter().map(|r| r[a]).collect()).collect();
-    let col = |b: usize, c: usize| rows.iter().map(move |r| r[(b, c)]);
+    let col = |b: usize, c: usize| -> Vec<f64> { rows.iter().map(|r| r[(b, c)]).collect() };
     let weight = |k: usize| if k == 0 { 1.0 } else { 1.0 - k as f64 / (lags as f64 + 1.0) };
+    let fft = (method == Correlation::Fft).then(|| Fft::at_least(n + lags + 1));
     // g[a][b][k] = c_k R_ab(k), R_ab(k) = 1/N sum_i v_a(i) v_b(i + k).
     let mut g = vec![vec![vec![0.0; lags + 1]; q]; q];
-    // z[a][c][i] = Z_(a, c)(i).
-    let mut z = vec![vec![vec![0.0; n]; p]; q];
-    match method {
-        Correlation::Direct => {
+    match &fft {
+        None => {
             for a in 0..q {
                 for b in 0..q {
                     for k in 0..=lags {
@@ -100,26 +100,10 @@ fn middle_with(rows: &[DMatrix<f64>], resid: &[DVector<f64>], lags: usize, metho
                     }
                 }
             }
-            let series: Vec<Vec<Vec<f64>>> = (0..q).map(|b| (0..p).map(|c| col(b, c).collect()).collect()).collect();
-            for a in 0..q {
-                for c in 0..p {
-                    let za = &mut z[a][c];
-                    for b in 0..q {
-                        let (gab, x) = (&g[a][b], &series[b][c]);
-                        for (i, zi) in za.iter_mut().enumerate() {
-                            let kmax = lags.min(n - 1 - i);
-                            *zi += (0..=kmax).map(|k| gab[k] * x[i + k]).sum::<f64>();
-                        }
-                    }
-                }
-            }
         }
-        Correlation::Fft => {
-            let fft = Fft::at_least(n + lags + 1);
+        Some(fft) => {
             let vf: Vec<Vec<Complex<f64>>> = v.iter().map(|s| fft.forward_real(s.iter().copied())).collect();
-            let mut gf = Vec::with_capacity(q);
             for a in 0..q {
-                let mut row = Vec::with_capacity(q);
                 for b in 0..q {
                     // sum_i v_a(i) v_b(i + k): the inverse of conj(V_a) V_b at k.
                     let prod: Vec<Complex<f64>> = vf[a].iter().zip(&vf[b]).map(|(x, y)| x.conj() * y).collect();
@@ -127,43 +111,52 @@ fn middle_with(rows: &[DMatrix<f64>], resid: &[DVector<f64>], lags: usize, metho
                     for k in 0..=lags {
                         g[a][b][k] = weight(k) * r[k] / n as f64;
                     }
-                    row.push(fft.forward_real(g[a][b].iter().copied()));
-                }
-                gf.push(row);
-            }
-            let xf: Vec<Vec<Vec<Complex<f64>>>> =
-                (0..q).map(|b| (0..p).map(|c| fft.forward_real(col(b, c))).collect()).collect();
-            for a in 0..q {
-                for c in 0..p {
-                    // sum_k g(k) x(i + k): the inverse of conj(G) X at i, summed over b.
-                    let mut acc = vec![Complex::new(0.0, 0.0); fft.len()];
-                    for b in 0..q {
-                        for ((s, gv), xv) in acc.iter_mut().zip(&gf[a][b]).zip(&xf[b][c]) {
-                            *s += gv.conj() * xv;
-                        }
-                    }
-                    let full = fft.inverse_real(acc);
-                    z[a][c].copy_from_slice(&full[..n]);
                 }
             }
         }
     }
+    let gf: Option<Vec<Vec<Vec<Complex<f64>>>>> = fft
+        .as_ref()
+        .map(|fft| g.iter().map(|ga| ga.iter().map(|gab| fft.forward_real(gab.iter().copied())).collect()).collect());
     let mut s = DMatrix::zeros(p, p);
-    let mut t0 = DMatrix::zeros(p, p);
-    for (i, r) in rows.iter().enumerate() {
-        for p1 in 0..p {
-            for a in 0..q {
-                let x = r[(a, p1)];
-                if x == 0.0 {
-                    continue;
+    for c in 0..p {
+        let x: Vec<Vec<f64>> = (0..q).map(|b| col(b, c)).collect();
+        let xf: Option<Vec<Vec<Complex<f64>>>> =
+            fft.as_ref().map(|fft| x.iter().map(|xb| fft.forward_real(xb.iter().copied())).collect());
+        for a in 0..q {
+            // Z_(a, c)(i) = sum_b sum_k g_ab(k) A_(i+k)[b, c].
+            let z: Vec<f64> = match (&fft, &gf, &xf) {
+                (Some(fft), Some(gf), Some(xf)) => {
+                    // sum_k g(k) x(i + k): the inverse of conj(G) X at i, summed over b.
+                    let mut acc = vec![Complex::new(0.0, 0.0); fft.len()];
+                    for b in 0..q {
+                        for ((s, gv), xv) in acc.iter_mut().zip(&gf[a][b]).zip(&xf[b]) {
+                            *s += gv.conj() * xv;
+                        }
+                    }
+                    let mut full = fft.inverse_real(acc);
+                    full.truncate(n);
+                    full
                 }
-                for p2 in 0..p {
-                    s[(p1, p2)] += x * z[a][p2][i];
-                    let lag0: f64 = (0..q).map(|b| g[a][b][0] * r[(b, p2)]).sum();
-                    t0[(p1, p2)] += x * lag0;
+                _ => (0..n)
+                    .map(|i| {
+                        let kmax = lags.min(n - 1 - i);
+                        (0..q).map(|b| (0..=kmax).map(|k| g[a][b][k] * x[b][i + k]).sum::<f64>()).sum()
+                    })
+                    .collect(),
+            };
+            for (r, zi) in rows.iter().zip(&z) {
+                for p1 in 0..p {
+                    s[(p1, c)] += r[(a, p1)] * zi;
                 }
             }
         }
+    }
+    // T_0 = sum_i A_i^T R_vv(0) A_i.
+    let r0 = DMatrix::from_fn(q, q, |a, b| g[a][b][0]);
+    let mut t0 = DMatrix::zeros(p, p);
+    for r in rows {
+        t0 += r.transpose() * (&r0 * r);
     }
     let st = s.transpose();
     s + st - t0
