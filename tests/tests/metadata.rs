@@ -44,7 +44,8 @@ fn strings(value: Option<toml::Value>) -> Vec<String> {
 }
 
 /// crates.io's category slugs that these crates may use (a subset of the registry's list).
-const CATEGORIES: [&str; 6] = ["science", "simulation", "mathematics", "command-line-utilities", "parser-implementations", "encoding"];
+const CATEGORIES: [&str; 6] =
+    ["science", "simulation", "mathematics", "command-line-utilities", "parser-implementations", "encoding"];
 
 #[test]
 fn every_publishable_crate_meets_the_registry_rules() {
@@ -63,15 +64,23 @@ fn every_publishable_crate_meets_the_registry_rules() {
         let readme = field(package, "readme").and_then(|r| r.as_str().map(str::to_string));
         let readme = readme.unwrap_or_else(|| panic!("{name}: no readme"));
         assert!(dir.join(&readme).is_file(), "{name}: readme {readme} missing");
-        assert_eq!(field(package, "license").and_then(|l| l.as_str().map(str::to_string)).as_deref(), Some("MIT"), "{name}: licence");
-        let own = std::fs::read_to_string(dir.join("LICENSE")).unwrap_or_else(|_| panic!("{name}: no LICENSE in the crate"));
+        assert_eq!(
+            field(package, "license").and_then(|l| l.as_str().map(str::to_string)).as_deref(),
+            Some("MIT"),
+            "{name}: licence"
+        );
+        let own =
+            std::fs::read_to_string(dir.join("LICENSE")).unwrap_or_else(|_| panic!("{name}: no LICENSE in the crate"));
         assert_eq!(own, licence, "{name}: LICENSE differs from the workspace's");
         let keywords = strings(field(package, "keywords"));
         assert!(keywords.len() <= 5, "{name}: {} keywords, crates.io takes at most 5", keywords.len());
         for k in &keywords {
             assert!(k.len() <= 20, "{name}: keyword {k:?} has {} characters, crates.io takes at most 20", k.len());
             assert!(k.starts_with(|c: char| c.is_ascii_alphabetic()), "{name}: keyword {k:?} must start with a letter");
-            assert!(k.chars().all(|c| c.is_ascii_alphanumeric() || "-_+".contains(c)), "{name}: keyword {k:?} has a character crates.io rejects");
+            assert!(
+                k.chars().all(|c| c.is_ascii_alphanumeric() || "-_+".contains(c)),
+                "{name}: keyword {k:?} has a character crates.io rejects"
+            );
         }
         for c in strings(field(package, "categories")) {
             assert!(CATEGORIES.contains(&c.as_str()), "{name}: category {c:?} is not one of {CATEGORIES:?}");

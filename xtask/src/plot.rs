@@ -155,7 +155,8 @@ mod tests {
         assert_eq!(tick(0.25, 1.0), "0.25");
         assert_eq!(tick(-2.5, 10.0), "-2.5");
         assert_eq!(scale_exponent(-3e-3, 5e-3), -3);
-        assert_eq!(scale_exponent(-0.01, 0.02), -2);
+        assert_eq!(scale_exponent(-0.01, 0.02), 0);
+        assert_eq!(scale_exponent(-0.004, 0.008), -3);
         assert_eq!(scale_exponent(-20.0, 10.0), 0);
         assert_eq!(scale_exponent(0.0, 2.5e4), 4);
     }

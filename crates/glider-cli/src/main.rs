@@ -13,9 +13,9 @@ macro_rules! outln {
 
 mod cmd;
 mod common;
-mod plot;
 mod observe;
 mod outputs;
+mod plot;
 
 /// Underwater-glider dynamics, input design and parameter identification.
 #[derive(Debug, Parser)]

@@ -264,8 +264,18 @@ fn simulate_noise_is_seeded_and_keeps_the_clean_values() {
     let run = |seed: &str, name: &str| {
         let out = tmp(name);
         let o = glider(&[
-            "simulate", "--schedule", &root().join("examples/pulses.csv").display().to_string(), "--duration", "250",
-            "--noise", "1e-3,5e-3,5e-3", "--seed", seed, "--keep-clean", "--no-initial-row", "--out",
+            "simulate",
+            "--schedule",
+            &root().join("examples/pulses.csv").display().to_string(),
+            "--duration",
+            "250",
+            "--noise",
+            "1e-3,5e-3,5e-3",
+            "--seed",
+            seed,
+            "--keep-clean",
+            "--no-initial-row",
+            "--out",
             &out.display().to_string(),
         ]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

@@ -67,7 +67,9 @@ fn flight_log_reproduces_the_comet_csv() {
     assert_eq!(summary["engine"], "m_ballast_pumped");
     let ours = std::fs::read_to_string(&out).unwrap();
     let _ = std::fs::remove_file(&out);
-    let reference = std::fs::read_to_string(data().join("../../crates/lsq-ident/tests/data/comet-2016-174/comet-2016-174.csv")).unwrap();
+    let reference =
+        std::fs::read_to_string(data().join("../../../crates/lsq-ident/tests/data/comet-2016-174/comet-2016-174.csv"))
+            .unwrap();
     // The reference has a sixth column (ADCP speed, not from these files); the first five
     // agree to the last bit (required: 1e-9 relative, density 1e-3 kg/m^3).
     let numbers = |l: &str| l.split(',').take(5).map(|x| x.parse::<f64>().unwrap()).collect::<Vec<f64>>();
@@ -187,4 +189,38 @@ fn missing_cache_and_truncated_files_are_one_line_errors_and_write_nothing() {
     assert!(out.exists());
     let _ = std::fs::remove_file(&out);
     let _ = std::fs::remove_file(&cut);
+}
+
+/// `flight-fit --dbd` makes the log from the raw files and fits it in one step: the same fit as
+/// `flight-fit --data` on the log the data's author made (gliderflight's published C_d0 0.14962
+/// and m_g 70.103 kg, to the published digits).
+#[test]
+fn flight_fit_reads_the_raw_files_in_one_step() {
+    let run = |source: Vec<String>| {
+        let mut args = vec!["flight-fit".to_string()];
+        args.extend(source);
+        for a in "--fit cd0,mg --min-depth 10 --max-depth 35 --rho0 1004 --set ah=3.8,cd1=10.5 \
+                  --initial mg=70,vg=0.0697211155,cd0=0.15 --json"
+            .split_whitespace()
+        {
+            args.push(a.to_string());
+        }
+        let o = glider(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        (v["fitted"]["cd0"].as_f64().unwrap(), v["fitted"]["mg"].as_f64().unwrap())
+    };
+    let mut raw = vec!["--dbd".to_string()];
+    raw.extend(files());
+    raw.extend(
+        ["--cache-dir", &cache(), "--pitch-scale", "0.86", "--pitch-offset", "-0.004", "--lon", "15", "--lat", "54"]
+            .map(String::from),
+    );
+    let (cd0, mg) = run(raw);
+    let csv = data().join("../../../crates/lsq-ident/tests/data/comet-2016-174/comet-2016-174.csv");
+    let (cd0_csv, mg_csv) = run(vec!["--data".into(), csv.display().to_string()]);
+    assert_eq!((cd0, mg), (cd0_csv, mg_csv), "the raw files give the author's log bit for bit, so the same fit");
+    assert!((cd0 - 0.14962).abs() <= 2e-5 && (mg - 70.103).abs() <= 7.5e-3, "C_d0 {cd0}, m_g {mg}");
+    let o = glider(&["flight-fit", "--dbd", &files()[0], "--fit", "cd0"]);
+    assert!(!o.status.success() && stderr(&o).contains("--dbd needs --lon and --lat"), "{}", stderr(&o));
 }

@@ -27,11 +27,13 @@ fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
-/// A failure with one line on stderr containing every needle.
+/// A failure with one error line on stderr containing every needle (warnings about the
+/// settings, on lines of their own starting with `warning:`, may come before it).
 fn fails_with(out: &Output, needles: &[&str]) {
     assert!(!out.status.success(), "succeeded: {}", String::from_utf8_lossy(&out.stdout));
-    let err = stderr(out);
-    assert_eq!(err.trim_end().lines().count(), 1, "one line expected: {err}");
+    let all = stderr(out);
+    let err: String = all.lines().filter(|l| !l.starts_with("warning:")).collect::<Vec<_>>().join("\n");
+    assert_eq!(err.trim_end().lines().count(), 1, "one line expected: {all}");
     for n in needles {
         assert!(err.contains(n), "`{n}` not in: {err}");
     }

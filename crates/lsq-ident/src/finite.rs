@@ -21,8 +21,8 @@ pub(crate) fn check_residuals(
     resid: &[Vec<f64>],
     r: &[f64],
 ) -> Result<(), IdentError> {
-    let finite = r.iter().all(|x| x.is_finite())
-        && resid.iter().all(|v| v.iter().zip(r).all(|(x, r)| (x * x / r).is_finite()));
+    let finite =
+        r.iter().all(|x| x.is_finite()) && resid.iter().all(|v| v.iter().zip(r).all(|(x, r)| (x * x / r).is_finite()));
     if finite {
         return Ok(());
     }

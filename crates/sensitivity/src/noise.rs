@@ -103,6 +103,18 @@ impl Sensors {
                     reason: format!("standard deviations must be positive and finite (in {})", o.unit()),
                 });
             }
+            if !(NoiseModel::MIN_SIGMA..=NoiseModel::MAX_SIGMA).contains(&s) {
+                return Err(SensitivityError::Invalid {
+                    field: "noise",
+                    value: format!("{o} = {s:e}"),
+                    reason: format!(
+                        "standard deviations must be in [{:e}, {:e}] {}: beyond that the information matrix and its bounds leave the range of a double",
+                        NoiseModel::MIN_SIGMA,
+                        NoiseModel::MAX_SIGMA,
+                        o.unit()
+                    ),
+                });
+            }
         }
         Ok(Self { outputs, sigma: sigma.to_vec() })
     }
@@ -135,8 +147,11 @@ mod tests {
         assert_eq!(s.weights(), vec![1.0 / 4e-6, 1.0 / 4e-4, 1.0 / 1e-4]);
         let e = Sensors::new(set.clone(), &[2e-3, 0.02]).unwrap_err().to_string();
         assert!(e.contains("one standard deviation per output") && e.contains("theta,depth,speed"), "{e}");
-        let e = Sensors::new(set, &[2e-3, 0.0, 0.01]).unwrap_err().to_string();
+        let e = Sensors::new(set.clone(), &[2e-3, 0.0, 0.01]).unwrap_err().to_string();
         assert!(e.contains("depth = 0") && e.contains("(in m)"), "{e}");
+        // At 1e154 the information underflows: refused, as for the report's noise model.
+        let e = Sensors::new(set, &[1e154, 0.02, 0.01]).unwrap_err().to_string();
+        assert!(e.contains("theta = 1e154") && e.contains("must be in [1e-30, 1e30]"), "{e}");
         assert_eq!(Sensors::default().sigma(), NoiseModel::default().sigma());
         assert!(Sensors::default().outputs().is_report());
     }

@@ -20,16 +20,18 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, clap::Args)]
 #[command(
     allow_negative_numbers = true,
-    after_help = "Example (the published comet reference fit):\n  glider flight-fit --data comet-2016-174.csv --fit cd0,mg --min-depth 10 --max-depth 35 \\\n    --rho0 1004 --set ah=3.8,cd1=10.5 --initial mg=70,vg=0.0697211155,cd0=0.15 --json\nPer dive (C_d0 shared, V_g per dive and its climb):\n  glider flight-fit --data comet-2016-174.csv --fit cd0 --per profile --set ah=3.8,cd1=10.5 --json"
+    after_help = "Example (the published comet reference fit):\n  glider flight-fit --data crates/lsq-ident/tests/data/comet-2016-174/comet-2016-174.csv \\\n    --fit cd0,mg --min-depth 10 --max-depth 35 \\\n    --rho0 1004 --set ah=3.8,cd1=10.5 --initial mg=70,vg=0.0697211155,cd0=0.15 --json\nPer dive (C_d0 shared, V_g per dive and its climb):\n  glider flight-fit --data crates/lsq-ident/tests/data/comet-2016-174/comet-2016-174.csv \\\n    --fit cd0 --per profile --set ah=3.8,cd1=10.5 --json\nFrom the raw Slocum files in one step:\n  glider flight-fit --dbd tests/data/comet-2016-174/dbd/*.[de]bd --cache-dir tests/data/comet-2016-174/dbd/cache \\\n    --lon 15 --lat 54 --pitch-scale 0.86 --pitch-offset -0.004 --fit cd0,mg --min-depth 10 --max-depth 35 \\\n    --rho0 1004 --set ah=3.8,cd1=10.5 --initial mg=70,vg=0.0697211155,cd0=0.15"
 )]
 pub struct Args {
     /// Flight log (CSV: time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3, optional
     /// u_adcp_m_s; extra columns allowed; quoted headers and a UTF-8 byte-order mark are fine;
     /// samples with empty or NaN cells are left out and counted).
-    #[arg(long, value_name = "log.csv")]
-    data: PathBuf,
+    #[arg(long, value_name = "log.csv", required_unless_present = "dbd")]
+    data: Option<PathBuf>,
     #[command(flatten)]
     columns: ColumnsArg,
+    #[command(flatten)]
+    dbd: DbdArg,
     /// Parameters to fit (comma separated; any of cd0, cd1, ah, mg, vg, epsilon).
     #[arg(long, value_name = "LIST", default_value = "cd0,mg")]
     fit: String,
@@ -98,6 +100,61 @@ pub struct ColumnsArg {
     /// time_s=sci_m_present_time,pressure_bar=sci_water_pressure,pitch_rad=m_pitch
     #[arg(long, value_name = "MAP")]
     columns: Option<String>,
+}
+
+/// `--dbd`: the log made from Slocum binary files by the recipe of `glider flight-log`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct DbdArg {
+    /// Slocum binary files (flight and science, any kind) to make the log from, instead of
+    /// --data, as `glider flight-log` does.
+    #[arg(long, value_name = "FILE", num_args = 1.., conflicts_with_all = ["data", "columns"])]
+    dbd: Vec<PathBuf>,
+    /// With --dbd: folder of the sensor-list cache files (<crc>.cac).
+    #[arg(long, value_name = "DIR", requires = "dbd")]
+    cache_dir: Option<PathBuf>,
+    /// With --dbd: longitude of the deployment (deg E), for Absolute Salinity.
+    #[arg(long, value_name = "DEG", requires = "dbd", allow_hyphen_values = true)]
+    lon: Option<f64>,
+    /// With --dbd: latitude of the deployment (deg N).
+    #[arg(long, value_name = "DEG", requires = "dbd", allow_hyphen_values = true)]
+    lat: Option<f64>,
+    /// With --dbd: pitch correction, pitch_rad = scale m_pitch + offset (default 1).
+    #[arg(long, value_name = "K", requires = "dbd")]
+    pitch_scale: Option<f64>,
+    /// With --dbd: pitch correction offset (rad, default 0).
+    #[arg(long, value_name = "RAD", requires = "dbd", allow_hyphen_values = true)]
+    pitch_offset: Option<f64>,
+    /// With --dbd: engine sensor (default: m_ballast_pumped or m_de_oil_vol, whichever changes).
+    #[arg(long, value_name = "SENSOR", requires = "dbd")]
+    engine: Option<String>,
+    /// With --dbd: leave out files that cannot be read (reported) instead of stopping.
+    #[arg(long, requires = "dbd")]
+    skip_bad_files: bool,
+}
+
+/// The log of `--data` or of `--dbd`, what its reader repaired, and its name for messages.
+fn source_log(a: &Args) -> Result<(FlightLog, LogReport, String)> {
+    if let Some(data) = &a.data {
+        let (log, report) = read_log(data, &a.columns)?;
+        return Ok((log, report, data.display().to_string()));
+    }
+    let d = &a.dbd;
+    let (Some(lon), Some(lat)) = (d.lon, d.lat) else {
+        anyhow::bail!("--dbd needs --lon and --lat (the deployment's position, for Absolute Salinity)");
+    };
+    let mut options = slocum_log::LogOptions::at(lon, lat);
+    options.read.cache_dir = d.cache_dir.clone();
+    options.read.skip_bad_files = d.skip_bad_files;
+    options.pitch_scale = d.pitch_scale.unwrap_or(1.0);
+    options.pitch_offset = d.pitch_offset.unwrap_or(0.0);
+    options.engine = d.engine.clone();
+    let table = slocum_log::build_log(&d.dbd, &options).context("--dbd flight log")?;
+    for e in &table.skipped_files {
+        eprintln!("warning: left out {e}");
+    }
+    let name = format!("the {} --dbd files", d.dbd.len());
+    let (log, report) = FlightLog::read(table.to_csv().as_bytes(), &name, &ColumnMap::default())?;
+    Ok((log, report, name))
 }
 
 /// The thresholds of profile detection (`--per profile`).
@@ -276,8 +333,7 @@ pub fn run(a: Args) -> Result<()> {
         adcp_weight: a.adcp_weight,
         max_iterations: 200,
     };
-    let (log, report) = read_log(&a.data, &a.columns)?;
-    let name = a.data.display().to_string();
+    let (log, report, name) = source_log(&a)?;
     let mut profiles_found = None;
     let result = match &per {
         None => calibrate(&log, &config, &NalgebraSvd::new()),
@@ -310,7 +366,7 @@ pub fn run(a: Args) -> Result<()> {
     }
     let title = format!(
         "Flight-model calibration of {}",
-        a.data.file_name().map_or(name.clone(), |f| f.to_string_lossy().into())
+        a.data.as_ref().and_then(|d| d.file_name()).map_or(name.clone(), |f| f.to_string_lossy().into())
     );
     let adcp = log.u_adcp_m_s.as_deref();
     if let Some(f) = figure_format {

@@ -86,7 +86,11 @@ mod tests {
             let mut row = vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
             n.apply(&mut row);
             assert_eq!(row.len(), 9);
-            assert_eq!((row[0], row[1], row[5], row[7], row[8]), (1.0, 2.0, 6.0, 5.0, 7.0), "only the named columns move");
+            assert_eq!(
+                (row[0], row[1], row[5], row[7], row[8]),
+                (1.0, 2.0, 6.0, 5.0, 7.0),
+                "only the named columns move"
+            );
             s4 += (row[4] - 5.0).powi(2);
             s6 += (row[6] - 7.0).powi(2);
         }

@@ -89,7 +89,8 @@ pub struct Args {
     heading_deg: Option<f64>,
     /// Also write an SVG figure of the 3D path (oblique view and plan view; six-dof only).
     #[arg(long, value_name = "FILE.svg")]
-    svg: Option<PathBuf>,    /// Measurement noise, one standard deviation per column of --noise-columns, in the
+    svg: Option<PathBuf>,
+    /// Measurement noise, one standard deviation per column of --noise-columns, in the
     /// columns' units (e.g. 1e-3,5e-3,5e-3 for omega2 (rad/s), v1, v3 (m/s)): the CSV then holds
     /// the noisy values, as a logger would, seeded by --seed.
     #[arg(long, value_name = "S1,S2,..", value_delimiter = ',', allow_negative_numbers = true)]
