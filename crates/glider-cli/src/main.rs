@@ -41,7 +41,7 @@ enum Command {
     Design(cmd::design::Args),
     /// Steady-state flight-model calibration of a real glider log (Merckelbach et al. 2019):
     /// fitted constants, standard errors, the K form and a figure.
-    FlightFit(cmd::flight_fit::Args),
+    FlightFit(Box<cmd::flight_fit::Args>),
     /// Apply a flight-fit calibration (its --toml-out file) to a log: the flight along the
     /// mission and the vertical water velocity.
     FlightModel(cmd::flight_model::Args),
@@ -66,7 +66,7 @@ fn main() {
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Fisher(a) => cmd::fisher::run(a),
         Command::Design(a) => cmd::design::run(a),
-        Command::FlightFit(a) => cmd::flight_fit::run(a),
+        Command::FlightFit(a) => cmd::flight_fit::run(*a),
         Command::FlightModel(a) => cmd::flight_model::run(a),
         Command::Hull(a) => cmd::hull::run(a),
         Command::Identify(a) => cmd::identify::run(a),
