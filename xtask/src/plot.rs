@@ -75,7 +75,7 @@ fn range(panel: &Panel) -> ((f64, f64), (f64, f64)) {
     ((x0, x1.max(x0 + 1e-9)), (y0 - pad, y1 + pad))
 }
 
-/// Width of the legend column right of each chart [px]: legends never cover data.
+/// Width of the legend column right of each chart (px): legends never cover data.
 const LEGEND_WIDTH: i32 = 150;
 
 fn plot_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {

@@ -13,11 +13,11 @@ use sensitivity::{Experiment, SensitivitySample};
 pub struct InputRun {
     /// The schedule.
     pub schedule: Schedule,
-    /// Duration [s].
+    /// Duration (s).
     pub duration: f64,
     /// A-optimal cost.
     pub cost: f64,
-    /// Largest |alpha| [deg].
+    /// Largest |alpha| (deg).
     pub max_abs_alpha_deg: f64,
     /// Cramer-Rao standard deviations of the six K's.
     pub crb_sd: Vec<f64>,

@@ -10,9 +10,9 @@ use std::ops::{Add, Div, Mul, Sub};
 /// Geometry and capacity of the pair of buoyancy engines (`[ballast]` of the vehicle file).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TwinEngines {
-    /// Position of the fore engine along the hull, r_bf [m] (from the centre of buoyancy).
+    /// Position of the fore engine along the hull, r_bf (m) (from the centre of buoyancy).
     pub fore_position: f64,
-    /// Position of the aft engine along the hull, r_ba [m].
+    /// Position of the aft engine along the hull, r_ba (m).
     pub aft_position: f64,
     /// Capacity of each engine [kg of water].
     pub capacity: f64,
@@ -21,9 +21,9 @@ pub struct TwinEngines {
 /// The equivalent masses of a pair of fills (report eqs. 10-12).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EquivalentMass<T> {
-    /// Variable ballast m_b = m_bf + m_ba [kg].
+    /// Variable ballast m_b = m_bf + m_ba (kg).
     pub ballast: T,
-    /// Longitudinal position of the equivalent movable mass r_P1 [m].
+    /// Longitudinal position of the equivalent movable mass r_P1 (m).
     pub rp1: T,
 }
 

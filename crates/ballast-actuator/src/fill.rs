@@ -122,12 +122,12 @@ impl FillTrajectory {
         }
     }
 
-    /// Start of the trajectory [s].
+    /// Start of the trajectory (s).
     pub fn start(&self) -> f64 {
         self.knots[0].t
     }
 
-    /// End of the trajectory [s].
+    /// End of the trajectory (s).
     pub fn end(&self) -> f64 {
         self.knots.last().map_or(0.0, |k| k.t)
     }
@@ -149,7 +149,7 @@ impl FillTrajectory {
         seg
     }
 
-    /// Fore and aft fills at time `t` [kg] (held constant outside `[0, end]`).
+    /// Fore and aft fills at time `t` (kg) (held constant outside `[0, end]`).
     pub fn fills(&self, t: f64) -> (f64, f64) {
         if self.knots.len() == 1 || t <= self.knots[0].t {
             let f = self.knots[0].fill;

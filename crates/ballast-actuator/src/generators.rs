@@ -37,11 +37,11 @@ impl std::fmt::Display for Direction {
 /// One stage of a pulse design: duration, rate, amplitude and a direction per engine.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pulse {
-    /// Stage duration [s].
+    /// Stage duration (s).
     pub duration: f64,
     /// Maximum pumping rate [kg/s].
     pub rate: f64,
-    /// Command amplitude relative to the reference fill [kg].
+    /// Command amplitude relative to the reference fill (kg).
     pub amplitude: f64,
     /// Fore engine direction.
     pub fore: Direction,
@@ -58,7 +58,7 @@ fn positive(field: &'static str, value: f64) -> Result<(), ActuatorError> {
 }
 
 /// The schedule of a sequence of pulses relative to `reference = (fore, aft)`; returns it with
-/// its total duration [s].
+/// its total duration (s).
 pub fn pulses(pulses: &[Pulse], reference: (f64, f64), capacity: f64) -> Result<(Schedule, f64), ActuatorError> {
     let mut t = 0.0;
     let mut stages = Vec::with_capacity(pulses.len());

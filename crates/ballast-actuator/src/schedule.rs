@@ -12,11 +12,11 @@ pub const HEADER: [&str; 4] = ["t_start_s", "fore_cmd_kg", "aft_cmd_kg", "max_ra
 /// One stage of a schedule.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stage {
-    /// Start time of the stage [s].
+    /// Start time of the stage (s).
     pub t_start: f64,
-    /// Command of the fore engine [kg].
+    /// Command of the fore engine (kg).
     pub fore_cmd: f64,
-    /// Command of the aft engine [kg].
+    /// Command of the aft engine (kg).
     pub aft_cmd: f64,
     /// Maximum pumping rate of both engines during the stage [kg/s].
     pub max_rate: f64,
@@ -77,7 +77,7 @@ impl Schedule {
         &self.stages
     }
 
-    /// The engine capacity the schedule was validated against [kg].
+    /// The engine capacity the schedule was validated against (kg).
     pub fn capacity(&self) -> f64 {
         self.capacity
     }

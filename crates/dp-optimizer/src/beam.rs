@@ -30,15 +30,15 @@ pub struct DesignResult {
     pub stages: Vec<StageRecord>,
     /// The schedule.
     pub schedule: Schedule,
-    /// Total duration [s].
+    /// Total duration (s).
     pub duration: f64,
     /// The criterion of its information.
     pub cost: f64,
     /// Its information.
     pub fim: FisherInfo,
-    /// Largest |alpha| over the run [deg] (samples and monitoring grid).
+    /// Largest |alpha| over the run (deg) (samples and monitoring grid).
     pub max_abs_alpha_deg: f64,
-    /// Depth range over the run [m].
+    /// Depth range over the run (m).
     pub depth_range: (f64, f64),
     /// Whether every constraint holds.
     pub constraints_ok: bool,
@@ -46,7 +46,7 @@ pub struct DesignResult {
     pub search_cost: f64,
     /// Partial designs evaluated.
     pub evaluations: usize,
-    /// Wall time of the search and of the refinement [s].
+    /// Wall time of the search and of the refinement (s).
     pub timings: (f64, f64),
 }
 
@@ -57,9 +57,9 @@ pub struct Evaluation {
     pub fim: FisherInfo,
     /// The criterion of the information.
     pub cost: f64,
-    /// Largest |alpha| over the run [deg].
+    /// Largest |alpha| over the run (deg).
     pub max_abs_alpha_deg: f64,
-    /// Depth range [m].
+    /// Depth range (m).
     pub depth_range: (f64, f64),
     /// Whether every constraint holds.
     pub constraints_ok: bool,

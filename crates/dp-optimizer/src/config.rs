@@ -13,9 +13,9 @@ pub struct Grid {
     pub stages: usize,
     /// Maximum pumping rates [g/s].
     pub rates_g_per_s: Vec<f64>,
-    /// Command amplitudes relative to the trim fills [kg].
+    /// Command amplitudes relative to the trim fills (kg).
     pub amplitudes_kg: Vec<f64>,
-    /// Stage times [s].
+    /// Stage times (s).
     pub durations_s: Vec<f64>,
 }
 
@@ -34,17 +34,17 @@ impl Default for Grid {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Constraints {
-    /// Largest |angle of attack| over the run [deg].
+    /// Largest |angle of attack| over the run (deg).
     pub max_abs_alpha_deg: f64,
-    /// Shallowest depth allowed [m] (z is positive down; the run starts at z = 0 m).
+    /// Shallowest depth allowed (m) (z is positive down; the run starts at z = 0 m).
     pub min_depth_m: Option<f64>,
-    /// Deepest depth allowed [m].
+    /// Deepest depth allowed (m).
     pub max_depth_m: Option<f64>,
-    /// Longest total duration [s].
+    /// Longest total duration (s).
     pub max_duration_s: Option<f64>,
-    /// Interval of the monitoring grid on which alpha and depth are checked between samples [s].
+    /// Interval of the monitoring grid on which alpha and depth are checked between samples (s).
     pub monitor_interval_s: f64,
-    /// Margin kept below `max_abs_alpha_deg` on the monitoring grid [deg]: between grid points
+    /// Margin kept below `max_abs_alpha_deg` on the monitoring grid (deg): between grid points
     /// |alpha| can exceed its sampled maximum by at most |alpha''| dt^2 / 8, about 0.006 deg for
     /// |alpha''| < 0.35 rad/s^2 and dt = 0.05 s, so 0.01 deg keeps the limit for any re-simulation.
     pub alpha_margin_deg: f64,

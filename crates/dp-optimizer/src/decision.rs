@@ -8,9 +8,9 @@ use ballast_actuator::{ActuatorError, Schedule};
 pub struct Decision {
     /// Maximum pumping rate [kg/s].
     pub rate: f64,
-    /// Command amplitude relative to the trim fills [kg].
+    /// Command amplitude relative to the trim fills (kg).
     pub amplitude: f64,
-    /// Stage time [s].
+    /// Stage time (s).
     pub duration: f64,
     /// Fore engine: absorb (trim + amplitude) or drain (trim - amplitude).
     pub fore: Direction,
@@ -19,7 +19,7 @@ pub struct Decision {
 }
 
 impl Decision {
-    /// The commands `(fore, aft)` of this decision relative to the trim fills [kg].
+    /// The commands `(fore, aft)` of this decision relative to the trim fills (kg).
     pub fn commands(&self, trim: (f64, f64)) -> (f64, f64) {
         (trim.0 + self.fore.sign() * self.amplitude, trim.1 + self.aft.sign() * self.amplitude)
     }
@@ -57,7 +57,7 @@ pub fn legal_decisions(grid: &Grid, trim: (f64, f64), capacity: f64) -> Vec<Deci
     out
 }
 
-/// The schedule of a sequence of decisions and its duration [s].
+/// The schedule of a sequence of decisions and its duration (s).
 pub fn schedule_of(decisions: &[Decision], trim: (f64, f64), capacity: f64) -> Result<(Schedule, f64), ActuatorError> {
     let p: Vec<Pulse> = decisions.iter().map(Decision::pulse).collect();
     pulses(&p, trim, capacity)

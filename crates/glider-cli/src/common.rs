@@ -11,7 +11,7 @@ use std::path::PathBuf;
 /// `--params`: the vehicle file.
 #[derive(Debug, Clone, Args)]
 pub struct ParamsArg {
-    /// Vehicle parameter file (TOML: [vehicle], [hydrodynamics], optional [ballast]).
+    /// Vehicle parameter file (TOML: (vehicle), (hydrodynamics), optional (ballast)).
     /// Default: the report's glider, identical to params/report-glider.toml.
     #[arg(long, value_name = "FILE")]
     pub params: Option<PathBuf>,
@@ -30,7 +30,7 @@ impl ParamsArg {
 /// The initial steady glide of every run.
 #[derive(Debug, Clone, Args)]
 pub struct InitialGlide {
-    /// Glide-path angle of the initial steady glide [deg] (negative: descending).
+    /// Glide-path angle of the initial steady glide (deg) (negative: descending).
     #[arg(long, value_name = "XI", default_value_t = -30.0, allow_hyphen_values = true)]
     pub glide_angle_deg: f64,
     /// Speed of the initial steady glide [m/s].

@@ -39,7 +39,7 @@ pub struct ObserveArgs {
     /// down). With other outputs than the default, --noise gives one value per output.
     #[arg(long, value_name = "LIST", default_value = "omega2,v1,v3")]
     pub outputs: String,
-    /// Depth at t = 0 [m], when depth is an output; without it the depth offset depth0 is an
+    /// Depth at t = 0 (m), when depth is an output; without it the depth offset depth0 is an
     /// extra unknown (estimated, reported, in the Fisher matrix).
     #[arg(long, value_name = "D", allow_negative_numbers = true)]
     pub initial_depth: Option<f64>,

@@ -183,7 +183,7 @@ fn resolve(flag: &str, path: &Path) -> Result<PathBuf> {
     }
 }
 
-/// The longest file name most file systems allow [bytes].
+/// The longest file name most file systems allow (bytes).
 const MAX_NAME_BYTES: usize = 255;
 
 /// A temporary name beside `target` for output `k`: `.NAME.tmp-PID-K`, with NAME shortened

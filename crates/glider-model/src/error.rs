@@ -37,9 +37,9 @@ pub enum ModelError {
         "glide angle {xi_deg:.4} deg is infeasible: with these coefficients |xi| must be at least {min_deg:.4} deg ({direction})"
     )]
     GlideTooShallow {
-        /// The glide angle asked for [deg].
+        /// The glide angle asked for (deg).
         xi_deg: f64,
-        /// The shallowest feasible glide angle in that direction [deg].
+        /// The shallowest feasible glide angle in that direction (deg).
         min_deg: f64,
         /// `descending` or `ascending`.
         direction: &'static str,
@@ -80,9 +80,9 @@ pub enum ModelError {
         ballast_actuator::show_number(*.interval)
     )]
     TooManyRows {
-        /// The duration [s].
+        /// The duration (s).
         duration: f64,
-        /// The output interval [s].
+        /// The output interval (s).
         interval: f64,
         /// The rows the grid would have.
         rows: f64,

@@ -13,13 +13,13 @@ pub struct Example {
     pub glider: TwinEngineGlider<f64, QuadraticHydro>,
     /// The initial state, the steady glide.
     pub y0: SVector<f64, 6>,
-    /// The fills that hold it [kg].
+    /// The fills that hold it (kg).
     pub fills0: (f64, f64),
     /// The schedule.
     pub schedule: Schedule,
     /// The fills it produces from `fills0` up to `duration`.
     pub fills: FillTrajectory,
-    /// Length of the run [s].
+    /// Length of the run (s).
     pub duration: f64,
 }
 

@@ -14,11 +14,11 @@ pub const NS: usize = 11;
 
 /// Indices into the state vector.
 pub mod idx {
-    /// Horizontal position x [m].
+    /// Horizontal position x (m).
     pub const X: usize = 0;
-    /// Depth z [m] (positive down).
+    /// Depth z (m) (positive down).
     pub const Z: usize = 1;
-    /// Pitch theta [rad].
+    /// Pitch theta (rad).
     pub const THETA: usize = 2;
     /// Pitch rate Omega2 [rad/s].
     pub const OMEGA2: usize = 3;
@@ -26,15 +26,15 @@ pub mod idx {
     pub const V1: usize = 4;
     /// Body velocity normal to the hull v3 [m/s].
     pub const V3: usize = 5;
-    /// Movable-mass position rP1 [m].
+    /// Movable-mass position rP1 (m).
     pub const RP1: usize = 6;
-    /// Movable-mass position rP3 [m].
+    /// Movable-mass position rP3 (m).
     pub const RP3: usize = 7;
     /// Movable-mass momentum PP1 [kg m/s].
     pub const PP1: usize = 8;
     /// Movable-mass momentum PP3 [kg m/s].
     pub const PP3: usize = 9;
-    /// Variable ballast m_b [kg].
+    /// Variable ballast m_b (kg).
     pub const MB: usize = 10;
 }
 
@@ -89,7 +89,7 @@ impl<T: Scalar, H: HydrodynamicModel<T>> GeneralGlider<T, H> {
         d
     }
 
-    /// Total kinetic energy `1/2 m1 v1^2 + 1/2 m3 v3^2 + 1/2 J2 Omega2^2 + |P_P|^2 / (2 mbar)` [J]
+    /// Total kinetic energy `1/2 m1 v1^2 + 1/2 m3 v3^2 + 1/2 J2 Omega2^2 + |P_P|^2 / (2 mbar)` (J)
     /// (body and added masses plus the movable mass).
     pub fn kinetic_energy(&self, y: &SVector<T, NS>) -> T {
         use idx::*;

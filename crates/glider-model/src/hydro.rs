@@ -11,9 +11,9 @@ use serde::{Deserialize, Serialize};
 /// Lift, drag and pitching moment acting on the glider [N, N, N m].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HydroForces<T> {
-    /// Lift L, perpendicular to the velocity [N].
+    /// Lift L, perpendicular to the velocity (N).
     pub lift: T,
-    /// Drag D, opposite to the velocity [N].
+    /// Drag D, opposite to the velocity (N).
     pub drag: T,
     /// Pitching moment M_DL about the centre of buoyancy [N m].
     pub moment: T,
@@ -22,7 +22,7 @@ pub struct HydroForces<T> {
 /// A model of the hydrodynamic forces as functions of the angle of attack, the squared speed
 /// and the pitch rate. Implement it for a CFD table, a strip-theory model, ...
 pub trait HydrodynamicModel<T: Scalar> {
-    /// Forces at angle of attack `alpha` [rad], squared speed `speed_sq` [m^2/s^2] and pitch
+    /// Forces at angle of attack `alpha` (rad), squared speed `speed_sq` [m^2/s^2] and pitch
     /// rate `omega2` [rad/s].
     fn forces(&self, alpha: T, speed_sq: T, omega2: T) -> HydroForces<T>;
 }
@@ -39,7 +39,7 @@ pub struct QuadraticHydro<T = f64> {
     pub k_d0: T,
     /// Induced drag, K_D [kg/m/rad^2].
     pub k_d: T,
-    /// Moment at zero angle of attack, K_M0 [kg].
+    /// Moment at zero angle of attack, K_M0 (kg).
     pub k_m0: T,
     /// Moment slope, K_M [kg/rad].
     pub k_m: T,

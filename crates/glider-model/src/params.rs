@@ -11,19 +11,19 @@ use std::path::Path;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, bound(deserialize = "T: Deserialize<'de> + From<f64>"))]
 pub struct Vehicle<T = f64> {
-    /// Mass of displaced fluid m [kg].
+    /// Mass of displaced fluid m (kg).
     pub displaced_mass: T,
-    /// Uniformly distributed hull mass m_h [kg].
+    /// Uniformly distributed hull mass m_h (kg).
     pub hull_mass: T,
-    /// Movable (or equivalent movable) mass mbar [kg].
+    /// Movable (or equivalent movable) mass mbar (kg).
     pub movable_mass: T,
-    /// Added mass along the hull m_f1 [kg].
+    /// Added mass along the hull m_f1 (kg).
     pub added_mass_axial: T,
-    /// Added mass normal to the hull m_f3 [kg].
+    /// Added mass normal to the hull m_f3 (kg).
     pub added_mass_normal: T,
     /// Pitch inertia J2, body plus added [kg m^2].
     pub pitch_inertia: T,
-    /// Vertical offset of the movable mass r_P3 [m] (positive down).
+    /// Vertical offset of the movable mass r_P3 (m) (positive down).
     pub movable_mass_z: T,
     /// Gravitational acceleration g [m/s^2] (default 9.81).
     #[serde(default = "default_gravity")]
@@ -63,7 +63,7 @@ impl Vehicle<f64> {
         }
     }
 
-    /// Neutral ballast m - m_h - mbar [kg]: the ballast of a neutrally buoyant glider.
+    /// Neutral ballast m - m_h - mbar (kg): the ballast of a neutrally buoyant glider.
     pub fn neutral_ballast(&self) -> f64 {
         self.displaced_mass - self.hull_mass - self.movable_mass
     }
@@ -139,11 +139,11 @@ pub fn validate_hydro(h: &QuadraticHydro, file: &str) -> Result<(), ModelError> 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BallastSection {
-    /// Fore engine position r_bf [m].
+    /// Fore engine position r_bf (m).
     pub fore_position: f64,
-    /// Aft engine position r_ba [m].
+    /// Aft engine position r_ba (m).
     pub aft_position: f64,
-    /// Capacity of each engine [kg].
+    /// Capacity of each engine (kg).
     pub capacity: f64,
 }
 

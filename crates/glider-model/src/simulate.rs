@@ -8,15 +8,15 @@ use nalgebra::SVector;
 /// One output sample of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
-    /// Time [s].
+    /// Time (s).
     pub t: f64,
     /// State `x, z, theta, Omega2, v1, v3` [m, m, rad, rad/s, m/s, m/s].
     pub state: [f64; NS],
-    /// Angle of attack atan2(v3, v1) [rad].
+    /// Angle of attack atan2(v3, v1) (rad).
     pub alpha: f64,
     /// Speed sqrt(v1^2 + v3^2) [m/s].
     pub speed: f64,
-    /// Fore and aft fills [kg].
+    /// Fore and aft fills (kg).
     pub fills: (f64, f64),
 }
 

@@ -12,18 +12,18 @@ use ballast_actuator::TwinEngines;
 pub enum GlideSpec {
     /// Speed V [m/s].
     Speed(f64),
-    /// Excess mass m0 [kg] (positive: heavy, descends).
+    /// Excess mass m0 (kg) (positive: heavy, descends).
     ExcessMass(f64),
 }
 
 /// A steady glide and the internal-mass configuration that holds it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SteadyGlide {
-    /// Glide-path angle xi [rad] (negative: descending).
+    /// Glide-path angle xi (rad) (negative: descending).
     pub xi: f64,
-    /// Angle of attack alpha [rad].
+    /// Angle of attack alpha (rad).
     pub alpha: f64,
-    /// Pitch theta = xi + alpha [rad].
+    /// Pitch theta = xi + alpha (rad).
     pub theta: f64,
     /// Speed V [m/s].
     pub speed: f64,
@@ -31,11 +31,11 @@ pub struct SteadyGlide {
     pub v1: f64,
     /// Body velocity v3 = V sin(alpha) [m/s].
     pub v3: f64,
-    /// Excess mass m0 [kg].
+    /// Excess mass m0 (kg).
     pub excess_mass: f64,
-    /// Variable ballast m_b = (m - m_h - mbar) + m0 [kg].
+    /// Variable ballast m_b = (m - m_h - mbar) + m0 (kg).
     pub ballast_mass: f64,
-    /// Movable-mass position rP1 [m] (rP3 is the vehicle's).
+    /// Movable-mass position rP1 (m) (rP3 is the vehicle's).
     pub rp1: f64,
     /// Movable-mass momentum PP1 = mbar v1 [kg m/s].
     pub pp1: f64,
@@ -45,7 +45,7 @@ pub struct SteadyGlide {
     pub spec: GlideSpec,
 }
 
-/// The shallowest feasible glide angle [rad] in the direction of `sign` (-1 descending,
+/// The shallowest feasible glide angle (rad) in the direction of `sign` (-1 descending,
 /// +1 ascending), where the discriminant of the angle-of-attack quadratic vanishes:
 /// `K_L^2 t^2 - 4 K_L0 K_D t - 4 K_D0 K_D = 0` for `t = tan(xi)`.
 pub fn min_glide_angle(h: &QuadraticHydro, sign: f64) -> f64 {
@@ -60,7 +60,7 @@ pub fn min_glide_angle(h: &QuadraticHydro, sign: f64) -> f64 {
     t.atan()
 }
 
-/// The angle of attack [rad] of a steady glide at `xi` [rad], or the reason there is none.
+/// The angle of attack (rad) of a steady glide at `xi` (rad), or the reason there is none.
 pub fn angle_of_attack(h: &QuadraticHydro, xi: f64) -> Result<f64, ModelError> {
     if !(xi.is_finite() && xi.abs() < std::f64::consts::FRAC_PI_2 && xi != 0.0) {
         return Err(ModelError::Infeasible {
@@ -93,7 +93,7 @@ pub fn angle_of_attack(h: &QuadraticHydro, xi: f64) -> Result<f64, ModelError> {
     Ok(alpha)
 }
 
-/// The steady glide at `xi` [rad] for the movable-mass glider (no engines).
+/// The steady glide at `xi` (rad) for the movable-mass glider (no engines).
 pub fn steady_glide(v: &Vehicle, h: &QuadraticHydro, xi: f64, spec: GlideSpec) -> Result<SteadyGlide, ModelError> {
     let alpha = angle_of_attack(h, xi)?;
     let (sx, cx) = xi.sin_cos();

@@ -42,7 +42,7 @@ use nalgebra::SVector;
 pub struct Linearization<T> {
     /// `f(y)`.
     pub rhs: SVector<T, NS>,
-    /// Angle of attack [rad], squared speed [m^2/s^2] and pitch rate [rad/s] at the state: the
+    /// Angle of attack (rad), squared speed [m^2/s^2] and pitch rate [rad/s] at the state: the
     /// arguments of the hydrodynamic model, for its coefficient partials.
     pub alpha: T,
     /// See `alpha`.
@@ -92,7 +92,7 @@ impl<T: Scalar> Linearization<T> {
 }
 
 impl<T: Scalar, H: HydroPartials<T>> TwinEngineGlider<T, H> {
-    /// The right-hand side at `y` for the fills `(m_bf, m_ba)` [kg], with its linearisation.
+    /// The right-hand side at `y` for the fills `(m_bf, m_ba)` (kg), with its linearisation.
     pub fn linearize(&self, y: &SVector<T, NS>, fills: (T, T)) -> Linearization<T> {
         let q = self.balance(y, fills);
         let (om, v1, v3) = (y[3], y[4], y[5]);

@@ -66,7 +66,7 @@ impl<T: Scalar, H: HydrodynamicModel<T>> TwinEngineGlider<T, H> {
         }
     }
 
-    /// The right-hand side for the fills `(m_bf, m_ba)` [kg] (of the scalar type, so that the
+    /// The right-hand side for the fills `(m_bf, m_ba)` (kg) (of the scalar type, so that the
     /// fills themselves may carry derivatives with respect to design variables).
     pub fn rhs(&self, y: &SVector<T, NS>, fills: (T, T)) -> SVector<T, NS> {
         let q = self.balance(y, fills);
@@ -78,7 +78,7 @@ impl<T: Scalar, H: HydrodynamicModel<T>> TwinEngineGlider<T, H> {
 
     /// The inverse dynamics of the equation-error method (report eqs. 13-14): the lift, drag
     /// and pitching moment `L, D, M_DL` that produce the accelerations
-    /// `accel = [Omega2', v1', v3']` at the state `y` with the fills `(m_bf, m_ba)` [kg].
+    /// `accel = [Omega2', v1', v3']` at the state `y` with the fills `(m_bf, m_ba)` (kg).
     ///
     /// It uses the same `A` matrix and `b` vector as [`rhs`](Self::rhs) (docs/model.md, "The report's glider"):
     /// the hydrodynamic terms enter `b` linearly, `b1 += M`, `b2 += L sin(alpha) - D cos(alpha)`,
@@ -185,7 +185,7 @@ impl<T: Scalar> Balance<T> {
 
 /// Engine fills as functions of time, with the kinks the integrators must stop at.
 pub trait FillSource<T> {
-    /// Fore and aft fills at `t` [kg].
+    /// Fore and aft fills at `t` (kg).
     fn fills_at(&self, t: f64) -> (T, T);
     /// The kinks, increasing.
     fn kinks(&self) -> Vec<f64>;

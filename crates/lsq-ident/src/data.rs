@@ -20,9 +20,9 @@ pub struct InitialRow {
     pub line: usize,
     /// Omega2, v1, v3 at t = 0 [rad/s, m/s, m/s].
     pub y: [f64; 3],
-    /// theta at t = 0 [rad], if the file has a `theta` column.
+    /// theta at t = 0 (rad), if the file has a `theta` column.
     pub theta: Option<f64>,
-    /// Fore and aft fills at t = 0 [kg], if the file has `fore_fill` and `aft_fill`.
+    /// Fore and aft fills at t = 0 (kg), if the file has `fore_fill` and `aft_fill`.
     pub fills: Option<(f64, f64)>,
 }
 
@@ -31,13 +31,13 @@ pub struct InitialRow {
 pub struct Measurements {
     /// Where the data came from (for messages).
     pub source: String,
-    /// Sample times [s], strictly increasing, all > 0.
+    /// Sample times (s), strictly increasing, all > 0.
     pub t: Vec<f64>,
     /// Omega2 [rad/s], v1, v3 [m/s] at each sample time.
     pub y: Vec<[f64; 3]>,
-    /// Measured pitch theta [rad] at each sample time, if the file has a `theta` column.
+    /// Measured pitch theta (rad) at each sample time, if the file has a `theta` column.
     pub theta: Option<Vec<f64>>,
-    /// Fore and aft fills [kg] at each sample time, if the file has `fore_fill` and `aft_fill`
+    /// Fore and aft fills (kg) at each sample time, if the file has `fore_fill` and `aft_fill`
     /// (a `glider simulate` trajectory has them), to check the data against a schedule.
     pub fills: Option<Vec<(f64, f64)>>,
     /// One-based line of each sample in the file (for messages).
@@ -181,7 +181,7 @@ impl Measurements {
         self.t.is_empty()
     }
 
-    /// The last sample time [s].
+    /// The last sample time (s).
     pub fn last_time(&self) -> f64 {
         *self.t.last().expect("at least one sample")
     }

@@ -64,7 +64,7 @@ impl SavitzkyGolay {
         Ok(Self { half_width, degree })
     }
 
-    /// The half width h of the window [samples].
+    /// The half width h of the window (samples).
     pub fn half_width(&self) -> usize {
         self.half_width
     }

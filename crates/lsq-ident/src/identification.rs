@@ -22,9 +22,9 @@ pub struct IdentProblem {
     pub schedule: Schedule,
     /// State `x, z, theta, Omega2, v1, v3` at t = 0.
     pub y0: SVector<f64, 6>,
-    /// Fore and aft fills at t = 0 [kg].
+    /// Fore and aft fills at t = 0 (kg).
     pub fills0: (f64, f64),
-    /// End of the experiment [s].
+    /// End of the experiment (s).
     pub t_end: f64,
 }
 

@@ -91,16 +91,16 @@ impl LambCoefficients {
 /// The spheroid with the hull's length and volume.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct EquivalentSpheroid {
-    /// Semi-major axis a = L/2 [m].
+    /// Semi-major axis a = L/2 (m).
     pub semi_major: f64,
-    /// Semi-minor axis b = sqrt(3 V / (4 pi a)) [m].
+    /// Semi-minor axis b = sqrt(3 V / (4 pi a)) (m).
     pub semi_minor: f64,
     /// Lamb's coefficients.
     pub coefficients: LambCoefficients,
 }
 
 impl EquivalentSpheroid {
-    /// The equivalent spheroid of a hull of length `length` [m] and volume `volume` [m^3];
+    /// The equivalent spheroid of a hull of length `length` (m) and volume `volume` [m^3];
     /// an error if it is not prolate (only for stubby hulls, L/D below about 1.2).
     pub fn new(length: f64, volume: f64) -> Result<Self, HullError> {
         let a = 0.5 * length;
@@ -130,9 +130,9 @@ pub enum AddedMassMethod {
 /// Vertical-plane added masses.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct AddedMass {
-    /// Axial added mass m_f1 [kg].
+    /// Axial added mass m_f1 (kg).
     pub axial: f64,
-    /// Normal (heave) added mass m_f3 [kg].
+    /// Normal (heave) added mass m_f3 (kg).
     pub normal: f64,
     /// Added pitch inertia about the centre of buoyancy [kg m^2].
     pub pitch: f64,

@@ -73,9 +73,9 @@ pub enum CfdError {
         source_name: String,
         /// 1-based line number.
         line: usize,
-        /// The value on this line [deg].
+        /// The value on this line (deg).
         alpha_deg: f64,
-        /// The previous value [deg].
+        /// The previous value (deg).
         previous_deg: f64,
     },
     /// Fewer than 3 data rows.
@@ -115,7 +115,7 @@ pub enum CfdError {
 /// A CFD table: coefficients against strictly increasing angle of attack.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CfdTable {
-    /// Angle of attack [deg].
+    /// Angle of attack (deg).
     pub alpha_deg: Vec<f64>,
     /// Lift coefficient CL [-].
     pub cl: Vec<f64>,
@@ -196,7 +196,7 @@ impl CfdTable {
 pub struct ReferenceConditions {
     /// Reference area S [m^2].
     pub area: f64,
-    /// Reference length l of the moment coefficient [m].
+    /// Reference length l of the moment coefficient (m).
     pub length: f64,
     /// Speed of the CFD runs V [m/s] (the fit's residuals are forces at this speed).
     pub speed: f64,
@@ -254,7 +254,7 @@ impl TabulatedHydro {
         &self.reference
     }
 
-    /// Index `i` of the interval `[alpha_i, alpha_i+1]` used at `alpha` [rad]: the one holding
+    /// Index `i` of the interval `[alpha_i, alpha_i+1]` used at `alpha` (rad): the one holding
     /// it, or the first / last one outside the table.
     pub fn interval(&self, alpha: f64) -> usize {
         self.alpha.partition_point(|&a| a <= alpha).saturating_sub(1).min(self.alpha.len() - 2)
@@ -279,9 +279,9 @@ impl<T: Scalar> HydrodynamicModel<T> for TabulatedHydro {
 /// RMS residuals of a fit, as forces at the reference speed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct FitResiduals {
-    /// Lift [N].
+    /// Lift (N).
     pub lift: f64,
-    /// Drag [N].
+    /// Drag (N).
     pub drag: f64,
     /// Moment [N m].
     pub moment: f64,

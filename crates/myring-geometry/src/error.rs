@@ -23,15 +23,15 @@ pub enum HullError {
          use a smaller tail angle or a shorter tail"
     )]
     TailNotMonotone {
-        /// The tail angle [deg].
+        /// The tail angle (deg).
         theta_t_deg: f64,
         /// tan(theta_t).
         tan_theta_t: f64,
         /// The largest admissible tan(theta_t), 3 D / (2 c).
         limit: f64,
-        /// Hull diameter D [m].
+        /// Hull diameter D (m).
         diameter: f64,
-        /// Tail length c [m].
+        /// Tail length c (m).
         tail_length: f64,
     },
     /// The adaptive quadrature did not reach its tolerance within its subdivision budget.

@@ -161,7 +161,7 @@ pub struct Hydrostatics {
     pub volume: f64,
     /// Wetted area S [m^2].
     pub wetted_area: f64,
-    /// Centre of buoyancy, measured from the nose tip [m].
+    /// Centre of buoyancy, measured from the nose tip (m).
     pub x_cb: f64,
     /// Nose, body and tail.
     pub sections: [SectionHydrostatics; 3],
@@ -201,7 +201,7 @@ impl Hydrostatics {
         Ok(Self { volume, wetted_area, x_cb, sections })
     }
 
-    /// Displaced mass rho V [kg] at fluid density `density` [kg/m^3].
+    /// Displaced mass rho V (kg) at fluid density `density` [kg/m^3].
     pub fn displaced_mass(&self, density: f64) -> f64 {
         density * self.volume
     }

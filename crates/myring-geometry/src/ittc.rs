@@ -61,14 +61,14 @@ pub struct IttcNumbers {
     pub reynolds: f64,
     /// ITTC-1957 friction coefficient [-].
     pub cf_ittc57: f64,
-    /// Boundary-layer thickness 0.035 L Re^(-1/7) [m] (as printed in the paper).
+    /// Boundary-layer thickness 0.035 L Re^(-1/7) (m) (as printed in the paper).
     pub bl_thickness: f64,
-    /// First-cell height L y+ / (Re sqrt(C_f/2)) [m].
+    /// First-cell height L y+ / (Re sqrt(C_f/2)) (m).
     pub first_cell_height: f64,
 }
 
 impl IttcNumbers {
-    /// The numbers for a body of length `length` [m]. The ITTC-57 line needs `log10 Re > 2`
+    /// The numbers for a body of length `length` (m). The ITTC-57 line needs `log10 Re > 2`
     /// (Re > 100); below that it is refused.
     pub fn new(length: f64, flow: &FlowConditions) -> Result<Self, HullError> {
         positive("length L", length)?;

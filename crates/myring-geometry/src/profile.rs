@@ -109,19 +109,19 @@ impl Myring {
         Self::new(0.042, 0.688, 0.1, 0.085, 3.0, 25f64.to_radians()).expect("Hulke is a valid hull")
     }
 
-    /// Nose length a [m].
+    /// Nose length a (m).
     pub fn nose_length(&self) -> f64 {
         self.a
     }
-    /// Mid-body length b [m].
+    /// Mid-body length b (m).
     pub fn body_length(&self) -> f64 {
         self.b
     }
-    /// Tail length c [m].
+    /// Tail length c (m).
     pub fn tail_length(&self) -> f64 {
         self.c
     }
-    /// Maximum diameter D [m].
+    /// Maximum diameter D (m).
     pub fn diameter(&self) -> f64 {
         self.d
     }
@@ -129,11 +129,11 @@ impl Myring {
     pub fn nose_index(&self) -> f64 {
         self.n
     }
-    /// Tail half-angle theta_t [rad].
+    /// Tail half-angle theta_t (rad).
     pub fn tail_angle(&self) -> f64 {
         self.theta_t
     }
-    /// Total length L = a + b + c [m].
+    /// Total length L = a + b + c (m).
     pub fn length(&self) -> f64 {
         self.a + self.b + self.c
     }
@@ -142,7 +142,7 @@ impl Myring {
         self.length() / self.d
     }
 
-    /// The x-range of a section [m].
+    /// The x-range of a section (m).
     pub fn section_range(&self, s: Section) -> (f64, f64) {
         match s {
             Section::Nose => (0.0, self.a),
@@ -168,7 +168,7 @@ impl Myring {
         (1.5 * d / (c * c) - tan / c, d / (c * c * c) - tan / (c * c))
     }
 
-    /// Radius r(x) [m]; 0 outside `[0, L]`.
+    /// Radius r(x) (m); 0 outside `[0, L]`.
     pub fn radius(&self, x: f64) -> f64 {
         if !(0.0..=self.length()).contains(&x) {
             return 0.0;

@@ -12,9 +12,9 @@ pub const DEFAULT_DENSITY: f64 = 1025.0;
 /// Added masses of one method.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct AddedMassNumbers {
-    /// Axial added mass m_f1 [kg].
+    /// Axial added mass m_f1 (kg).
     pub axial: f64,
-    /// Normal added mass m_f3 [kg].
+    /// Normal added mass m_f3 (kg).
     pub normal: f64,
     /// Added pitch inertia about the CB [kg m^2].
     pub pitch: f64,
@@ -23,13 +23,13 @@ pub struct AddedMassNumbers {
 /// Lamb's equivalent spheroid and its added masses (the check on strip theory).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct LambReport {
-    /// Axial added mass k1 rho V [kg].
+    /// Axial added mass k1 rho V (kg).
     pub axial: f64,
-    /// Normal added mass k2 rho V [kg].
+    /// Normal added mass k2 rho V (kg).
     pub normal: f64,
     /// Added pitch inertia k' rho V (a^2 + b^2)/5 [kg m^2].
     pub pitch: f64,
-    /// Semi-minor axis of the spheroid with the hull's length and volume [m].
+    /// Semi-minor axis of the spheroid with the hull's length and volume (m).
     pub semi_minor: f64,
     /// k1 [-].
     pub k1: f64,
@@ -45,9 +45,9 @@ pub struct LambReport {
 pub struct AddedMassReport {
     /// The method of `axial`, `normal`, `pitch` (`strip-theory`: strip theory, axial from Lamb's k1).
     pub method: AddedMassMethod,
-    /// `added_mass_axial` of the vehicle file [kg].
+    /// `added_mass_axial` of the vehicle file (kg).
     pub axial: f64,
-    /// `added_mass_normal` of the vehicle file [kg].
+    /// `added_mass_normal` of the vehicle file (kg).
     pub normal: f64,
     /// Added part of `pitch_inertia` of the vehicle file [kg m^2].
     pub pitch: f64,
@@ -58,7 +58,7 @@ pub struct AddedMassReport {
 /// The JSON object of `glider hull`. Optional keys are omitted when absent.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct HullReport {
-    /// Length L [m].
+    /// Length L (m).
     pub length: f64,
     /// Fineness ratio L/D [-].
     pub fineness: f64,
@@ -66,11 +66,11 @@ pub struct HullReport {
     pub volume: f64,
     /// Wetted area [m^2].
     pub wetted_area: f64,
-    /// Centre of buoyancy from the nose tip [m].
+    /// Centre of buoyancy from the nose tip (m).
     pub x_cb: f64,
     /// Density of the added masses and the displaced mass [kg/m^3].
     pub density: f64,
-    /// Displaced mass rho V [kg].
+    /// Displaced mass rho V (kg).
     pub displaced_mass: f64,
     /// Added masses.
     pub added_mass: AddedMassReport,
@@ -80,10 +80,10 @@ pub struct HullReport {
     /// ITTC-1957 friction coefficient.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cf_ittc57: Option<f64>,
-    /// Boundary-layer thickness 0.035 L Re^(-1/7) [m] (as printed in the CFD paper).
+    /// Boundary-layer thickness 0.035 L Re^(-1/7) (m) (as printed in the CFD paper).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bl_thickness: Option<f64>,
-    /// First-cell height for the target y+ [m].
+    /// First-cell height for the target y+ (m).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub first_cell_height: Option<f64>,
 }

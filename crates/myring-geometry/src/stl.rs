@@ -71,7 +71,7 @@ pub enum StlError {
 /// An indexed triangle mesh.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {
-    /// Vertex coordinates (x along the hull from the nose tip, y, z) [m].
+    /// Vertex coordinates (x along the hull from the nose tip, y, z) (m).
     pub vertices: Vec<[f64; 3]>,
     /// Triangles as vertex indices, counter-clockwise seen from outside.
     pub triangles: Vec<[usize; 3]>,

@@ -101,7 +101,7 @@ impl DesignCriterion for EOptimal {
 ///
 /// The test is made on the normalised matrix `N = D^-1 F D^-1` (`D = sqrt(diag F)`), whose
 /// eigenvalues do not depend on the parameters' units: `lambda_min(N) / lambda_max(N)` below
-/// [`SINGULAR_RATIO`] is singular, and the parameters with a component above 0.1 in the
+/// `SINGULAR_RATIO` is singular, and the parameters with a component above 0.1 in the
 /// corresponding eigenvectors are named. A parameter with no information at all (zero
 /// diagonal) is named directly.
 pub fn check_identifiable(f: &DMatrix<f64>, names: &[String]) -> Result<(), SensitivityError> {

@@ -26,9 +26,9 @@ pub enum SensitivityError {
         "sample_interval = {sample_interval} s, duration = {duration} s: no samples in (0, {duration}] s (samples are taken at t = sample_interval, 2 sample_interval, ...; t = 0 carries no information): the sample interval must be at most the duration"
     )]
     NoSamples {
-        /// The sample interval [s].
+        /// The sample interval (s).
         sample_interval: f64,
-        /// The duration of the run [s].
+        /// The duration of the run (s).
         duration: f64,
     },
     /// The information matrix is singular or numerically rank deficient.

@@ -54,29 +54,29 @@ pub enum SensitivityMethod {
 /// the next stage without re-simulating the prefix.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Checkpoint {
-    /// Time [s].
+    /// Time (s).
     pub t: f64,
     /// State `x, z, theta, Omega2, v1, v3`.
     pub state: [f64; 6],
     /// State sensitivities d state / d p (6 x P, P the columns: parameters, then the
     /// initial-state unknowns).
     pub sens: DMatrix<f64>,
-    /// Engine fills at `t` [kg].
+    /// Engine fills at `t` (kg).
     pub fills: (f64, f64),
     /// Information accumulated from the samples in `(0, t]` (P x P).
     pub info: DMatrix<f64>,
     /// Number of samples accumulated.
     pub samples: usize,
-    /// Largest |alpha| seen so far at the observation times [rad].
+    /// Largest |alpha| seen so far at the observation times (rad).
     pub max_abs_alpha: f64,
-    /// Smallest and largest depth seen so far at the observation times [m].
+    /// Smallest and largest depth seen so far at the observation times (m).
     pub depth_range: (f64, f64),
 }
 
 /// The outputs and their sensitivities at one time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SensitivitySample {
-    /// Time [s].
+    /// Time (s).
     pub t: f64,
     /// State `x, z, theta, Omega2, v1, v3`.
     pub state: [f64; 6],
@@ -278,7 +278,7 @@ impl<I: Integrator> Experiment<I> {
         p.chain(self.unknowns().iter().map(|_| 0.0)).collect()
     }
 
-    /// The sample interval [s].
+    /// The sample interval (s).
     pub fn sample_interval(&self) -> f64 {
         self.sample_interval
     }

@@ -17,11 +17,11 @@ use num_dual::{Derivative, Dual64, DualVec};
 
 /// Engine fills of base scalar type `B`, as functions of time.
 pub trait BaseFills<B> {
-    /// Fore and aft fills at `t` [kg].
+    /// Fore and aft fills at `t` (kg).
     fn fills_at(&self, t: f64) -> (B, B);
     /// Times of the kinks, increasing.
     fn kinks(&self) -> Vec<f64>;
-    /// End of the run [s].
+    /// End of the run (s).
     fn end(&self) -> f64;
 }
 
@@ -390,9 +390,9 @@ pub struct DirectionalInfo {
     pub d_info: DMatrix<f64>,
     /// Number of samples.
     pub samples: usize,
-    /// Largest |alpha| at the observation times [rad].
+    /// Largest |alpha| at the observation times (rad).
     pub max_abs_alpha: f64,
-    /// Depth range at the observation times [m].
+    /// Depth range at the observation times (m).
     pub depth_range: (f64, f64),
 }
 

@@ -29,7 +29,7 @@ pub struct ReadArgs {
     /// .dcd/.ecd/.scd/.tcd/.mcd/.ncd; flight and science files may be mixed.
     #[arg(value_name = "FILE", required = true)]
     pub files: Vec<PathBuf>,
-    /// Folder of the sensor-list cache files (<crc>.cac); lists carried by files are written
+    /// Folder of the sensor-list cache files (`<crc>.cac`); lists carried by files are written
     /// there.
     #[arg(long, value_name = "DIR")]
     pub cache_dir: Option<PathBuf>,

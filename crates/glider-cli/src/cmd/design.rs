@@ -41,7 +41,7 @@ pub struct Args {
     #[command(flatten)]
     observe: ObserveArgs,
     /// Noise standard deviations, one per output of --outputs, in its units (default for
-    /// omega2,v1,v3: [experiment] noise of the configuration; required for other outputs).
+    /// omega2,v1,v3: (experiment) noise of the configuration; required for other outputs).
     #[arg(long, value_name = "S1,S2,...", allow_hyphen_values = true)]
     noise: Option<String>,
     /// How the state at t = 0 is defined: known (the configuration's steady glide,

@@ -27,10 +27,10 @@ pub struct Args {
     /// Input schedule (CSV: t_start_s,fore_cmd_kg,aft_cmd_kg,max_rate_kg_per_s).
     #[arg(long, value_name = "S.csv")]
     schedule: PathBuf,
-    /// Duration of the experiment [s].
+    /// Duration of the experiment (s).
     #[arg(long, value_name = "T")]
     duration: f64,
-    /// Interval between samples [s].
+    /// Interval between samples (s).
     #[arg(long, value_name = "DT", default_value_t = 1.0)]
     sample_interval: f64,
     /// Noise standard deviations, one per output of --outputs, in its units (default for
@@ -44,7 +44,7 @@ pub struct Args {
     /// fills for the current parameters) or estimate (Omega2, v1, v3, theta at t = 0 unknown).
     #[arg(long, value_enum, default_value_t = InitialArg::Known)]
     initial_state: InitialArg,
-    /// Initial fore and aft fills [kg]: the glider starts in their steady glide (instead of the
+    /// Initial fore and aft fills (kg): the glider starts in their steady glide (instead of the
     /// one of --glide-angle-deg/--speed).
     #[arg(long, value_name = "F,A", allow_hyphen_values = true)]
     initial_fills: Option<String>,

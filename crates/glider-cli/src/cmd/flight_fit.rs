@@ -35,17 +35,17 @@ pub struct Args {
     /// Parameters to fit (comma separated; any of cd0, cd1, ah, mg, vg, epsilon).
     #[arg(long, value_name = "LIST", default_value = "cd0,mg")]
     fit: String,
-    /// Shallow end of the depth window [m] (pressure in dbar taken as metres).
+    /// Shallow end of the depth window (m) (pressure in dbar taken as metres).
     #[arg(long, value_name = "M", default_value_t = 10.0)]
     min_depth: f64,
-    /// Deep end of the depth window [m].
+    /// Deep end of the depth window (m).
     #[arg(long, value_name = "M", default_value_t = 35.0)]
     max_depth: f64,
     /// Density converting pressure into depth rate [kg/m^3].
     #[arg(long, value_name = "RHO", default_value_t = 1004.0)]
     rho0: f64,
     /// Fixed values (name=value, comma separated; cd0, cd1, ah, mg, vg [m^3], epsilon [1/Pa],
-    /// s [m^2], ar, sweep [deg]); gliderflight's defaults otherwise.
+    /// s [m^2], ar, sweep (deg)); gliderflight's defaults otherwise.
     #[arg(long, value_name = "LIST")]
     set: Option<String>,
     /// Starting values of the fitted parameters, or values of others as with --set (same syntax;
@@ -66,7 +66,7 @@ pub struct Args {
     per_param: String,
     #[command(flatten)]
     profile_rule: ProfileRuleArgs,
-    /// Write the fit as a [hydrodynamics] section (K form at rho0) and a [flight_model] section
+    /// Write the fit as a (hydrodynamics) section (K form at rho0) and a (flight_model) section
     /// (every constant, read back by `glider flight-model --params`) to this file.
     #[arg(long, value_name = "FILE")]
     toml_out: Option<PathBuf>,
@@ -109,7 +109,7 @@ pub struct DbdArg {
     /// --data, as `glider flight-log` does.
     #[arg(long, value_name = "FILE", num_args = 1.., conflicts_with_all = ["data", "columns"])]
     dbd: Vec<PathBuf>,
-    /// With --dbd: folder of the sensor-list cache files (<crc>.cac).
+    /// With --dbd: folder of the sensor-list cache files (`<crc>.cac`).
     #[arg(long, value_name = "DIR", requires = "dbd")]
     cache_dir: Option<PathBuf>,
     /// With --dbd: longitude of the deployment (deg E), for Absolute Salinity.
@@ -160,13 +160,13 @@ fn source_log(a: &Args) -> Result<(FlightLog, LogReport, String)> {
 /// The thresholds of profile detection (`--per profile`).
 #[derive(Debug, Clone, clap::Args)]
 struct ProfileRuleArgs {
-    /// Reversal of depth that makes a turning point [m].
+    /// Reversal of depth that makes a turning point (m).
     #[arg(long, value_name = "M", default_value_t = ProfileRule::default().hysteresis_m)]
     profile_hysteresis: f64,
-    /// Least depth range of a dive or climb [m].
+    /// Least depth range of a dive or climb (m).
     #[arg(long, value_name = "M", default_value_t = ProfileRule::default().min_range_m)]
     profile_min_range: f64,
-    /// Least duration of a dive or climb [s].
+    /// Least duration of a dive or climb (s).
     #[arg(long, value_name = "S", default_value_t = ProfileRule::default().min_duration_s)]
     profile_min_duration: f64,
 }

@@ -15,7 +15,7 @@ use std::path::PathBuf;
     after_help = "Example:\n  glider flight-fit --data first.csv --toml-out fit.toml\n  glider flight-model --params fit.toml --data second.csv --out flight.csv"
 )]
 pub struct Args {
-    /// The calibration: a TOML file with the [flight_model] section of `flight-fit --toml-out`.
+    /// The calibration: a TOML file with the (flight_model) section of `flight-fit --toml-out`.
     #[arg(long, value_name = "fit.toml")]
     params: PathBuf,
     /// Flight log (the CSV of `flight-fit --data`).

@@ -12,22 +12,22 @@ use std::path::PathBuf;
     after_help = "Example (the CFD paper's \"Hulke\"):\n  glider hull --nose-length 0.042 --body-length 0.688 --tail-length 0.1 --diameter 0.085 \\\n      --nose-index 3 --tail-angle-deg 25 --speed 0.5 --density 1005 --viscosity 1.33e-3 --y-plus 2.4 --json"
 )]
 pub struct Args {
-    /// Nose length a [m].
+    /// Nose length a (m).
     #[arg(long, value_name = "A")]
     nose_length: f64,
-    /// Parallel mid-body length b [m].
+    /// Parallel mid-body length b (m).
     #[arg(long, value_name = "B")]
     body_length: f64,
-    /// Tail length c [m].
+    /// Tail length c (m).
     #[arg(long, value_name = "C")]
     tail_length: f64,
-    /// Maximum diameter D [m].
+    /// Maximum diameter D (m).
     #[arg(long, value_name = "D")]
     diameter: f64,
     /// Nose index n of the Myring profile.
     #[arg(long, value_name = "N")]
     nose_index: f64,
-    /// Tail half-angle theta_t [deg].
+    /// Tail half-angle theta_t (deg).
     #[arg(long, value_name = "T")]
     tail_angle_deg: f64,
     /// Flow speed V [m/s] (with --density and --viscosity: the ITTC numbers).

@@ -30,7 +30,7 @@ pub enum MethodArg {
 /// Where output error starts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum StartArg {
-    /// The [hydrodynamics] values of the vehicle file.
+    /// The (hydrodynamics) values of the vehicle file.
     Params,
     /// The equation-error estimate from the same data.
     EquationError,
@@ -106,14 +106,14 @@ pub struct Args {
     /// Identification method.
     #[arg(long, value_enum)]
     pub(crate) method: MethodArg,
-    /// Duration of the experiment [s] (default: the last sample time); samples after it are
+    /// Duration of the experiment (s) (default: the last sample time); samples after it are
     /// errors.
     #[arg(long, value_name = "T")]
     pub(crate) duration: Option<f64>,
-    /// Initial pitch [deg], when the data have no t = 0 row with a theta column.
+    /// Initial pitch (deg), when the data have no t = 0 row with a theta column.
     #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
     pub(crate) initial_theta_deg: Option<f64>,
-    /// Initial fore and aft fills [kg], when the data have no t = 0 row with fill columns.
+    /// Initial fore and aft fills (kg), when the data have no t = 0 row with fill columns.
     #[arg(long, value_name = "F,A", allow_hyphen_values = true)]
     pub(crate) initial_fills: Option<String>,
     #[command(flatten)]
@@ -230,7 +230,7 @@ fn run_with<S: LeastSquares>(a: &Args, solver: &S) -> Result<()> {
 pub(crate) struct Fit {
     /// The result.
     pub id: Identification,
-    /// The duration of the (first) experiment [s].
+    /// The duration of the (first) experiment (s).
     pub duration: f64,
     /// Where the initial state came from, in words.
     pub source: String,

@@ -48,7 +48,7 @@ pub struct Args {
     /// it the fills that hold the initial glide are kept.
     #[arg(long, value_name = "S.csv")]
     schedule: Option<PathBuf>,
-    /// Duration of the run [s].
+    /// Duration of the run (s).
     #[arg(long, value_name = "T")]
     duration: f64,
     #[command(flatten)]
@@ -56,7 +56,7 @@ pub struct Args {
     /// Integrator.
     #[arg(long, value_enum, default_value_t = Method::Adaptive)]
     integrator: Method,
-    /// Step [s]: the fixed step of RK4 (no error control: the accuracy is yours to check, e.g.
+    /// Step (s): the fixed step of RK4 (no error control: the accuracy is yours to check, e.g.
     /// against the adaptive run; at 0.1 s the two agree to about 1e-6 of each output's range on
     /// the report's glider), or the largest step of the adaptive method.
     #[arg(long, value_name = "H")]
@@ -67,7 +67,7 @@ pub struct Args {
     /// Absolute tolerance of the adaptive method.
     #[arg(long, default_value_t = 1e-9)]
     atol: f64,
-    /// Interval between output rows [s].
+    /// Interval between output rows (s).
     #[arg(long, value_name = "DT", default_value_t = 0.1)]
     output_interval: f64,
     /// Trajectory CSV to write (without it the CSV goes to stdout, unless --json is given).
@@ -80,11 +80,11 @@ pub struct Args {
     /// y,phi,psi,v2,omega1,omega3).
     #[arg(long, value_enum, default_value_t = Model::Planar)]
     model: Model,
-    /// Roll input of the six-dof model: lateral offset rP2 of the equivalent movable mass [m]
+    /// Roll input of the six-dof model: lateral offset rP2 of the equivalent movable mass (m)
     /// (starboard positive; default 0).
     #[arg(long, value_name = "M", allow_hyphen_values = true)]
     rp2: Option<f64>,
-    /// Initial heading of the six-dof model [deg] (default 0).
+    /// Initial heading of the six-dof model (deg) (default 0).
     #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
     heading_deg: Option<f64>,
     /// Also write an SVG figure of the 3D path (oblique view and plan view; six-dof only).

@@ -15,13 +15,13 @@ use serde_json::json;
 pub struct Args {
     #[command(flatten)]
     params: ParamsArg,
-    /// Glide-path angle xi [deg] (negative: descending).
+    /// Glide-path angle xi (deg) (negative: descending).
     #[arg(long, value_name = "XI", allow_hyphen_values = true)]
     glide_angle_deg: f64,
     /// Speed V [m/s].
     #[arg(long, value_name = "V", conflicts_with = "excess_mass")]
     speed: Option<f64>,
-    /// Excess mass m0 [kg] (positive: heavier than the displaced water).
+    /// Excess mass m0 (kg) (positive: heavier than the displaced water).
     #[arg(long, value_name = "M0", allow_hyphen_values = true)]
     excess_mass: Option<f64>,
     /// Print one JSON object instead of a table.

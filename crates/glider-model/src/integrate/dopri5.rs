@@ -75,7 +75,7 @@ impl Dopri5 {
         Ok(Self { c: Control::new(rtol, atol)? })
     }
 
-    /// The largest step allowed [s].
+    /// The largest step allowed (s).
     pub fn with_max_step(mut self, h_max: f64) -> Result<Self, ModelError> {
         self.c = self.c.with_max_step(h_max)?;
         Ok(self)

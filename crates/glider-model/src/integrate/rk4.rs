@@ -11,7 +11,7 @@ pub struct Rk4 {
 }
 
 impl Rk4 {
-    /// RK4 with nominal step `h` [s] (each segment uses the largest step <= h that divides it).
+    /// RK4 with nominal step `h` (s) (each segment uses the largest step <= h that divides it).
     pub fn new(h: f64) -> Result<Self, ModelError> {
         if h.is_finite() && h > 0.0 {
             Ok(Self { h })
@@ -20,7 +20,7 @@ impl Rk4 {
         }
     }
 
-    /// The nominal step [s].
+    /// The nominal step (s).
     pub fn step(&self) -> f64 {
         self.h
     }

@@ -90,7 +90,7 @@ pub struct GeneralGlider3d<T, H> {
 }
 
 impl<T: Scalar, H: HydrodynamicModel3d<T>> GeneralGlider3d<T, H> {
-    /// The right-hand side for the controls `u` [N] and `u4` [kg/s].
+    /// The right-hand side for the controls `u` (N) and `u4` [kg/s].
     #[track_caller]
     pub fn rhs<A: Attitude<T>, const N: usize>(&self, y: &SVector<T, N>, u: V3<T>, u4: T) -> SVector<T, N> {
         assert_eq!(N, 16 + A::DIM, "state length of the general 3D glider");
@@ -124,7 +124,7 @@ impl<T: Scalar, H: HydrodynamicModel3d<T>> GeneralGlider3d<T, H> {
         out
     }
 
-    /// Kinetic energy `1/2 v^T M v + 1/2 Omega^T J Omega + |P_P|^2 / (2 mbar)` [J].
+    /// Kinetic energy `1/2 v^T M v + 1/2 Omega^T J Omega + |P_P|^2 / (2 mbar)` (J).
     pub fn kinetic_energy<A: Attitude<T>, const N: usize>(&self, y: &SVector<T, N>) -> T {
         let s = y.as_slice();
         let d = A::DIM;
@@ -155,7 +155,7 @@ pub struct TwinGlider3d<T, H> {
     pub engines: TwinEngines,
     /// Hydrodynamic model.
     pub hydro: H,
-    /// Lateral offset of the equivalent movable mass rP2 [m] (starboard positive).
+    /// Lateral offset of the equivalent movable mass rP2 (m) (starboard positive).
     pub rp2: T,
 }
 
@@ -168,7 +168,7 @@ impl<T: Scalar, H: HydrodynamicModel3d<T>> TwinGlider3d<T, H> {
     }
 
     /// Body accelerations for the gravity direction `down = R^T e3`, the body rates `om` and
-    /// velocity `v`, and the fills [kg].
+    /// velocity `v`, and the fills (kg).
     pub fn accelerations(&self, down: &V3<T>, om: &V3<T>, v: &V3<T>, fills: (T, T)) -> Accelerations<T> {
         let p = &self.vehicle.planar;
         let mbar = p.movable_mass;
@@ -195,7 +195,7 @@ impl<T: Scalar, H: HydrodynamicModel3d<T>> TwinGlider3d<T, H> {
         ([x[0], x[1], x[2]], [x[3], x[4], x[5]])
     }
 
-    /// The right-hand side for the fills `(m_bf, m_ba)` [kg].
+    /// The right-hand side for the fills `(m_bf, m_ba)` (kg).
     #[track_caller]
     pub fn rhs<A: Attitude<T>, const N: usize>(&self, y: &SVector<T, N>, fills: (T, T)) -> SVector<T, N> {
         assert_eq!(N, 9 + A::DIM, "state length of the 3D twin-engine glider");
@@ -218,7 +218,7 @@ impl<T: Scalar, H: HydrodynamicModel3d<T>> TwinGlider3d<T, H> {
     }
 
     /// Kinetic energy `1/2 v^T M v + 1/2 Omega^T J Omega + |P_P|^2 / (2 mbar)` with
-    /// `P_P = mbar (v + Omega x r_P)` [J].
+    /// `P_P = mbar (v + Omega x r_P)` (J).
     pub fn kinetic_energy(&self, om: &V3<T>, v: &V3<T>, fills: (T, T)) -> T {
         let p = &self.vehicle.planar;
         let (rp, mb) = self.mass_position(fills);

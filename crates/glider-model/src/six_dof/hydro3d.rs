@@ -15,15 +15,15 @@
 use super::V3;
 use crate::{QuadraticHydro, Scalar};
 
-/// Hydrodynamic loads: drag, side force and lift in the current frame [N] and the moment in
+/// Hydrodynamic loads: drag, side force and lift in the current frame (N) and the moment in
 /// body components [N m].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HydroLoads3d<T> {
-    /// Drag D, opposite to the velocity [N].
+    /// Drag D, opposite to the velocity (N).
     pub drag: T,
-    /// Side force SF along the current frame's e2 [N].
+    /// Side force SF along the current frame's e2 (N).
     pub side: T,
-    /// Lift L, perpendicular to the velocity in the body's e1-e3 plane [N].
+    /// Lift L, perpendicular to the velocity in the body's e1-e3 plane (N).
     pub lift: T,
     /// Moment about the centre of buoyancy, body frame [N m].
     pub moment: V3<T>,
@@ -31,7 +31,7 @@ pub struct HydroLoads3d<T> {
 
 /// A 3D hydrodynamic model. Implement it for a CFD table, a strip-theory model, ...
 pub trait HydrodynamicModel3d<T: Scalar> {
-    /// Loads at angle of attack `alpha`, sideslip `beta` [rad], squared speed `speed_sq`
+    /// Loads at angle of attack `alpha`, sideslip `beta` (rad), squared speed `speed_sq`
     /// [m^2/s^2] and body angular velocity `omega` [rad/s].
     fn loads(&self, alpha: T, beta: T, speed_sq: T, omega: &V3<T>) -> HydroLoads3d<T>;
 }

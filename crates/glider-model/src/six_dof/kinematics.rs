@@ -38,14 +38,14 @@ pub trait Attitude<T: Scalar>: Sized + Copy {
     }
 }
 
-/// zyx Euler angles: roll phi, pitch theta (nose up positive), heading psi [rad].
+/// zyx Euler angles: roll phi, pitch theta (nose up positive), heading psi (rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EulerZyx<T> {
-    /// Roll phi [rad] (starboard wing down positive).
+    /// Roll phi (rad) (starboard wing down positive).
     pub phi: T,
-    /// Pitch theta [rad] (nose up positive, as in the planar model).
+    /// Pitch theta (rad) (nose up positive, as in the planar model).
     pub theta: T,
-    /// Heading psi [rad] (from x toward y).
+    /// Heading psi (rad) (from x toward y).
     pub psi: T,
 }
 

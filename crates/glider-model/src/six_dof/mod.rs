@@ -57,7 +57,7 @@ pub(crate) fn scale<T: crate::Scalar>(k: T, a: &V3<T>) -> V3<T> {
 }
 
 /// The 6-DOF Euler state of a wings-level planar glide state `x, z, theta, Omega2, v1, v3`,
-/// heading `psi` [rad] (the planar motion rotated about the vertical).
+/// heading `psi` (rad) (the planar motion rotated about the vertical).
 pub fn from_planar(y: &nalgebra::SVector<f64, 6>, psi: f64) -> nalgebra::SVector<f64, NS_EULER> {
     let (s, c) = psi.sin_cos();
     nalgebra::SVector::from([y[0] * c, y[0] * s, y[1], 0.0, y[2], psi, 0.0, y[3], 0.0, y[4], 0.0, y[5]])

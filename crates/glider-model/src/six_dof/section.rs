@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SixDofSection {
-    /// Lateral added mass m_f2 [kg]. Default: `added_mass_normal` (m_f2 = m_f3, a body of
+    /// Lateral added mass m_f2 (kg). Default: `added_mass_normal` (m_f2 = m_f3, a body of
     /// revolution; the Slocum table of Bhatta 2006 / Mahmoudian et al. 2010 lists 60 kg).
     pub added_mass_lateral: Option<f64>,
     /// Roll inertia J1, body plus added [kg m^2]. Default 4 (Slocum, same table, whose
@@ -51,7 +51,7 @@ pub const DEFAULT_K_R: f64 = -389.30 * 0.16;
 pub struct Vehicle3d<T = f64> {
     /// The vertical-plane properties (m, m_h, mbar, m_f1, m_f3, J2, r_P3, g).
     pub planar: Vehicle<T>,
-    /// Lateral added mass m_f2 [kg].
+    /// Lateral added mass m_f2 (kg).
     pub added_mass_lateral: T,
     /// Roll inertia J1 [kg m^2].
     pub roll_inertia: T,

@@ -19,13 +19,13 @@ use nalgebra::{SMatrix, SVector};
 /// A steady spiral glide.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SteadySpiral {
-    /// The roll input: lateral movable-mass offset rP2 [m].
+    /// The roll input: lateral movable-mass offset rP2 (m).
     pub rp2: f64,
-    /// The fills that were held [kg].
+    /// The fills that were held (kg).
     pub fills: (f64, f64),
-    /// Roll phi [rad].
+    /// Roll phi (rad).
     pub phi: f64,
-    /// Pitch theta [rad].
+    /// Pitch theta (rad).
     pub theta: f64,
     /// Turn rate omega = psi' [rad/s] (positive: turning to starboard).
     pub turn_rate: f64,
@@ -35,17 +35,17 @@ pub struct SteadySpiral {
     pub v: V3<f64>,
     /// Speed |v| [m/s].
     pub speed: f64,
-    /// Angle of attack atan2(v3, v1) [rad].
+    /// Angle of attack atan2(v3, v1) (rad).
     pub alpha: f64,
-    /// Sideslip asin(v2 / V) [rad].
+    /// Sideslip asin(v2 / V) (rad).
     pub beta: f64,
-    /// Glide-path angle to the horizontal [rad] (negative: descending).
+    /// Glide-path angle to the horizontal (rad) (negative: descending).
     pub glide_angle: f64,
     /// Descent rate z' [m/s].
     pub descent_rate: f64,
     /// Horizontal speed [m/s].
     pub horizontal_speed: f64,
-    /// Turn radius V_h / |omega| [m] (infinite when wings level).
+    /// Turn radius V_h / |omega| (m) (infinite when wings level).
     pub turn_radius: f64,
     /// Newton iterations used, over all continuation steps.
     pub iterations: usize,

@@ -14,21 +14,21 @@ use std::fmt::Write as _;
 /// One output sample of a 3D run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample3d {
-    /// Time [s].
+    /// Time (s).
     pub t: f64,
-    /// Position `x, y, z` [m] (z down).
+    /// Position `x, y, z` (m) (z down).
     pub position: V3<f64>,
-    /// Roll, pitch and heading [rad].
+    /// Roll, pitch and heading (rad).
     pub euler: EulerZyx<f64>,
     /// Body angular velocity `Omega1, Omega2, Omega3` [rad/s].
     pub omega: V3<f64>,
     /// Body velocity `v1, v2, v3` [m/s].
     pub v: V3<f64>,
-    /// Angle of attack atan2(v3, v1) [rad].
+    /// Angle of attack atan2(v3, v1) (rad).
     pub alpha: f64,
     /// Speed |v| [m/s].
     pub speed: f64,
-    /// Fore and aft fills [kg].
+    /// Fore and aft fills (kg).
     pub fills: (f64, f64),
 }
 
