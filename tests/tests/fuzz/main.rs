@@ -1,5 +1,5 @@
 //! Fuzzing on stable Rust, bounded in time: every reader (vehicle TOML, schedule CSV,
-//! measurement CSV, design.toml) and every numeric entry point (steady glide, simulation,
+//! measurement CSV, flight-log CSV, design.toml) and every numeric entry point (steady glide, simulation,
 //! Fisher information, design, identification, hull) is run on seeded mutations of the example
 //! inputs (`harness`), asserting no panic, no hang and no non-finite number in a successful
 //! result. docs/reliability.md says what is fuzzed and for how long.
@@ -17,6 +17,8 @@ const VEHICLE: &str = include_str!("../../../params/report-glider.toml");
 const SCHEDULE: &str = include_str!("../../../examples/pulses.csv");
 const MEASUREMENTS: &str = include_str!("../../fixtures/fuzz/meas.csv");
 const DESIGN: &str = include_str!("../../fixtures/fuzz/design-small.toml");
+/// 120 rows of the comet flight log (the start of the mission and a stretch with ADCP speeds).
+const FLIGHT_LOG: &str = include_str!("../../fixtures/fuzz/flight-log.csv");
 
 fn run(name: &'static str, seeds: Vec<String>, run: harness::Run) {
     let cases = fuzz(&Target { name, seeds, run });
@@ -36,6 +38,11 @@ fn schedule_csv() {
 #[test]
 fn measurement_csv() {
     run("measurement CSV", vec![MEASUREMENTS.into()], targets::measurements);
+}
+
+#[test]
+fn flight_log_csv() {
+    run("flight-log CSV", vec![FLIGHT_LOG.into()], targets::flight_log);
 }
 
 #[test]

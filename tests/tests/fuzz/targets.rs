@@ -42,6 +42,13 @@ pub fn measurements(t: &str) -> Result<String, String> {
     Measurements::from_csv_str(t, "meas.csv").map(|m| format!("{m:?}")).map_err(text)
 }
 
+pub fn flight_log(t: &str) -> Result<String, String> {
+    let map = lsq_ident::flight::ColumnMap::default();
+    lsq_ident::flight::FlightLog::read(t.as_bytes(), "log.csv", &map)
+        .map(|(log, report)| format!("{log:?} {report:?}"))
+        .map_err(text)
+}
+
 pub fn design_config(t: &str) -> Result<String, String> {
     DesignConfig::from_toml_str(t, "design.toml").map(|c| format!("{c:?}")).map_err(text)
 }
