@@ -6,7 +6,7 @@
 //! * [`hydro`]: the [`HydrodynamicModel`] trait and the quadratic model of report eq. 9.
 //! * [`general`]: the 11-state Leonard-Graver model with controls `u1, u3, u4`.
 //! * [`twin`]: the report's glider, 6 states driven by the two engine fills.
-//! * [`steady`]: steady glides from `(xi, V)` or `(xi, m0)`.
+//! * [`steady`]: steady glides from `(xi, V)` or `(xi, m0)`; [`report`]: one as a report.
 //! * [`tangent`]: the twin-engine glider's variational equations in closed form, for fast
 //!   sensitivities to the hydrodynamic coefficients.
 //! * [`integrate`]: fixed-step RK4 and adaptive Dormand-Prince 8(5,3) and 5(4) with dense
@@ -25,6 +25,7 @@ pub mod hydro;
 pub mod integrate;
 pub mod parameter;
 pub mod params;
+pub mod report;
 mod scalar;
 pub mod simulate;
 pub mod six_dof;

@@ -17,6 +17,8 @@
 //! * [`FisherInfo`]: the information matrix `F = sum_k S_k^T R^-1 S_k` and its Cramer-Rao bounds.
 //! * [`DesignCriterion`]: the A-, D- and E-optimal costs, with singular information reported as
 //!   an error naming the coefficients that cannot be identified.
+//! * [`FisherReport`]: the matrix, bounds and criteria of one experiment, as `glider fisher
+//!   --json` and the Python bindings report them.
 #![deny(missing_docs)]
 
 mod criteria;
@@ -25,6 +27,7 @@ mod experiment;
 mod fisher;
 mod noise;
 mod propagate;
+mod report;
 
 pub use criteria::{AOptimal, DOptimal, DesignCriterion, EOptimal, check_identifiable};
 pub use error::SensitivityError;
@@ -33,3 +36,4 @@ pub use fisher::FisherInfo;
 pub use glider_model::Parameter;
 pub use noise::NoiseModel;
 pub use propagate::{BaseFills, DirectionalInfo, information_directional};
+pub use report::{Criteria, FisherReport};

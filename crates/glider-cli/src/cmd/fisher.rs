@@ -5,8 +5,7 @@ use anyhow::{Context, Result, bail};
 use ballast_actuator::Schedule;
 use glider_model::Parameter;
 use glider_model::integrate::Dop853;
-use sensitivity::{AOptimal, DOptimal, DesignCriterion, EOptimal, Experiment, NoiseModel};
-use serde_json::json;
+use sensitivity::{Criteria, Experiment, FisherReport, NoiseModel};
 use std::path::PathBuf;
 
 /// Flags of `glider fisher`.
@@ -74,28 +73,16 @@ pub fn run(a: Args) -> Result<()> {
     if !(a.duration.is_finite() && a.duration > 0.0) {
         bail!("--duration {}: must be a positive time in s", a.duration);
     }
-    let fim = exp.information(&sched, &glide.twin_state(), fills0, a.duration)?;
-    let crb = fim.crb_sd()?;
-    let (ca, cd, ce) = (AOptimal.cost(&fim)?, DOptimal.cost(&fim)?, EOptimal.cost(&fim)?);
-    let names = exp.names();
-    let rows: Vec<Vec<f64>> = (0..names.len()).map(|i| fim.matrix.row(i).iter().copied().collect()).collect();
+    let report = FisherReport::compute(&exp, &sched, &glide.twin_state(), fills0, a.duration)?;
     if a.json {
-        return print_json(&json!({
-            "parameters": names,
-            "nominal": fim.nominal,
-            "fim": rows,
-            "crb_sd": crb,
-            "criteria": { "a_optimal": ca, "d_optimal": cd, "e_optimal": ce },
-            "samples": fim.samples,
-            "sample_interval": a.sample_interval,
-            "noise": [s1, s2, s3],
-            "duration": a.duration,
-        }));
+        return print_json(&serde_json::to_value(&report)?);
     }
-    outln!("Fisher information of {} over {} s ({} samples)", a.schedule.display(), a.duration, fim.samples)?;
+    let FisherReport { parameters: names, nominal, crb_sd: crb, criteria, samples, .. } = &report;
+    let Criteria { a_optimal: ca, d_optimal: cd, e_optimal: ce } = criteria;
+    outln!("Fisher information of {} over {} s ({samples} samples)", a.schedule.display(), a.duration)?;
     outln!("  {:<18} {:>14} {:>14} {:>12}", "parameter", "nominal", "CRB sd", "CRB sd / s_i")?;
     for (i, n) in names.iter().enumerate() {
-        let p = fim.nominal[i];
+        let p = nominal[i];
         outln!("  {n:<18} {p:>14.6} {:>14.6e} {:>12.4e}", crb[i], crb[i] / p.abs().max(1.0))?;
     }
     outln!("  A-optimal cost {ca:.6e}   D-optimal {cd:.6}   E-optimal {ce:.6e}")?;

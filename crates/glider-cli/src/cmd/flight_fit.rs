@@ -3,8 +3,9 @@
 use crate::common::{Outputs, print_json};
 use anyhow::{Context, Result, bail};
 use lsq_ident::NalgebraSvd;
-use lsq_ident::flight::{FitConfig, FlightFit, FlightLog, FlightParam, FlightParams, KForm, calibrate, trace};
-use serde_json::{Map, json};
+use lsq_ident::flight::{
+    FitConfig, FlightFit, FlightLog, FlightParam, FlightParams, FlightReport, KForm, calibrate, trace,
+};
 use std::fmt::Write;
 use std::path::PathBuf;
 
@@ -123,42 +124,7 @@ pub fn run(a: Args) -> Result<()> {
     outputs.commit()?;
     let notes = result.identifiability_notes();
     if a.json {
-        let mut fitted = Map::new();
-        let mut se = Map::new();
-        for ((q, v), s) in result.names.iter().zip(&result.values).zip(&result.std_error) {
-            fitted.insert(q.name().into(), json!(v));
-            se.insert(q.name().into(), json!(s));
-        }
-        let corr: Vec<Vec<f64>> =
-            (0..result.names.len()).map(|i| result.correlation.row(i).iter().copied().collect()).collect();
-        let all: Map<String, serde_json::Value> = [
-            FlightParam::Cd0,
-            FlightParam::Cd1,
-            FlightParam::Ah,
-            FlightParam::Mg,
-            FlightParam::Vg,
-            FlightParam::Epsilon,
-            FlightParam::S,
-            FlightParam::Ar,
-            FlightParam::Sweep,
-        ]
-        .iter()
-        .map(|q| (q.name().to_string(), json!(result.params.get(*q))))
-        .collect();
-        return print_json(&json!({
-            "fitted": fitted,
-            "std_error": se,
-            "correlation": { "parameters": result.names.iter().map(|q| q.name()).collect::<Vec<_>>(), "matrix": corr },
-            "rms_vertical_speed": result.rms_vertical_speed,
-            "samples_used": result.samples_used,
-            "samples_without_flight": result.samples_without_flight,
-            "iterations": result.iterations,
-            "parameters": all,
-            "a_w": result.params.a_w(),
-            "k_l0": k.k_l0, "k_l": k.k_l, "k_d0": k.k_d0, "k_d": k.k_d, "rho0": a.rho0,
-            "adcp": result.adcp.map(|c| json!({ "rms": c.rms, "bias": c.bias, "samples": c.samples })),
-            "identifiability": notes,
-        }));
+        return print_json(&serde_json::to_value(FlightReport::new(&result, &k))?);
     }
     outln!(
         "flight-fit of {} ({} samples in {}..{} m)",

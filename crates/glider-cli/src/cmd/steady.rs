@@ -3,8 +3,7 @@
 use crate::common::{ParamsArg, print_json};
 use anyhow::{Result, bail};
 use glider_model::GlideSpec;
-use glider_model::steady::{min_glide_angle, steady_glide, twin_fills};
-use serde_json::json;
+use glider_model::report::SteadyReport;
 
 /// Flags of `glider steady`.
 #[derive(Debug, clap::Args)]
@@ -37,30 +36,7 @@ pub fn run(a: Args) -> Result<()> {
         (None, Some(m)) => GlideSpec::ExcessMass(m),
         _ => bail!("give either --speed V or --excess-mass M0"),
     };
-    let s = steady_glide(&file.vehicle, &file.hydrodynamics, a.glide_angle_deg.to_radians(), spec)?;
-    let fills = match file.engines()? {
-        Some(e) => Some(twin_fills(&file.vehicle, &e, &s)?),
-        None => None,
-    };
-    let mut out = json!({
-        "xi_deg": a.glide_angle_deg,
-        "alpha_deg": s.alpha.to_degrees(),
-        "theta_deg": s.theta.to_degrees(),
-        "speed": s.speed,
-        "v1": s.v1,
-        "v3": s.v3,
-        "excess_mass": s.excess_mass,
-        "ballast_mass": s.ballast_mass,
-        "rp1": s.rp1,
-        "rp3": file.vehicle.movable_mass_z,
-        "pp1": s.pp1,
-        "pp3": s.pp3,
-        "min_glide_angle_deg": min_glide_angle(&file.hydrodynamics, s.xi.signum()).to_degrees().abs(),
-    });
-    if let Some((fore, aft)) = fills {
-        out["fore_fill"] = json!(fore);
-        out["aft_fill"] = json!(aft);
-    }
+    let out = serde_json::to_value(SteadyReport::new(&file, a.glide_angle_deg, spec)?)?;
     if a.json {
         return print_json(&out);
     }

@@ -10,6 +10,8 @@
 //!   solver, standard errors, correlations and identifiability notes.
 //! * [`KForm`]: the result as the K coefficients of the dynamic model and a `[hydrodynamics]`
 //!   section.
+//! * [`FlightReport`]: a calibration as `glider flight-fit --json` and the Python bindings
+//!   report it.
 //!
 //! ```
 //! use lsq_ident::flight::{FlightInput, FlightLog, FlightParams, model::steady_flight};
@@ -27,11 +29,13 @@ mod fit;
 mod k_form;
 mod log;
 pub mod model;
+mod report;
 
 pub use fit::{AdcpComparison, CORRELATION_LIMIT, FitConfig, FlightFit, FlightTrace, calibrate, compare_adcp, trace};
 pub use k_form::KForm;
 pub use log::{ADCP_COLUMN, FlightLog, LogError, REQUIRED_COLUMNS};
 pub use model::{FlightInput, FlightParam, FlightParams, SteadyFlight};
+pub use report::{ALL_PARAMS, AdcpReport, CorrelationReport, FlightReport};
 
 use crate::LsqError;
 use thiserror::Error;
