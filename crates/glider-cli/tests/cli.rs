@@ -258,3 +258,23 @@ fn negative_values_get_range_errors() {
     let s = sched.to_str().unwrap();
     fails_with(&glider(&["fisher", "--schedule", s, "--duration", "250", "--noise", "-1,1,1"]), &["noise", "positive"]);
 }
+
+/// The committed `tests/fixtures/fisher-pulses.json` is this command's output byte for byte
+/// (the Python package's tests compare `glider_toolkit.fisher` with it where no `glider`
+/// binary is at hand).
+#[test]
+fn fisher_json_is_the_committed_fixture() {
+    let out = glider(&[
+        "fisher",
+        "--params",
+        &params(),
+        "--schedule",
+        &root().join("examples/pulses.csv").display().to_string(),
+        "--duration",
+        "250",
+        "--json",
+    ]);
+    assert!(out.status.success(), "stderr: {}", String::from_utf8_lossy(&out.stderr));
+    let fixture = std::fs::read(root().join("tests/fixtures/fisher-pulses.json")).unwrap();
+    assert!(out.stdout == fixture, "glider fisher --json differs from tests/fixtures/fisher-pulses.json");
+}

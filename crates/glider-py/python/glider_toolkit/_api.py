@@ -1,0 +1,223 @@
+"""The commands of the `glider` tool as functions (docs/python.md, "API"). Each returns the
+command's JSON report as a dict, its number lists as numpy arrays."""
+from __future__ import annotations
+
+import json
+import os
+from typing import Any, Iterable, Mapping
+
+from . import _native
+from ._convert import columns, is_path, report
+from ._model import Schedule, Vehicle
+
+#: The outputs observed by `fisher` (and fitted by `identify`) in this version.
+DEFAULT_OUTPUTS = ("omega2", "v1", "v3")
+#: The six hydrodynamic coefficients, the default parameter set of `fisher`.
+SIX = ("k_l0", "k_l", "k_d0", "k_d", "k_m0", "k_m")
+
+
+def _vehicle(v: Vehicle | str | os.PathLike | None) -> Vehicle:
+    if v is None:
+        return Vehicle.report()
+    if isinstance(v, Vehicle):
+        return v
+    if is_path(v):
+        return Vehicle.from_toml(v)
+    raise TypeError(f"vehicle: expected a Vehicle or a path, got {type(v).__name__}")
+
+
+def _schedule(s: Schedule | str | os.PathLike) -> Schedule:
+    if isinstance(s, Schedule):
+        return s
+    if is_path(s):
+        return Schedule.from_csv(s)
+    raise TypeError(f"schedule: expected a Schedule or a path, got {type(s).__name__}")
+
+
+def _outputs(outputs: Iterable[str]) -> None:
+    if tuple(outputs) != DEFAULT_OUTPUTS:
+        raise ValueError(f"outputs {','.join(outputs)}: this version observes omega2, v1, v3 (the default)")
+
+
+def steady(
+    vehicle: Vehicle | str | os.PathLike | None,
+    glide_angle_deg: float,
+    speed: float | None = None,
+    excess_mass: float | None = None,
+) -> dict:
+    """The steady glide at the glide-path angle [deg] with the speed [m/s] or the excess mass
+    [kg] (``glider steady --json``)."""
+    return report(_native.steady(_vehicle(vehicle)._arg, float(glide_angle_deg), speed, excess_mass))
+
+
+def simulate(
+    vehicle: Vehicle | str | os.PathLike | None,
+    schedule: Schedule | str | os.PathLike | None,
+    duration: float,
+    dt: float = 0.1,
+    model: str = "planar",
+    *,
+    integrator: str = "adaptive",
+    step: float | None = None,
+    rtol: float = 1e-8,
+    atol: float = 1e-9,
+    glide_angle_deg: float = -30.0,
+    speed: float = 0.4,
+    rp2: float = 0.0,
+    heading_deg: float = 0.0,
+) -> dict:
+    """Simulates from the steady glide under the schedule (None: the trim fills are kept) for
+    `duration` [s], output every `dt` [s] (``glider simulate``: `dt` is its
+    ``--output-interval``, `step` its ``--dt``). Returns the CSV columns as arrays:
+    t, x, z, theta, omega2, v1, v3, alpha, speed, fore_fill, aft_fill (and y, phi, psi, v2,
+    omega1, omega3 with ``model="six-dof"``)."""
+    sched = None if schedule is None else _schedule(schedule)._arg
+    return report(
+        _native.simulate(
+            _vehicle(vehicle)._arg, sched, float(duration), float(dt), model, integrator, step,
+            float(rtol), float(atol), float(glide_angle_deg), float(speed), float(rp2), float(heading_deg),
+        )
+    )
+
+
+def fisher(
+    vehicle: Vehicle | str | os.PathLike | None,
+    schedule: Schedule | str | os.PathLike,
+    duration: float,
+    outputs: Iterable[str] = DEFAULT_OUTPUTS,
+    noise: Iterable[float] = (1e-3, 5e-3, 5e-3),
+    *,
+    sample_interval: float = 1.0,
+    parameters: Iterable[str] = SIX,
+    glide_angle_deg: float = -30.0,
+    speed: float = 0.4,
+    rtol: float = 1e-8,
+    atol: float = 1e-9,
+) -> dict:
+    """The Fisher information of the schedule over `duration` [s] (``glider fisher --json``):
+    keys parameters, nominal, fim (matrix), crb_sd, criteria {a_optimal, d_optimal, e_optimal},
+    samples, sample_interval, noise, duration."""
+    _outputs(outputs)
+    v, s = _vehicle(vehicle), _schedule(schedule)
+    text = _native.fisher(
+        v._arg, s._arg, float(duration), float(sample_interval), [float(x) for x in noise],
+        list(parameters), float(glide_angle_deg), float(speed), float(rtol), float(atol),
+    )
+    return report(text)
+
+
+def design(
+    vehicle: Vehicle | str | os.PathLike | None,
+    config: str | os.PathLike | None = None,
+    **overrides: Mapping[str, Any],
+) -> dict:
+    """The optimal input and the conventional baseline (``glider design --json``). `config` is
+    a design.toml; each override is a section with keys in place of the file's, e.g.
+    ``design(v, grid={"stages": 2}, search={"beam_width": 8})``. ``optimal`` and
+    ``conventional`` each hold a `Schedule`, its ``cost`` and ``duration`` [s]."""
+    cfg = None if config is None else _native.design_config_from_path(os.fspath(config))
+    for section, keys in overrides.items():
+        if not isinstance(keys, Mapping):
+            raise ValueError(f"{section}: an override section takes a dict of keys, e.g. search={{'beam_width': 8}}")
+    r = report(_native.design(_vehicle(vehicle)._arg, cfg, json.dumps(overrides)))
+    for which in ("optimal", "conventional"):
+        part = r[which]
+        part["schedule"] = Schedule._from_text(part.pop("schedule_csv"), f"{which} schedule")
+    return r
+
+
+def identify(
+    vehicle: Vehicle | str | os.PathLike | None,
+    schedule: Schedule | str | os.PathLike,
+    data: Any,
+    method: str = "output-error",
+    *,
+    outputs: Iterable[str] = DEFAULT_OUTPUTS,
+    duration: float | None = None,
+    glide_angle_deg: float = -30.0,
+    speed: float = 0.4,
+    start: str = "params",
+    noise: Iterable[float] | None = None,
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+    max_iterations: int = 50,
+    sg_half_width: int = 5,
+    sg_degree: int = 3,
+    theta: str = "auto",
+    lags: int | None = None,
+    solver: str = "faer",
+) -> dict:
+    """Identifies the hydrodynamic coefficients from measured data (a CSV path, a DataFrame or a
+    dict of arrays with t, omega2, v1, v3) by ``equation-error`` or ``output-error``
+    (``glider identify --json``); the vehicle's [hydrodynamics] are the starting guess. The
+    initial state comes from a data row at t = 0 with theta, fore_fill and aft_fill (as
+    `simulate` returns), else from the steady glide of `glide_angle_deg` and `speed`."""
+    _outputs(outputs)
+    options = {
+        "method": method, "duration": duration, "glide_angle_deg": float(glide_angle_deg), "speed": float(speed),
+        "start": start, "noise": None if noise is None else [float(x) for x in noise], "rtol": float(rtol),
+        "atol": float(atol), "max_iterations": int(max_iterations), "sg_half_width": int(sg_half_width),
+        "sg_degree": int(sg_degree), "theta": theta, "lags": lags, "solver": solver,
+    }
+    v, s = _vehicle(vehicle), _schedule(schedule)
+    path, cols = (os.fspath(data), None) if is_path(data) else (None, columns(data))
+    return report(_native.identify(v._arg, s._arg, path, cols, options))
+
+
+def _assignments(what: str, values: Mapping[str, float] | None) -> list[tuple[str, float]]:
+    if values is None:
+        return []
+    if not isinstance(values, Mapping):
+        raise ValueError(f"{what}: expected a dict of name: value, e.g. {{'ah': 3.8}}")
+    return [(str(k), float(v)) for k, v in values.items()]
+
+
+def flight_fit(
+    data: Any,
+    fit: Iterable[str] = ("cd0", "mg"),
+    min_depth: float = 10.0,
+    max_depth: float = 35.0,
+    rho0: float = 1004.0,
+    set: Mapping[str, float] | None = None,
+    initial: Mapping[str, float] | None = None,
+    *,
+    adcp_weight: float | None = None,
+    max_iterations: int = 200,
+) -> dict:
+    """Steady-state flight-model calibration of a glider log (``glider flight-fit --json``;
+    Merckelbach et al. 2019): `data` is a CSV path, a DataFrame or a dict of arrays with
+    time_s, pressure_bar, pitch_rad, buoyancy_change_cc, density_kg_m3 (u_adcp_m_s optional,
+    NaN where missing). Keys fitted, std_error, correlation, rms_vertical_speed,
+    samples_used, parameters, k_l0, k_l, k_d0, k_d, adcp, identifiability, and ``trace``: the
+    model along the log (time_s, w_observed, w_model, speed, in_window) as arrays."""
+    if isinstance(fit, str):
+        fit = fit.split(",")
+    path, cols = (os.fspath(data), None) if is_path(data) else (None, columns(data))
+    text = _native.flight_fit(
+        path, cols, [str(f) for f in fit], float(min_depth), float(max_depth), float(rho0),
+        _assignments("set", set), _assignments("initial", initial),
+        None if adcp_weight is None else float(adcp_weight), int(max_iterations),
+    )
+    return report(text)
+
+
+def hull(
+    nose_length: float,
+    body_length: float,
+    tail_length: float,
+    diameter: float,
+    nose_index: float,
+    tail_angle_deg: float,
+    speed: float | None = None,
+    density: float | None = None,
+    viscosity: float | None = None,
+    y_plus: float = 1.0,
+) -> dict:
+    """The Myring hull (``glider hull --json``): lengths [m], tail half-angle [deg]; with speed
+    [m/s], density [kg/m^3] and viscosity [kg/(m s)] also the ITTC meshing numbers."""
+    return report(
+        _native.hull(
+            float(nose_length), float(body_length), float(tail_length), float(diameter), float(nose_index),
+            float(tail_angle_deg), speed, density, viscosity, float(y_plus),
+        )
+    )

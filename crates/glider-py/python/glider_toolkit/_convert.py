@@ -1,0 +1,98 @@
+"""Conversions between Python data and the native module: data in (pandas DataFrames, dicts
+of arrays, numpy structured arrays), JSON reports out (numbers lists become numpy arrays), and
+files written whole or not at all."""
+from __future__ import annotations
+
+import json
+import os
+from typing import Any, Mapping
+
+import numpy as np
+
+
+def columns(data: Any, what: str = "data") -> list[tuple[str, list[float]]]:
+    """Named float columns of `data`: a pandas DataFrame, a mapping of name to array, or a
+    numpy structured array. Columns that are not numeric (text, dates) are left out, as the
+    CSV readers ignore extra columns."""
+    if hasattr(data, "columns") and hasattr(data, "__getitem__"):  # pandas.DataFrame
+        names = [str(c) for c in data.columns]
+        items = [(str(c), data[c]) for c in data.columns]
+    elif isinstance(data, np.ndarray) and data.dtype.names:
+        names = list(data.dtype.names)
+        items = [(n, data[n]) for n in names]
+    elif isinstance(data, Mapping):
+        items = [(str(k), v) for k, v in data.items()]
+    else:
+        raise TypeError(
+            f"{what}: expected a path, a pandas DataFrame, a dict of arrays or a numpy structured array, "
+            f"got {type(data).__name__}"
+        )
+    out = []
+    for name, values in items:
+        try:
+            arr = np.asarray(values, dtype=np.float64)
+        except (TypeError, ValueError):
+            continue
+        if arr.ndim != 1:
+            raise ValueError(f"{what}: column `{name}` must be one-dimensional, got shape {arr.shape}")
+        out.append((name, arr.tolist()))
+    return out
+
+
+def is_path(data: Any) -> bool:
+    """Whether `data` names a file."""
+    return isinstance(data, (str, os.PathLike))
+
+
+def _array(values: list) -> Any:
+    """A JSON list as a numpy array when it holds numbers (null is NaN), else as it is."""
+    if not values:
+        return np.array([], dtype=np.float64)
+    if all(isinstance(v, bool) for v in values):
+        return np.array(values, dtype=bool)
+    if all(v is None or (isinstance(v, (int, float)) and not isinstance(v, bool)) for v in values):
+        if all(isinstance(v, int) for v in values):
+            return np.array(values, dtype=np.int64)
+        return np.array([np.nan if v is None else v for v in values], dtype=np.float64)
+    if all(isinstance(v, list) for v in values):
+        rows = [_array(v) for v in values]
+        if all(isinstance(r, np.ndarray) and r.dtype.kind in "if" for r in rows) and len({r.shape for r in rows}) == 1:
+            return np.array(rows, dtype=np.float64)
+        return rows
+    return values
+
+
+def arrays(obj: Any) -> Any:
+    """A parsed JSON report with its number lists as numpy arrays (dicts stay dicts)."""
+    if isinstance(obj, dict):
+        return {k: arrays(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return _array(obj)
+    return obj
+
+
+def report(text: str) -> dict:
+    """The JSON text of a native report as a dict of numpy arrays."""
+    return arrays(json.loads(text))
+
+
+def write_atomic(path: str | os.PathLike, text: str) -> None:
+    """Writes `text` to `path` through a temporary file beside it, renamed when complete: a
+    failure leaves no file and no existing file changed."""
+    path = os.fspath(path)
+    folder = os.path.dirname(path) or "."
+    if not os.path.isdir(folder):
+        raise OSError(f"{path}: the folder {folder} does not exist")
+    if os.path.isdir(path):
+        raise OSError(f"{path}: is a folder, not a file")
+    tmp = os.path.join(folder, f".{os.path.basename(path)}.tmp-{os.getpid()}")
+    try:
+        with open(tmp, "w", encoding="utf-8", newline="\n") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise

@@ -1,0 +1,52 @@
+"""The native half of glider_toolkit (Rust, PyO3): one function per command of the `glider`
+tool, taking the vehicle and the schedule as (file text, source name) and returning the
+command's JSON report as text. Use the functions of `glider_toolkit` instead."""
+from typing import Any
+
+def vehicle_from_path(path: str) -> tuple[str, str]:
+    """Reads and validates a vehicle file: (text, source)."""
+def vehicle_report() -> tuple[str, str]:
+    """The report's glider: (canonical text, source)."""
+def vehicle_sections(text: str, source: str) -> str:
+    """The validated sections of a vehicle as JSON."""
+def vehicle_set(text: str, source: str, name: str, value: float) -> str:
+    """The vehicle with one parameter set, validated: its canonical text."""
+def vehicle_canonical(text: str, source: str) -> str:
+    """The canonical TOML text of a vehicle."""
+def schedule_from_path(path: str) -> tuple[str, str]:
+    """Reads a schedule CSV: (text, source)."""
+def schedule_rows(text: str, source: str, capacity: float | None = None) -> str:
+    """The validated stages of a schedule as JSON columns."""
+def steady(vehicle: tuple[str, str], glide_angle_deg: float, speed: float | None = None, excess_mass: float | None = None) -> str:
+    """`glider steady --json`."""
+def simulate(
+    vehicle: tuple[str, str], schedule: tuple[str, str] | None, duration: float, dt: float, model: str,
+    integrator: str, step: float | None, rtol: float, atol: float, glide_angle_deg: float, speed: float,
+    rp2: float, heading_deg: float,
+) -> str:
+    """The trajectory as JSON columns."""
+def fisher(
+    vehicle: tuple[str, str], schedule: tuple[str, str], duration: float, sample_interval: float,
+    noise: list[float], parameters: list[str], glide_angle_deg: float, speed: float, rtol: float, atol: float,
+) -> str:
+    """`glider fisher --json`."""
+def design(vehicle: tuple[str, str], config_file: tuple[str, str] | None, overrides: str) -> str:
+    """`glider design --json` (without timings), with each schedule also as CSV text."""
+def design_config_from_path(path: str) -> tuple[str, str]:
+    """Reads and validates a design.toml: (text, source)."""
+def identify(
+    vehicle: tuple[str, str], schedule: tuple[str, str], path: str | None,
+    columns: list[tuple[str, list[float]]] | None, options: dict[str, Any],
+) -> str:
+    """`glider identify --json`."""
+def flight_fit(
+    path: str | None, columns: list[tuple[str, list[float]]] | None, fit: list[str], min_depth: float,
+    max_depth: float, rho0: float, set: list[tuple[str, float]], initial: list[tuple[str, float]],
+    adcp_weight: float | None, max_iterations: int,
+) -> str:
+    """`glider flight-fit --json` plus the per-sample trace."""
+def hull(
+    nose_length: float, body_length: float, tail_length: float, diameter: float, nose_index: float,
+    tail_angle_deg: float, speed: float | None, density: float | None, viscosity: float | None, y_plus: float,
+) -> str:
+    """`glider hull --json`."""

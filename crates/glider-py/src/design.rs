@@ -1,0 +1,81 @@
+//! `design`: the optimal input by dynamic programming and gradient refinement, and the
+//! conventional baseline (`glider design`), with the configuration file's keys overridable.
+use crate::vehicle::{VehicleText, load_vehicle, schedule_json};
+use crate::{Done, bad, detached, read_file, to_json, value};
+use dp_optimizer::{DesignConfig, DesignResult, design as run_design};
+use pyo3::prelude::*;
+use serde_json::{Value, json};
+
+/// Reads a design configuration file: its text and its name.
+pub(crate) fn config_from_path(path: &str) -> Done<(String, String)> {
+    let (_, text) = read_file(path, DesignConfig::from_path)?;
+    Ok((text, path.to_string()))
+}
+
+/// The configuration: the file's text (or none: the defaults) with `overrides` ({section:
+/// {key: value}}, JSON) in place of its keys, validated as a file would be.
+fn config(text: Option<(String, String)>, overrides: &str) -> Done<DesignConfig> {
+    let (text, source) = text.unwrap_or_else(|| (String::new(), "<design defaults>".into()));
+    let mut table: toml::Table = text.parse().map_err(|e| bad(format!("{source}: {e}")))?;
+    let extra: toml::Table = serde_json::from_str(overrides).map_err(value)?;
+    for (section, keys) in extra {
+        let Some(keys) = keys.as_table() else {
+            return Err(bad(format!(
+                "{section}: an override section takes a dict of keys, e.g. search={{\"beam_width\": 8}}"
+            )));
+        };
+        let entry = table.entry(section.clone()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        let Some(target) = entry.as_table_mut() else {
+            return Err(bad(format!("{source}: {section} is not a section")));
+        };
+        target.extend(keys.clone());
+    }
+    let merged = toml::to_string(&table).map_err(value)?;
+    DesignConfig::from_toml_str(&merged, &source).map_err(value)
+}
+
+fn result_json(r: &DesignResult) -> Value {
+    json!({
+        "cost": r.cost,
+        "duration": r.duration,
+        "schedule": schedule_json(&r.schedule),
+        "schedule_csv": r.schedule.to_csv_string(),
+        "max_abs_alpha_deg": r.max_abs_alpha_deg,
+        "depth_range": [r.depth_range.0, r.depth_range.1],
+        "constraints_ok": r.constraints_ok,
+        "crb_sd": r.fim.crb_sd().ok(),
+    })
+}
+
+/// Designs the optimal input and the conventional baseline; the report of `glider design
+/// --json` (without its timings) as JSON text.
+#[pyfunction]
+#[pyo3(signature = (vehicle, config_file, overrides))]
+pub(crate) fn design(
+    py: Python<'_>,
+    vehicle: VehicleText,
+    config_file: Option<(String, String)>,
+    overrides: String,
+) -> PyResult<String> {
+    detached(py, move || {
+        let file = load_vehicle(&vehicle)?;
+        let cfg = config(config_file, &overrides)?;
+        let (opt, conv) = run_design(&file, &cfg, &|_, _| {}).map_err(value)?;
+        to_json(&json!({
+            "criterion": cfg.search.criterion,
+            "optimal": result_json(&opt),
+            "conventional": result_json(&conv),
+            "constraints_ok": opt.constraints_ok,
+            "max_abs_alpha_deg": opt.max_abs_alpha_deg,
+            "cost_ratio": opt.cost / conv.cost,
+            "search_cost": opt.search_cost,
+            "evaluations": opt.evaluations,
+        }))
+    })
+}
+
+/// Reads a design configuration file (checked): its text and its name.
+#[pyfunction]
+pub(crate) fn design_config_from_path(path: &str) -> PyResult<(String, String)> {
+    Ok(config_from_path(path)?)
+}

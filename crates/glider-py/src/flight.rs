@@ -1,0 +1,100 @@
+//! `flight_fit`: the steady-state flight-model calibration of a glider log (Merckelbach et al.
+//! 2019), the report of `glider flight-fit --json` plus the model along the whole log.
+use crate::{Done, bad, detached, read_file, value, within};
+use lsq_ident::NalgebraSvd;
+use lsq_ident::flight::{
+    ADCP_COLUMN, FitConfig, FlightLog, FlightParam, FlightParams, FlightReport, KForm, calibrate, trace,
+};
+use pyo3::prelude::*;
+use std::fmt::Write as _;
+
+/// Data as Python passes them: named columns of equal length.
+pub(crate) type Columns = Vec<(String, Vec<f64>)>;
+
+/// Columns as CSV text, every value written exactly (it reads back bit for bit); a NaN in a
+/// column of `empty_nan` is an empty cell (no value), elsewhere it stays NaN for the reader to
+/// refuse. Line k of the text is data row k - 2 (the header is line 1).
+pub(crate) fn columns_csv(what: &str, columns: &Columns, empty_nan: &[&str]) -> Done<String> {
+    let Some((first, head)) = columns.first() else { return Err(bad(format!("{what}: no columns"))) };
+    if let Some((name, c)) = columns.iter().find(|(_, c)| c.len() != head.len()) {
+        return Err(bad(format!("{what}: column `{name}` has {} values, `{first}` has {}", c.len(), head.len())));
+    }
+    if let Some((name, _)) = columns.iter().find(|(n, _)| n.contains([',', '\n', '\r'])) {
+        return Err(bad(format!("{what}: column name `{name}` contains a comma or a line break")));
+    }
+    let mut s = columns.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>().join(",");
+    s.push('\n');
+    for i in 0..head.len() {
+        for (k, (name, c)) in columns.iter().enumerate() {
+            if k > 0 {
+                s.push(',');
+            }
+            if !(c[i].is_nan() && empty_nan.contains(&name.as_str())) {
+                let _ = write!(s, "{:?}", c[i]);
+            }
+        }
+        s.push('\n');
+    }
+    Ok(s)
+}
+
+/// `name = value` pairs applied to `p` (see `glider flight-fit --help`): `set` may not name a
+/// fitted constant.
+fn assignments(what: &str, items: &[(String, f64)], fit: &[FlightParam], p: &mut FlightParams) -> Done<()> {
+    for (name, v) in items {
+        let q: FlightParam = name.trim().parse().map_err(|e| within(what, e))?;
+        if what == "set" && fit.contains(&q) {
+            let n = q.name();
+            return Err(bad(format!("set {n}: {n} is fitted (fit); give its starting value with initial")));
+        }
+        p.set(q, *v).map_err(|e| within(what, e))?;
+    }
+    Ok(())
+}
+
+/// Calibrates the flight model on a log (a CSV path or columns) and returns the report with
+/// the model along the log (`trace`: time_s, w_observed, w_model, speed, in_window) as JSON.
+#[pyfunction]
+#[pyo3(signature = (path, columns, fit, min_depth, max_depth, rho0, set, initial, adcp_weight, max_iterations))]
+pub(crate) fn flight_fit(
+    py: Python<'_>,
+    path: Option<String>,
+    columns: Option<Columns>,
+    fit: Vec<String>,
+    min_depth: f64,
+    max_depth: f64,
+    rho0: f64,
+    set: Vec<(String, f64)>,
+    initial: Vec<(String, f64)>,
+    adcp_weight: Option<f64>,
+    max_iterations: usize,
+) -> PyResult<String> {
+    detached(py, move || {
+        let (log, source) = match (&path, &columns) {
+            (Some(p), None) => (read_file(p, FlightLog::from_path)?.0, p.clone()),
+            (None, Some(c)) => {
+                let text = columns_csv("data", c, &[ADCP_COLUMN])?;
+                (FlightLog::from_csv_str(&text, "data").map_err(value)?, "data".to_string())
+            }
+            _ => return Err(bad("give the log as a path or as columns".into())),
+        };
+        let fit: Vec<FlightParam> =
+            fit.iter().map(|s| s.trim().parse::<FlightParam>().map_err(|e| within("fit", e))).collect::<Done<_>>()?;
+        if let Some(q) = fit.iter().enumerate().find_map(|(i, q)| fit[..i].contains(q).then_some(q)) {
+            return Err(bad(format!("fit: {} is listed twice", q.name())));
+        }
+        let mut start = FlightParams::default();
+        assignments("set", &set, &fit, &mut start)?;
+        assignments("initial", &initial, &fit, &mut start)?;
+        let config = FitConfig { fit, initial: start, min_depth, max_depth, rho0, adcp_weight, max_iterations };
+        let result = calibrate(&log, &config, &NalgebraSvd::new()).map_err(|e| within(&source, e))?;
+        let k = KForm::from_params(&result.params, rho0);
+        let mut report = serde_json::to_value(FlightReport::new(&result, &k)).map_err(value)?;
+        let tr = trace(&log, &result.params, &config);
+        report["trace"] = serde_json::json!({
+            "time_s": tr.time_s, "w_observed": tr.w_observed, "w_model": tr.w_model,
+            "speed": tr.speed, "in_window": tr.in_window,
+        });
+        Ok(report.to_string())
+    })
+}

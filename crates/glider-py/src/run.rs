@@ -1,0 +1,205 @@
+//! `steady`, `simulate` and `fisher`: the steady glide, a run under a schedule and the Fisher
+//! information of a schedule, from the exact steady glide as the CLI starts them.
+use crate::vehicle::{ScheduleText, VehicleText, load_schedule, load_vehicle};
+use crate::{Done, bad, detached, to_json, value, within};
+use ballast_actuator::FillTrajectory;
+use glider_model::integrate::{Dop853, Dopri5, Integrator, Rk4};
+use glider_model::report::SteadyReport;
+use glider_model::simulate::{output_grid, run as simulate_planar};
+use glider_model::six_dof::trajectory::{HEADER_3D, run as simulate_3d};
+use glider_model::six_dof::{SixDofSection, TwinGlider3d, from_planar};
+use glider_model::steady::{SteadyGlide, steady_glide, twin_fills};
+use glider_model::{GlideSpec, Parameter, TwinEngineGlider, VehicleFile};
+use pyo3::prelude::*;
+use sensitivity::{Experiment, FisherReport, NoiseModel};
+
+/// The steady glide at `glide_angle_deg` (deg) with the speed (m/s) or the excess mass (kg).
+#[pyfunction]
+#[pyo3(signature = (vehicle, glide_angle_deg, speed=None, excess_mass=None))]
+pub(crate) fn steady(
+    vehicle: VehicleText,
+    glide_angle_deg: f64,
+    speed: Option<f64>,
+    excess_mass: Option<f64>,
+) -> PyResult<String> {
+    let file = load_vehicle(&vehicle)?;
+    let spec = match (speed, excess_mass) {
+        (Some(v), None) => GlideSpec::Speed(v),
+        (None, Some(m)) => GlideSpec::ExcessMass(m),
+        _ => return Err(bad("give either speed or excess_mass".into()).into()),
+    };
+    Ok(to_json(&SteadyReport::new(&file, glide_angle_deg, spec).map_err(value)?)?)
+}
+
+/// The initial steady glide of every run, and the fills that hold it.
+fn initial_glide(file: &VehicleFile, glide_angle_deg: f64, speed: f64) -> Done<(SteadyGlide, (f64, f64))> {
+    let context = "initial steady glide";
+    let engines = file.require_engines().map_err(value)?;
+    let glide = steady_glide(&file.vehicle, &file.hydrodynamics, glide_angle_deg.to_radians(), GlideSpec::Speed(speed))
+        .map_err(|e| within(context, e))?;
+    let fills = twin_fills(&file.vehicle, &engines, &glide).map_err(|e| within(context, e))?;
+    Ok((glide, fills))
+}
+
+fn positive_duration(duration: f64) -> Done<()> {
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(bad(format!("duration {duration}: must be a positive time in s")));
+    }
+    Ok(())
+}
+
+/// Simulates the vehicle under `schedule` (or at the trim fills without one) for `duration`
+/// (s) from the steady glide; returns the trajectory as JSON columns (the CSV header of
+/// `glider simulate`). `dt` is the output interval (s); `step` the fixed step of `rk4` or the
+/// largest step of the adaptive methods (s).
+#[pyfunction]
+#[pyo3(signature = (vehicle, schedule, duration, dt, model, integrator, step, rtol, atol, glide_angle_deg, speed, rp2, heading_deg))]
+pub(crate) fn simulate(
+    py: Python<'_>,
+    vehicle: VehicleText,
+    schedule: Option<ScheduleText>,
+    duration: f64,
+    dt: f64,
+    model: &str,
+    integrator: &str,
+    step: Option<f64>,
+    rtol: f64,
+    atol: f64,
+    glide_angle_deg: f64,
+    speed: f64,
+    rp2: f64,
+    heading_deg: f64,
+) -> PyResult<String> {
+    let model = model.to_string();
+    let integrator = integrator.to_string();
+    detached(py, move || {
+        let file = load_vehicle(&vehicle)?;
+        let engines = file.require_engines().map_err(value)?;
+        let (glide, fills0) = initial_glide(&file, glide_angle_deg, speed)?;
+        let fills = match &schedule {
+            Some(s) => FillTrajectory::new(&load_schedule(s, engines.capacity)?, fills0, duration)
+                .map_err(|e| within("duration", e))?,
+            None => {
+                positive_duration(duration)?;
+                FillTrajectory::constant(fills0, duration)
+            }
+        };
+        let grid = output_grid(duration, dt).map_err(|e| within("duration and dt", e))?;
+        let job = Job { file: &file, engines, glide: &glide, fills: &fills, grid: &grid, rp2, heading_deg };
+        let planar = match model.as_str() {
+            "planar" => true,
+            "six-dof" | "six_dof" => false,
+            other => return Err(bad(format!("model `{other}`: expected `planar` or `six-dof`"))),
+        };
+        match integrator.as_str() {
+            "adaptive" | "dop853" => {
+                let mut d = Dop853::new(rtol, atol).map_err(value)?;
+                if let Some(h) = step {
+                    d = d.with_max_step(h).map_err(value)?;
+                }
+                job.columns(planar, &d)
+            }
+            "dopri5" => {
+                let mut d = Dopri5::new(rtol, atol).map_err(value)?;
+                if let Some(h) = step {
+                    d = d.with_max_step(h).map_err(value)?;
+                }
+                job.columns(planar, &d)
+            }
+            "rk4" => {
+                let h = step.ok_or_else(|| bad("integrator rk4 needs step (the fixed step in s)".into()))?;
+                job.columns(planar, &Rk4::new(h).map_err(value)?)
+            }
+            other => Err(bad(format!("integrator `{other}`: expected adaptive, dop853, dopri5 or rk4"))),
+        }
+    })
+}
+
+/// One run, generic over the integrator.
+struct Job<'a> {
+    file: &'a VehicleFile,
+    engines: ballast_actuator::TwinEngines,
+    glide: &'a SteadyGlide,
+    fills: &'a FillTrajectory,
+    grid: &'a [f64],
+    rp2: f64,
+    heading_deg: f64,
+}
+
+impl Job<'_> {
+    /// The trajectory as JSON columns named by the CSV header.
+    fn columns<I: Integrator>(&self, planar: bool, integ: &I) -> Done<String> {
+        // The planar columns are the first eleven of the 6-DOF header.
+        let (columns, rows): (usize, Vec<Vec<f64>>) = if planar {
+            let f = self.file;
+            let glider = TwinEngineGlider { vehicle: f.vehicle, engines: self.engines, hydro: f.hydrodynamics };
+            let (samples, _) =
+                simulate_planar(&glider, self.fills, &self.glide.twin_state(), self.grid, integ).map_err(value)?;
+            let row = |s: &glider_model::simulate::Sample| {
+                let mut r = vec![s.t];
+                r.extend(s.state);
+                r.extend([s.alpha, s.speed, s.fills.0, s.fills.1]);
+                r
+            };
+            (11, samples.iter().map(row).collect())
+        } else {
+            for (name, v) in [("rp2", self.rp2), ("heading_deg", self.heading_deg)] {
+                if !v.is_finite() {
+                    return Err(bad(format!("{name} {v}: must be finite")));
+                }
+            }
+            let (vehicle, hydro) = SixDofSection::resolve(self.file);
+            let glider = TwinGlider3d { vehicle, engines: self.engines, hydro, rp2: self.rp2 };
+            let y0 = from_planar(&self.glide.twin_state(), self.heading_deg.to_radians());
+            let (samples, _) = simulate_3d(&glider, self.fills, &y0, self.grid, integ).map_err(value)?;
+            (17, samples.iter().map(|s| s.columns().to_vec()).collect())
+        };
+        let map: serde_json::Map<String, serde_json::Value> = HEADER_3D
+            .split(',')
+            .take(columns)
+            .enumerate()
+            .map(|(k, name)| (name.to_string(), rows.iter().map(|r| r[k]).collect::<Vec<f64>>().into()))
+            .collect();
+        to_json(&map)
+    }
+}
+
+/// The Fisher information of `schedule` over `duration` (s), the report of `glider fisher
+/// --json` as JSON text.
+#[pyfunction]
+#[pyo3(signature = (vehicle, schedule, duration, sample_interval, noise, parameters, glide_angle_deg, speed, rtol, atol))]
+pub(crate) fn fisher(
+    py: Python<'_>,
+    vehicle: VehicleText,
+    schedule: ScheduleText,
+    duration: f64,
+    sample_interval: f64,
+    noise: Vec<f64>,
+    parameters: Vec<String>,
+    glide_angle_deg: f64,
+    speed: f64,
+    rtol: f64,
+    atol: f64,
+) -> PyResult<String> {
+    detached(py, move || {
+        let file = load_vehicle(&vehicle)?;
+        let engines = file.require_engines().map_err(value)?;
+        let (glide, fills0) = initial_glide(&file, glide_angle_deg, speed)?;
+        let sched = load_schedule(&schedule, engines.capacity)?;
+        let [s1, s2, s3] = noise[..] else {
+            return Err(bad(format!("noise: expected three values (Omega2, v1, v3), got {}", noise.len())));
+        };
+        let params: Vec<Parameter> = parameters
+            .iter()
+            .map(|s| s.trim().parse::<Parameter>().map_err(|e| within("parameters", e)))
+            .collect::<Done<_>>()?;
+        let exp = Experiment::from_file(&file)
+            .and_then(|e| e.with_parameters(&params))
+            .and_then(|e| Ok(e.with_noise(NoiseModel::new([s1, s2, s3])?)))
+            .and_then(|e| e.with_sample_interval(sample_interval))
+            .map_err(value)?
+            .with_integrator(Dop853::new(rtol, atol).map_err(value)?);
+        positive_duration(duration)?;
+        to_json(&FisherReport::compute(&exp, &sched, &glide.twin_state(), fills0, duration).map_err(value)?)
+    })
+}

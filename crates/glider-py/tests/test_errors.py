@@ -1,0 +1,204 @@
+"""Every error path of the bindings once: the exception type, and the CLI's message where the
+CLI has the same input (library messages are shared; where the CLI names a flag, the bindings
+name the keyword)."""
+import os
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import glider_toolkit as gt
+from conftest import COMET, GLIDER, PARAMS, PULSES, glider_error
+
+needs_cli = pytest.mark.skipif(GLIDER is None, reason="no glider binary")
+REPORT = PARAMS.read_text()
+
+
+def raises(exc, *needles):
+    """A context that checks the exception type and that its message holds every needle."""
+    class _Check:
+        def __enter__(self):
+            self.ctx = pytest.raises(exc)
+            self.info = self.ctx.__enter__()
+            return self.info
+
+        def __exit__(self, *a):
+            done = self.ctx.__exit__(*a)
+            msg = str(self.info.value)
+            assert "\n" not in msg, msg
+            for n in needles:
+                assert n in msg, f"`{n}` not in: {msg}"
+            return done
+    return _Check()
+
+
+@needs_cli
+def test_missing_vehicle_file_is_an_oserror_with_the_cli_message(tmp_path):
+    missing = str(tmp_path / "nope.toml")
+    with pytest.raises(OSError) as e:
+        gt.Vehicle.from_toml(missing)
+    assert str(e.value) == glider_error("steady", "--params", missing, "--glide-angle-deg", "-30", "--speed", "0.4")
+
+
+@needs_cli
+def test_invalid_vehicle_file_has_the_cli_message(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(REPORT.replace("pitch_inertia = 12.0", "pitch_inertia = -1.0"))
+    with pytest.raises(ValueError) as e:
+        gt.Vehicle.from_toml(bad)
+    assert str(e.value) == glider_error("steady", "--params", str(bad), "--glide-angle-deg", "-30", "--speed", "0.4")
+
+
+def test_setting_a_parameter_out_of_range_keeps_the_vehicle():
+    v = gt.Vehicle.report()
+    with raises(ValueError, "hydrodynamics.k_d0"):
+        v.k_d0 = 0.0
+    assert v.k_d0 == 2.15
+    with raises(ValueError, "no parameter `k_dd0`"):
+        v.k_dd0 = 1.0
+    with pytest.raises(AttributeError):
+        v.k_dd0
+
+
+@needs_cli
+def test_schedule_beyond_the_capacity_has_the_cli_message(tmp_path):
+    s = tmp_path / "s.csv"
+    s.write_text("t_start_s,fore_cmd_kg,aft_cmd_kg,max_rate_kg_per_s\n0,0.5,0.5,0.004\n50,1.2,0.1,0.005\n")
+    with pytest.raises(ValueError) as e:
+        gt.fisher(PARAMS, s, 100)
+    cli = glider_error("fisher", "--params", str(PARAMS), "--schedule", str(s), "--duration", "100")
+    assert str(e.value) == cli and "line 3" in cli
+
+
+def test_schedule_files_and_columns(tmp_path):
+    with raises(OSError, "cannot read"):
+        gt.Schedule.from_csv(tmp_path / "none.csv")
+    bad = tmp_path / "bad.csv"
+    bad.write_text("t,fore,aft,rate\n0,0.5,0.5,0.004\n")
+    with raises(ValueError, "header"):
+        gt.Schedule.from_csv(bad)
+    with raises(ValueError, "line 3", "increasing"):
+        gt.Schedule([0, 50, 40], [0.5] * 3, [0.5] * 3, [0.004] * 3)
+    with raises(ValueError, "equal length"):
+        gt.Schedule([0, 50], [0.5], [0.5, 0.5], [0.004, 0.004])
+
+
+def test_steady_needs_a_speed_or_an_excess_mass():
+    with raises(ValueError, "speed or excess_mass"):
+        gt.steady(None, -30)
+    with raises(ValueError, "speed or excess_mass"):
+        gt.steady(None, -30, speed=0.4, excess_mass=0.2)
+
+
+@needs_cli
+def test_infeasible_glide_has_the_cli_message():
+    with pytest.raises(ValueError) as e:
+        gt.steady(PARAMS, -2, speed=0.4)
+    assert str(e.value) == glider_error("steady", "--params", str(PARAMS), "--glide-angle-deg", "-2", "--speed", "0.4")
+
+
+def test_simulate_arguments():
+    with raises(ValueError, "model `sixdof`"):
+        gt.simulate(None, PULSES, 10, model="sixdof")
+    with raises(ValueError, "integrator `euler`"):
+        gt.simulate(None, PULSES, 10, integrator="euler")
+    with raises(ValueError, "rk4 needs step"):
+        gt.simulate(None, PULSES, 10, integrator="rk4")
+    with raises(ValueError, "duration -1"):
+        gt.simulate(None, None, -1)
+
+
+def test_fisher_arguments():
+    with raises(ValueError, "noise: expected three values", "got 2"):
+        gt.fisher(None, PULSES, 250, noise=(1e-3, 5e-3))
+    with raises(ValueError, "parameters", "k_xx"):
+        gt.fisher(None, PULSES, 250, parameters=("k_d0", "k_xx"))
+    with raises(ValueError, "duration 0"):
+        gt.fisher(None, PULSES, 0)
+    with raises(ValueError, "outputs depth"):
+        gt.fisher(None, PULSES, 250, outputs=("depth",))
+    with raises(ValueError, "sample_interval"):
+        gt.fisher(None, PULSES, 0.5)
+    with pytest.raises(TypeError):
+        gt.fisher(42, PULSES, 250)
+
+
+@needs_cli
+def test_vehicle_without_engines_has_the_cli_message(tmp_path):
+    plain = tmp_path / "plain.toml"
+    plain.write_text(REPORT.split("[ballast]")[0])
+    with pytest.raises(ValueError) as e:
+        gt.fisher(plain, PULSES, 250)
+    assert str(e.value) == glider_error("fisher", "--params", str(plain), "--schedule", str(PULSES), "--duration", "250")
+
+
+def test_design_configuration(tmp_path):
+    with raises(ValueError, "grid", "stages"):
+        gt.design(None, grid={"stages": 0})
+    with raises(ValueError, "beam_widht"):
+        gt.design(None, search={"beam_widht": 4})
+    with raises(ValueError, "override section"):
+        gt.design(None, search=4)
+    with raises(OSError, "design.toml"):
+        gt.design(None, tmp_path / "design.toml")
+
+
+def test_identify_arguments():
+    data = gt.simulate(None, PULSES, 50, dt=1.0)
+    with raises(ValueError, "method `least-squares`"):
+        gt.identify(None, PULSES, data, method="least-squares")
+    with raises(ValueError, "solver `lapack`"):
+        gt.identify(None, PULSES, data, solver="lapack")
+    without = {k: v for k, v in data.items() if k != "v3"}
+    with raises(ValueError, "v3"):
+        gt.identify(None, PULSES, without)
+    with raises(ValueError, "duration 60", "runs past the data"):
+        gt.identify(None, PULSES, data, duration=60)
+
+
+def test_flight_fit_arguments(tmp_path):
+    frame = pd.read_csv(COMET, nrows=400)
+    with raises(ValueError, "fit", "cdx"):
+        gt.flight_fit(frame, fit=("cd0", "cdx"))
+    with raises(ValueError, "fit: cd0 is listed twice"):
+        gt.flight_fit(frame, fit=("cd0", "cd0"))
+    with raises(ValueError, "set cd0: cd0 is fitted"):
+        gt.flight_fit(frame, set={"cd0": 0.2})
+    with raises(ValueError, "missing column `pitch_rad`"):
+        gt.flight_fit(frame.drop(columns=["pitch_rad"]))
+    cols = {c: frame[c].to_numpy() for c in frame.columns}
+    cols["pitch_rad"] = cols["pitch_rad"][:-1]
+    with raises(ValueError, "column `pitch_rad` has 399 values"):
+        gt.flight_fit(cols)
+    nan = frame.copy()
+    nan.loc[5, "density_kg_m3"] = np.nan
+    with raises(ValueError, "data: line 7", "density_kg_m3"):
+        gt.flight_fit(nan)
+    with raises(OSError, "cannot read"):
+        gt.flight_fit(str(tmp_path / "log.csv"))
+    with pytest.raises(TypeError):
+        gt.flight_fit(42)
+
+
+@needs_cli
+def test_flight_fit_window_without_samples_has_the_cli_message():
+    with pytest.raises(ValueError) as e:
+        gt.flight_fit(str(COMET), min_depth=100, max_depth=120)
+    assert str(e.value) == glider_error("flight-fit", "--data", str(COMET), "--min-depth", "100", "--max-depth", "120")
+
+
+def test_hull_arguments():
+    with raises(ValueError, "nose_length"):
+        gt.hull(-0.04, 0.688, 0.1, 0.085, 3, 25)
+    with raises(ValueError, "speed needs density and viscosity"):
+        gt.hull(0.042, 0.688, 0.1, 0.085, 3, 25, speed=0.5)
+    with raises(ValueError, "density and viscosity need speed"):
+        gt.hull(0.042, 0.688, 0.1, 0.085, 3, 25, density=1005)
+
+
+def test_writing_into_a_missing_folder_leaves_nothing(tmp_path):
+    with raises(OSError, "does not exist"):
+        gt.Vehicle.report().to_toml(tmp_path / "no" / "v.toml")
+    with raises(OSError, "is a folder"):
+        gt.Schedule.from_csv(PULSES).to_csv(tmp_path)
+    assert os.listdir(tmp_path) == []
