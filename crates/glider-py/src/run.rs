@@ -49,8 +49,8 @@ fn positive_duration(duration: f64) -> Done<()> {
 }
 
 /// Simulates the vehicle under `schedule` (or at the trim fills without one) for `duration`
-/// (s) from the steady glide; returns the trajectory as JSON columns (the CSV header of
-/// `glider simulate`). `dt` is the output interval (s); `step` the fixed step of `rk4` or the
+/// (s) from the steady glide; returns the trajectory as JSON [name, values] pairs in the order
+/// of the CSV header of `glider simulate`. `dt` is the output interval (s); `step` the fixed step of `rk4` or the
 /// largest step of the adaptive methods (s).
 #[pyfunction]
 #[pyo3(signature = (vehicle, schedule, duration, dt, model, integrator, step, rtol, atol, glide_angle_deg, speed, rp2, heading_deg))]
@@ -154,13 +154,14 @@ impl Job<'_> {
             let (samples, _) = simulate_3d(&glider, self.fills, &y0, self.grid, integ).map_err(value)?;
             (17, samples.iter().map(|s| s.columns().to_vec()).collect())
         };
-        let map: serde_json::Map<String, serde_json::Value> = HEADER_3D
+        // [name, values] pairs, in the order of the CSV header.
+        let pairs: Vec<(&str, Vec<f64>)> = HEADER_3D
             .split(',')
             .take(columns)
             .enumerate()
-            .map(|(k, name)| (name.to_string(), rows.iter().map(|r| r[k]).collect::<Vec<f64>>().into()))
+            .map(|(k, name)| (name, rows.iter().map(|r| r[k]).collect()))
             .collect();
-        to_json(&map)
+        to_json(&pairs)
     }
 }
 

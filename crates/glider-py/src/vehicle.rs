@@ -4,20 +4,47 @@ use crate::{Done, bad, read_file, to_json, value};
 use ballast_actuator::Schedule;
 use glider_model::VehicleFile;
 use pyo3::prelude::*;
+use std::cell::RefCell;
 
 /// A vehicle as Python holds it: (TOML text, source name).
 pub(crate) type VehicleText = (String, String);
 /// A schedule as Python holds it: (CSV text, source name).
 pub(crate) type ScheduleText = (String, String);
 
+thread_local! {
+    // The last vehicle and schedule each thread parsed: a loop over calls with the same
+    // objects (a benchmark, a sweep of durations) parses each once.
+    static LAST_VEHICLE: RefCell<Option<(VehicleText, VehicleFile)>> = const { RefCell::new(None) };
+    static LAST_SCHEDULE: RefCell<Option<(ScheduleText, u64, Schedule)>> = const { RefCell::new(None) };
+}
+
 /// Parses and validates a vehicle.
 pub(crate) fn load_vehicle(v: &VehicleText) -> Done<VehicleFile> {
-    VehicleFile::from_toml_str(&v.0, &v.1).map_err(value)
+    LAST_VEHICLE.with(|last| {
+        if let Some((key, file)) = &*last.borrow()
+            && key == v
+        {
+            return Ok(file.clone());
+        }
+        let file = VehicleFile::from_toml_str(&v.0, &v.1).map_err(value)?;
+        *last.borrow_mut() = Some((v.clone(), file.clone()));
+        Ok(file)
+    })
 }
 
 /// Parses a schedule and checks its commands against the engine capacity (kg).
 pub(crate) fn load_schedule(s: &ScheduleText, capacity: f64) -> Done<Schedule> {
-    Schedule::from_csv_str(&s.0, capacity, &s.1).map_err(value)
+    LAST_SCHEDULE.with(|last| {
+        if let Some((key, cap, sched)) = &*last.borrow()
+            && key == s
+            && *cap == capacity.to_bits()
+        {
+            return Ok(sched.clone());
+        }
+        let sched = Schedule::from_csv_str(&s.0, capacity, &s.1).map_err(value)?;
+        *last.borrow_mut() = Some((s.clone(), capacity.to_bits(), sched.clone()));
+        Ok(sched)
+    })
 }
 
 /// Reads and validates a vehicle file: its text and its name.

@@ -64,6 +64,16 @@ def glider_error(*args: str) -> str:
     return line[len("error: "):]
 
 
+def read_exact(path) -> "pd.DataFrame":
+    """A CSV as a DataFrame with the file's numbers exactly (pandas 3 parses them so by
+    default; earlier versions need float_precision="round_trip")."""
+    import pandas as pd
+
+    if int(pd.__version__.split(".")[0]) >= 3:
+        return pd.read_csv(path)
+    return pd.read_csv(path, float_precision="round_trip")
+
+
 def exact_comet_copy() -> bool:
     """Whether the project's comet copy is the exact-time file (times with their fractions):
     the earlier copy printed 10 significant digits, rounding times to whole seconds."""

@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 
 import glider_toolkit as gt
-from conftest import GLIDER, PARAMS, PULSES, glider_json, run_glider
+from conftest import GLIDER, PARAMS, PULSES, glider_json, read_exact, run_glider
 
 
 def test_vehicle_file_round_trip_and_attributes(tmp_path):
@@ -42,8 +42,8 @@ def test_schedule_round_trip(tmp_path):
 def test_steady_equals_the_cli():
     py = gt.steady(PARAMS, -30, speed=0.4)
     assert py == glider_json("steady", "--params", str(PARAMS), "--glide-angle-deg", "-30", "--speed", "0.4")
-    py = gt.steady(None, 25, excess_mass=0.3)
-    assert py == glider_json("steady", "--glide-angle-deg", "25", "--excess-mass", "0.3")
+    py = gt.steady(None, 25, excess_mass=-0.3)
+    assert py == glider_json("steady", "--glide-angle-deg", "25", "--excess-mass", "-0.3")
 
 
 @pytest.mark.skipif(GLIDER is None, reason="no glider binary")
@@ -51,7 +51,7 @@ def test_simulate_equals_the_cli_csv():
     py = gt.simulate(PARAMS, PULSES, 250)
     out = run_glider("simulate", "--params", str(PARAMS), "--schedule", str(PULSES), "--duration", "250")
     assert out.returncode == 0, out.stderr
-    cli = pd.read_csv(io.StringIO(out.stdout), float_precision="round_trip")
+    cli = read_exact(io.StringIO(out.stdout))
     assert list(py) == list(cli.columns)
     for c in cli.columns:
         assert np.array_equal(py[c], cli[c].to_numpy()), c

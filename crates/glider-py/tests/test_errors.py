@@ -71,13 +71,13 @@ def test_schedule_beyond_the_capacity_has_the_cli_message(tmp_path):
 
 
 def test_schedule_files_and_columns(tmp_path):
-    with raises(OSError, "cannot read"):
+    with raises(OSError, "none.csv", "No such file"):
         gt.Schedule.from_csv(tmp_path / "none.csv")
     bad = tmp_path / "bad.csv"
     bad.write_text("t,fore,aft,rate\n0,0.5,0.5,0.004\n")
     with raises(ValueError, "header"):
         gt.Schedule.from_csv(bad)
-    with raises(ValueError, "line 3", "increasing"):
+    with raises(ValueError, "line 4", "increasing"):
         gt.Schedule([0, 50, 40], [0.5] * 3, [0.5] * 3, [0.004] * 3)
     with raises(ValueError, "equal length"):
         gt.Schedule([0, 50], [0.5], [0.5, 0.5], [0.004, 0.004])

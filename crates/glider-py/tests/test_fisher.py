@@ -10,7 +10,7 @@ from conftest import GLIDER, PARAMS, PULSES, ROOT, glider_json
 
 def _same(py: dict, cli: dict) -> None:
     assert set(py) == set(cli)
-    assert py["parameters"] == cli["parameters"] == ["k_l0", "k_l", "k_d0", "k_d", "k_m0", "k_m"]
+    assert py["parameters"] == cli["parameters"]
     for key in ("fim", "crb_sd", "nominal", "noise"):
         a, b = py[key], np.array(cli[key], dtype=np.float64)
         assert a.dtype == np.float64 and a.shape == b.shape
@@ -26,6 +26,7 @@ def test_fisher_equals_the_committed_cli_output():
     # fisher_json_is_the_committed_fixture (crates/glider-cli/tests/cli.rs) keeps it so.
     cli = json.loads((ROOT / "tests" / "fixtures" / "fisher-pulses.json").read_text())
     py = gt.fisher(gt.Vehicle.from_toml(PARAMS), gt.Schedule.from_csv(PULSES), 250)
+    assert py["parameters"] == ["k_l0", "k_l", "k_d0", "k_d", "k_m0", "k_m"]
     _same(py, cli)
 
 

@@ -5,7 +5,7 @@ import pytest
 
 import glider_toolkit as gt
 from glider_toolkit import fleet
-from conftest import COMET, COMET_REFERENCE
+from conftest import read_exact, COMET, COMET_REFERENCE
 
 distributed = pytest.importorskip("distributed")
 
@@ -21,12 +21,12 @@ def client():
 
 @pytest.fixture(scope="module")
 def dives():
-    frame = pd.read_csv(COMET, float_precision="round_trip")
+    frame = read_exact(COMET)
     return fleet.split_dives(frame)
 
 
 def test_split_dives_covers_the_log_in_order(dives):
-    frame = pd.read_csv(COMET, float_precision="round_trip")
+    frame = read_exact(COMET)
     assert 15 <= len(dives) <= 20  # 18 dives to about 41.5 m (the data's README)
     joined = pd.concat(dives.values(), ignore_index=True)
     pd.testing.assert_frame_equal(joined, frame)

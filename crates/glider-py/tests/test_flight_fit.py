@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 
 import glider_toolkit as gt
-from conftest import COMET, COMET_FLAGS, COMET_REFERENCE, exact_comet_copy, glider_json
+from conftest import read_exact, COMET, COMET_FLAGS, COMET_REFERENCE, exact_comet_copy, glider_json
 
 
 @pytest.fixture(scope="module")
@@ -26,7 +26,7 @@ def test_flight_fit_equals_the_cli_bit_for_bit(fit):
 
 def test_a_dataframe_gives_the_same_fit_as_the_file(fit):
     # round_trip: pandas' default parser can miss the last bit; the file's decimals are exact.
-    frame = pd.read_csv(COMET, float_precision="round_trip")
+    frame = read_exact(COMET)
     frame["note"] = "extra text columns are ignored"
     again = gt.flight_fit(frame, **COMET_REFERENCE)
     assert again["fitted"] == fit["fitted"] and again["std_error"] == fit["std_error"]

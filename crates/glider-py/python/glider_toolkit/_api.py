@@ -6,6 +6,8 @@ import json
 import os
 from typing import Any, Iterable, Mapping
 
+import numpy as np
+
 from . import _native
 from ._convert import columns, is_path, report
 from ._model import Schedule, Vehicle
@@ -72,12 +74,11 @@ def simulate(
     t, x, z, theta, omega2, v1, v3, alpha, speed, fore_fill, aft_fill (and y, phi, psi, v2,
     omega1, omega3 with ``model="six-dof"``)."""
     sched = None if schedule is None else _schedule(schedule)._arg
-    return report(
-        _native.simulate(
-            _vehicle(vehicle)._arg, sched, float(duration), float(dt), model, integrator, step,
-            float(rtol), float(atol), float(glide_angle_deg), float(speed), float(rp2), float(heading_deg),
-        )
+    text = _native.simulate(
+        _vehicle(vehicle)._arg, sched, float(duration), float(dt), model, integrator, step,
+        float(rtol), float(atol), float(glide_angle_deg), float(speed), float(rp2), float(heading_deg),
     )
+    return {name: np.array(values, dtype=np.float64) for name, values in json.loads(text)}
 
 
 def fisher(

@@ -47,7 +47,7 @@ def is_path(data: Any) -> bool:
 def _array(values: list) -> Any:
     """A JSON list as a numpy array when it holds numbers (null is NaN), else as it is."""
     if not values:
-        return np.array([], dtype=np.float64)
+        return []
     if all(isinstance(v, bool) for v in values):
         return np.array(values, dtype=bool)
     if all(v is None or (isinstance(v, (int, float)) and not isinstance(v, bool)) for v in values):

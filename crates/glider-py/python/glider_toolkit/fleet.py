@@ -78,14 +78,18 @@ def flight_fit_many(logs: Any, client: Any = None, **fit_kwargs: Any) -> pd.Data
 def split_dives(data: Any, surface_depth: float = 2.0) -> dict[str, pd.DataFrame]:
     """A log split into dives: a new dive starts each time the glider leaves the surface layer
     (pressure in dbar taken as metres, shallower than `surface_depth` [m]) after having been
-    deeper. Returns {"dive01": frame, ...} in time order (rows in the surface layer at the
-    start belong to the first dive)."""
+    deeper. Returns {"dive01": frame, ...} in time order (the rows at the surface before the
+    first dive belong to it)."""
     frame = data if isinstance(data, pd.DataFrame) else pd.DataFrame(dict(data))
     depth = frame["pressure_bar"].to_numpy(dtype=np.float64) * 10.0
     shallow = depth < surface_depth
-    # A dive starts where the glider leaves the surface layer.
-    starts = np.flatnonzero(shallow[:-1] & ~shallow[1:]) + 1
-    edges = [0, *[s for s in starts if s > 0], len(frame)]
+    # A dive starts where the glider leaves the surface layer, once it has been deeper since
+    # the previous start (the rows before the first dive belong to it).
+    edges = [0]
+    for s in np.flatnonzero(shallow[:-1] & ~shallow[1:]) + 1:
+        if not shallow[edges[-1]:s].all():
+            edges.append(int(s))
+    edges.append(len(frame))
     dives = [frame.iloc[a:b] for a, b in zip(edges[:-1], edges[1:]) if b > a]
     return {f"dive{k + 1:02d}": d.reset_index(drop=True) for k, d in enumerate(dives)}
 
