@@ -56,7 +56,7 @@ pub(crate) fn design(
     vehicle: VehicleText,
     config_file: Option<(String, String)>,
     overrides: String,
-) -> PyResult<String> {
+) -> PyResult<Py<PyAny>> {
     detached(py, move || {
         let file = load_vehicle(&vehicle)?;
         let cfg = config(config_file, &overrides)?;

@@ -53,7 +53,7 @@ fn assignments(what: &str, items: &[(String, f64)], fit: &[FlightParam], p: &mut
 }
 
 /// Calibrates the flight model on a log (a CSV path or columns) and returns the report with
-/// the model along the log (`trace`: time_s, w_observed, w_model, speed, in_window) as JSON.
+/// the model along the log (`trace`: time_s, w_observed, w_model, speed, in_window).
 #[pyfunction]
 #[pyo3(signature = (path, columns, fit, min_depth, max_depth, rho0, set, initial, adcp_weight, max_iterations))]
 pub(crate) fn flight_fit(
@@ -68,7 +68,7 @@ pub(crate) fn flight_fit(
     initial: Vec<(String, f64)>,
     adcp_weight: Option<f64>,
     max_iterations: usize,
-) -> PyResult<String> {
+) -> PyResult<Py<PyAny>> {
     detached(py, move || {
         let (log, source) = match (&path, &columns) {
             (Some(p), None) => (read_file(p, FlightLog::from_path)?.0, p.clone()),
@@ -95,6 +95,6 @@ pub(crate) fn flight_fit(
             "time_s": tr.time_s, "w_observed": tr.w_observed, "w_model": tr.w_model,
             "speed": tr.speed, "in_window": tr.in_window,
         });
-        Ok(report.to_string())
+        Ok(report)
     })
 }

@@ -1,6 +1,6 @@
 //! `hull`: the Myring hull's dimensions, hydrostatics, added masses and, with the flow, the
 //! ITTC meshing numbers (`glider hull --json`).
-use crate::{bad, to_json, value, within};
+use crate::{bad, to_json, to_py, value, within};
 use myring_geometry::{FlowConditions, HullReport, Myring};
 use pyo3::prelude::*;
 
@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 #[pyfunction]
 #[pyo3(signature = (nose_length, body_length, tail_length, diameter, nose_index, tail_angle_deg, speed, density, viscosity, y_plus))]
 pub(crate) fn hull(
+    py: Python<'_>,
     nose_length: f64,
     body_length: f64,
     tail_length: f64,
@@ -18,7 +19,7 @@ pub(crate) fn hull(
     density: Option<f64>,
     viscosity: Option<f64>,
     y_plus: f64,
-) -> PyResult<String> {
+) -> PyResult<Py<PyAny>> {
     let rad = tail_angle_deg.to_radians();
     let hull = Myring::new(nose_length, body_length, tail_length, diameter, nose_index, rad)
         .map_err(|e| within(&format!("tail_angle_deg {tail_angle_deg} is {rad:.6} rad"), e))?;
@@ -28,5 +29,6 @@ pub(crate) fn hull(
         (None, _, _) => return Err(bad("density and viscosity need speed".into()).into()),
         _ => return Err(bad("speed needs density and viscosity".into()).into()),
     };
-    Ok(to_json(&HullReport::new(&hull, flow.as_ref()).map_err(value)?)?)
+    let report = to_json(&HullReport::new(&hull, flow.as_ref()).map_err(value)?)?;
+    Ok(to_py(py, &report)?.unbind())
 }

@@ -2,7 +2,7 @@
 //! or output error, the report of `glider identify --json`.
 use crate::flight::{Columns, columns_csv};
 use crate::vehicle::{ScheduleText, VehicleText, load_schedule, load_vehicle};
-use crate::{Done, bad, detached, read_file, to_json, value, within};
+use crate::{Done, bad, detached, read_file, value, within};
 use glider_model::GlideSpec;
 use glider_model::steady::{steady_glide, twin_fills};
 use lsq_ident::{
@@ -45,7 +45,7 @@ pub(crate) fn identify(
     path: Option<String>,
     columns: Option<Columns>,
     options: Options,
-) -> PyResult<String> {
+) -> PyResult<Py<PyAny>> {
     detached(py, move || {
         let data = match (&path, &columns) {
             (Some(p), None) => read_file(p, Measurements::from_csv_path)?.0,
@@ -66,7 +66,7 @@ fn run<S: LeastSquares>(
     data: &Measurements,
     o: &Options,
     solver: &S,
-) -> Done<String> {
+) -> Done<serde_json::Value> {
     let file = load_vehicle(v)?;
     let engines = file.require_engines().map_err(value)?;
     let schedule = load_schedule(s, engines.capacity)?;
@@ -155,5 +155,5 @@ fn run<S: LeastSquares>(
     out["initial"] = serde_json::json!({
         "theta": y0[2], "omega2": y0[3], "v1": y0[4], "v3": y0[5], "fore_fill": fills.0, "aft_fill": fills.1,
     });
-    to_json(&out)
+    Ok(out)
 }

@@ -1,8 +1,8 @@
 //! The native half of the Python package `glider_toolkit`: one function per command of the
 //! `glider` tool, taking the vehicle and the schedule as their file text (and the name that
-//! messages give them) and returning the command's JSON report as text. The Python half
-//! (`python/glider_toolkit`) turns arguments into these calls and the JSON into dicts of numpy
-//! arrays.
+//! messages give them) and returning the command's JSON report as Python objects: dicts, with
+//! numpy arrays for the lists of numbers. The Python half (`python/glider_toolkit`) turns
+//! arguments into these calls.
 //!
 //! Every computation here is a library call; the long ones run with the interpreter detached
 //! (other Python threads, e.g. Dask's, go on meanwhile). Errors are the libraries' own
@@ -10,6 +10,8 @@
 //! `ValueError` for everything else.
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyByteArray, PyDict, PyList, PyString};
+use serde_json::Value;
 use std::error::Error;
 use std::path::Path;
 
@@ -86,14 +88,80 @@ pub(crate) fn read_file<T, E: Error>(path: &str, read: impl Fn(&Path) -> Result<
     }
 }
 
-/// JSON text of a report.
-pub(crate) fn to_json<T: serde::Serialize>(v: &T) -> Done<String> {
-    serde_json::to_string(v).map_err(value)
+/// A report as a JSON value (the form `--json` prints).
+pub(crate) fn to_json<T: serde::Serialize>(v: &T) -> Done<Value> {
+    serde_json::to_value(v).map_err(value)
 }
 
-/// Runs `f` with the interpreter detached, then raises its failure, if any.
-pub(crate) fn detached<T: Send>(py: Python<'_>, f: impl FnOnce() -> Done<T> + Send) -> PyResult<T> {
-    Ok(py.detach(f)?)
+/// Runs `f` with the interpreter detached, then raises its failure or returns its report as
+/// Python objects ([`to_py`]).
+pub(crate) fn detached(py: Python<'_>, f: impl FnOnce() -> Done<Value> + Send) -> PyResult<Py<PyAny>> {
+    let v = py.detach(f)?;
+    Ok(to_py(py, &v)?.unbind())
+}
+
+/// A report as Python objects: objects become dicts, lists of numbers numpy arrays (`float64`,
+/// NaN for JSON's null; `int64` when all are integers; `bool` for flags), lists of equally long
+/// lists of numbers 2-D `float64` arrays, anything else lists, strings and scalars.
+pub(crate) fn to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match v {
+        Value::Null => py.None().into_bound(py),
+        Value::Bool(b) => PyBool::new(py, *b).to_owned().into_any(),
+        Value::Number(n) => match (n.as_i64(), n.as_f64()) {
+            (Some(i), _) => i.into_pyobject(py)?.into_any(),
+            (None, Some(x)) => x.into_pyobject(py)?.into_any(),
+            _ => py.None().into_bound(py),
+        },
+        Value::String(s) => PyString::new(py, s).into_any(),
+        Value::Object(m) => {
+            let d = PyDict::new(py);
+            for (k, x) in m {
+                d.set_item(k, to_py(py, x)?)?;
+            }
+            d.into_any()
+        }
+        Value::Array(a) => match numeric(a) {
+            Some((bytes, dtype, shape)) => {
+                let numpy = py.import("numpy")?;
+                let flat = numpy.call_method1("frombuffer", (PyByteArray::new(py, &bytes), dtype))?;
+                if shape.len() == 2 { flat.call_method1("reshape", (shape[0], shape[1]))? } else { flat }
+            }
+            None => {
+                let l = PyList::empty(py);
+                for x in a {
+                    l.append(to_py(py, x)?)?;
+                }
+                l.into_any()
+            }
+        },
+    })
+}
+
+/// A JSON array of numbers (or of equally long arrays of numbers) as native-endian bytes, its
+/// numpy dtype and its shape; `None` for anything else (and for an empty array).
+fn numeric(a: &[Value]) -> Option<(Vec<u8>, &'static str, Vec<usize>)> {
+    if a.is_empty() {
+        return None;
+    }
+    if a.iter().all(Value::is_boolean) {
+        return Some((a.iter().map(|b| u8::from(b.as_bool() == Some(true))).collect(), "bool", vec![a.len()]));
+    }
+    let number = |x: &Value| x.is_number() || x.is_null();
+    if a.iter().all(number) && a.iter().any(Value::is_number) {
+        if a.iter().all(|x| x.is_i64()) {
+            let bytes = a.iter().flat_map(|x| x.as_i64().unwrap_or(0).to_ne_bytes()).collect();
+            return Some((bytes, "int64", vec![a.len()]));
+        }
+        let bytes = a.iter().flat_map(|x| x.as_f64().unwrap_or(f64::NAN).to_ne_bytes()).collect();
+        return Some((bytes, "float64", vec![a.len()]));
+    }
+    let rows: Vec<&Vec<Value>> = a.iter().map(Value::as_array).collect::<Option<_>>()?;
+    let n = rows[0].len();
+    if n == 0 || rows.iter().any(|r| r.len() != n || !r.iter().all(number)) {
+        return None;
+    }
+    let bytes = rows.iter().flat_map(|r| r.iter()).flat_map(|x| x.as_f64().unwrap_or(f64::NAN).to_ne_bytes()).collect();
+    Some((bytes, "float64", vec![a.len(), n]))
 }
 
 /// The module `glider_toolkit._native`.

@@ -1,7 +1,7 @@
 //! `steady`, `simulate` and `fisher`: the steady glide, a run under a schedule and the Fisher
 //! information of a schedule, from the exact steady glide as the CLI starts them.
 use crate::vehicle::{ScheduleText, VehicleText, load_schedule, load_vehicle};
-use crate::{Done, bad, detached, to_json, value, within};
+use crate::{Done, bad, detached, to_json, to_py, value, within};
 use ballast_actuator::FillTrajectory;
 use glider_model::integrate::{Dop853, Dopri5, Integrator, Rk4};
 use glider_model::report::SteadyReport;
@@ -17,18 +17,20 @@ use sensitivity::{Experiment, FisherReport, NoiseModel};
 #[pyfunction]
 #[pyo3(signature = (vehicle, glide_angle_deg, speed=None, excess_mass=None))]
 pub(crate) fn steady(
+    py: Python<'_>,
     vehicle: VehicleText,
     glide_angle_deg: f64,
     speed: Option<f64>,
     excess_mass: Option<f64>,
-) -> PyResult<String> {
+) -> PyResult<Py<PyAny>> {
     let file = load_vehicle(&vehicle)?;
     let spec = match (speed, excess_mass) {
         (Some(v), None) => GlideSpec::Speed(v),
         (None, Some(m)) => GlideSpec::ExcessMass(m),
         _ => return Err(bad("give either speed or excess_mass".into()).into()),
     };
-    Ok(to_json(&SteadyReport::new(&file, glide_angle_deg, spec).map_err(value)?)?)
+    let report = to_json(&SteadyReport::new(&file, glide_angle_deg, spec).map_err(value)?)?;
+    Ok(to_py(py, &report)?.unbind())
 }
 
 /// The initial steady glide of every run, and the fills that hold it.
@@ -69,7 +71,7 @@ pub(crate) fn simulate(
     speed: f64,
     rp2: f64,
     heading_deg: f64,
-) -> PyResult<String> {
+) -> PyResult<Py<PyAny>> {
     let model = model.to_string();
     let integrator = integrator.to_string();
     detached(py, move || {
@@ -128,7 +130,7 @@ struct Job<'a> {
 
 impl Job<'_> {
     /// The trajectory as JSON columns named by the CSV header.
-    fn columns<I: Integrator>(&self, planar: bool, integ: &I) -> Done<String> {
+    fn columns<I: Integrator>(&self, planar: bool, integ: &I) -> Done<serde_json::Value> {
         // The planar columns are the first eleven of the 6-DOF header.
         let (columns, rows): (usize, Vec<Vec<f64>>) = if planar {
             let f = self.file;
@@ -181,7 +183,7 @@ pub(crate) fn fisher(
     speed: f64,
     rtol: f64,
     atol: f64,
-) -> PyResult<String> {
+) -> PyResult<Py<PyAny>> {
     detached(py, move || {
         let file = load_vehicle(&vehicle)?;
         let engines = file.require_engines().map_err(value)?;

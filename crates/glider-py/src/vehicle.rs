@@ -1,6 +1,6 @@
 //! The vehicle file and the input schedule as the Python classes hold them: the file's text
 //! and the name messages give it, validated by the library readers on every use.
-use crate::{Done, bad, read_file, to_json, value};
+use crate::{Done, bad, read_file, to_json, to_py, value};
 use ballast_actuator::Schedule;
 use glider_model::VehicleFile;
 use pyo3::prelude::*;
@@ -61,10 +61,11 @@ pub(crate) fn vehicle_report() -> VehicleText {
     (f.to_toml_string(), f.source)
 }
 
-/// The sections of a vehicle (`vehicle`, `hydrodynamics`, `ballast`, `six_dof`) as JSON.
+/// The sections of a vehicle (`vehicle`, `hydrodynamics`, `ballast`, `six_dof`) as dicts.
 #[pyfunction]
-pub(crate) fn vehicle_sections(text: &str, source: &str) -> PyResult<String> {
-    Ok(to_json(&load_vehicle(&(text.into(), source.into()))?)?)
+pub(crate) fn vehicle_sections(py: Python<'_>, text: &str, source: &str) -> PyResult<Py<PyAny>> {
+    let sections = to_json(&load_vehicle(&(text.into(), source.into()))?)?;
+    Ok(to_py(py, &sections)?.unbind())
 }
 
 /// The canonical TOML text of a vehicle (every key, in the documented order).
@@ -101,13 +102,13 @@ pub(crate) fn schedule_from_path(path: &str) -> PyResult<ScheduleText> {
     Ok((text, path.to_string()))
 }
 
-/// The stages of a schedule as JSON columns `t_start_s, fore_cmd_kg, aft_cmd_kg,
+/// The stages of a schedule as columns `t_start_s, fore_cmd_kg, aft_cmd_kg,
 /// max_rate_kg_per_s` (commands checked against `capacity` (kg), when given).
 #[pyfunction]
 #[pyo3(signature = (text, source, capacity=None))]
-pub(crate) fn schedule_rows(text: &str, source: &str, capacity: Option<f64>) -> PyResult<String> {
+pub(crate) fn schedule_rows(py: Python<'_>, text: &str, source: &str, capacity: Option<f64>) -> PyResult<Py<PyAny>> {
     let s = load_schedule(&(text.into(), source.into()), capacity.unwrap_or(f64::INFINITY))?;
-    Ok(schedule_json(&s).to_string())
+    Ok(to_py(py, &schedule_json(&s))?.unbind())
 }
 
 /// A schedule as JSON columns.

@@ -1,15 +1,13 @@
 """The commands of the `glider` tool as functions (docs/python.md, "API"). Each returns the
-command's JSON report as a dict, its number lists as numpy arrays."""
+command's JSON report as a dict, its lists of numbers as numpy arrays."""
 from __future__ import annotations
 
 import json
 import os
 from typing import Any, Iterable, Mapping
 
-import numpy as np
-
 from . import _native
-from ._convert import columns, is_path, report
+from ._convert import columns, is_path
 from ._model import Schedule, Vehicle
 
 #: The outputs observed by `fisher` (and fitted by `identify`) in this version.
@@ -49,7 +47,7 @@ def steady(
 ) -> dict:
     """The steady glide at the glide-path angle [deg] with the speed [m/s] or the excess mass
     [kg] (``glider steady --json``)."""
-    return report(_native.steady(_vehicle(vehicle)._arg, float(glide_angle_deg), speed, excess_mass))
+    return _native.steady(_vehicle(vehicle)._arg, float(glide_angle_deg), speed, excess_mass)
 
 
 def simulate(
@@ -74,11 +72,11 @@ def simulate(
     t, x, z, theta, omega2, v1, v3, alpha, speed, fore_fill, aft_fill (and y, phi, psi, v2,
     omega1, omega3 with ``model="six-dof"``)."""
     sched = None if schedule is None else _schedule(schedule)._arg
-    text = _native.simulate(
+    pairs = _native.simulate(
         _vehicle(vehicle)._arg, sched, float(duration), float(dt), model, integrator, step,
         float(rtol), float(atol), float(glide_angle_deg), float(speed), float(rp2), float(heading_deg),
     )
-    return {name: np.array(values, dtype=np.float64) for name, values in json.loads(text)}
+    return dict(pairs)
 
 
 def fisher(
@@ -100,11 +98,10 @@ def fisher(
     samples, sample_interval, noise, duration."""
     _outputs(outputs)
     v, s = _vehicle(vehicle), _schedule(schedule)
-    text = _native.fisher(
+    return _native.fisher(
         v._arg, s._arg, float(duration), float(sample_interval), [float(x) for x in noise],
         list(parameters), float(glide_angle_deg), float(speed), float(rtol), float(atol),
     )
-    return report(text)
 
 
 def design(
@@ -120,7 +117,7 @@ def design(
     for section, keys in overrides.items():
         if not isinstance(keys, Mapping):
             raise ValueError(f"{section}: an override section takes a dict of keys, e.g. search={{'beam_width': 8}}")
-    r = report(_native.design(_vehicle(vehicle)._arg, cfg, json.dumps(overrides)))
+    r = _native.design(_vehicle(vehicle)._arg, cfg, json.dumps(overrides))
     for which in ("optimal", "conventional"):
         part = r[which]
         part["schedule"] = Schedule._from_text(part.pop("schedule_csv"), f"{which} schedule")
@@ -162,7 +159,7 @@ def identify(
     }
     v, s = _vehicle(vehicle), _schedule(schedule)
     path, cols = (os.fspath(data), None) if is_path(data) else (None, columns(data))
-    return report(_native.identify(v._arg, s._arg, path, cols, options))
+    return _native.identify(v._arg, s._arg, path, cols, options)
 
 
 def _assignments(what: str, values: Mapping[str, float] | None) -> list[tuple[str, float]]:
@@ -194,12 +191,11 @@ def flight_fit(
     if isinstance(fit, str):
         fit = fit.split(",")
     path, cols = (os.fspath(data), None) if is_path(data) else (None, columns(data))
-    text = _native.flight_fit(
+    return _native.flight_fit(
         path, cols, [str(f) for f in fit], float(min_depth), float(max_depth), float(rho0),
         _assignments("set", set), _assignments("initial", initial),
         None if adcp_weight is None else float(adcp_weight), int(max_iterations),
     )
-    return report(text)
 
 
 def hull(
@@ -216,9 +212,7 @@ def hull(
 ) -> dict:
     """The Myring hull (``glider hull --json``): lengths [m], tail half-angle [deg]; with speed
     [m/s], density [kg/m^3] and viscosity [kg/(m s)] also the ITTC meshing numbers."""
-    return report(
-        _native.hull(
-            float(nose_length), float(body_length), float(tail_length), float(diameter), float(nose_index),
-            float(tail_angle_deg), speed, density, viscosity, float(y_plus),
-        )
+    return _native.hull(
+        float(nose_length), float(body_length), float(tail_length), float(diameter), float(nose_index),
+        float(tail_angle_deg), speed, density, viscosity, float(y_plus),
     )

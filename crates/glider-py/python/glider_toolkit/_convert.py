@@ -1,9 +1,7 @@
-"""Conversions between Python data and the native module: data in (pandas DataFrames, dicts
-of arrays, numpy structured arrays), JSON reports out (numbers lists become numpy arrays), and
-files written whole or not at all."""
+"""Data into the native module (pandas DataFrames, dicts of arrays, numpy structured arrays)
+and files written whole or not at all."""
 from __future__ import annotations
 
-import json
 import os
 from typing import Any, Mapping
 
@@ -42,38 +40,6 @@ def columns(data: Any, what: str = "data") -> list[tuple[str, list[float]]]:
 def is_path(data: Any) -> bool:
     """Whether `data` names a file."""
     return isinstance(data, (str, os.PathLike))
-
-
-def _array(values: list) -> Any:
-    """A JSON list as a numpy array when it holds numbers (null is NaN), else as it is."""
-    if not values:
-        return []
-    if all(isinstance(v, bool) for v in values):
-        return np.array(values, dtype=bool)
-    if all(v is None or (isinstance(v, (int, float)) and not isinstance(v, bool)) for v in values):
-        if all(isinstance(v, int) for v in values):
-            return np.array(values, dtype=np.int64)
-        return np.array([np.nan if v is None else v for v in values], dtype=np.float64)
-    if all(isinstance(v, list) for v in values):
-        rows = [_array(v) for v in values]
-        if all(isinstance(r, np.ndarray) and r.dtype.kind in "if" for r in rows) and len({r.shape for r in rows}) == 1:
-            return np.array(rows, dtype=np.float64)
-        return rows
-    return values
-
-
-def arrays(obj: Any) -> Any:
-    """A parsed JSON report with its number lists as numpy arrays (dicts stay dicts)."""
-    if isinstance(obj, dict):
-        return {k: arrays(v) for k, v in obj.items()}
-    if isinstance(obj, list):
-        return _array(obj)
-    return obj
-
-
-def report(text: str) -> dict:
-    """The JSON text of a native report as a dict of numpy arrays."""
-    return arrays(json.loads(text))
 
 
 def write_atomic(path: str | os.PathLike, text: str) -> None:

@@ -1,7 +1,6 @@
 """The vehicle file and the input schedule (docs/python.md, "Vehicle" and "Schedule")."""
 from __future__ import annotations
 
-import json
 import os
 from typing import Any, Sequence
 
@@ -28,7 +27,7 @@ class Vehicle:
         self._set_state(text, source)
 
     def _set_state(self, text: str, source: str) -> None:
-        sections = json.loads(_native.vehicle_sections(text, source))
+        sections = _native.vehicle_sections(text, source)
         object.__setattr__(self, "_text", text)
         object.__setattr__(self, "_source", source)
         object.__setattr__(self, "_sections", sections)
@@ -137,10 +136,10 @@ class Schedule:
         self._set_state("\n".join(lines) + "\n", "schedule")
 
     def _set_state(self, text: str, source: str) -> None:
-        rows = json.loads(_native.schedule_rows(text, source))
+        rows = _native.schedule_rows(text, source)
         object.__setattr__(self, "_text", text)
         object.__setattr__(self, "_source", source)
-        object.__setattr__(self, "_rows", {k: np.array(v, dtype=np.float64) for k, v in rows.items()})
+        object.__setattr__(self, "_rows", {k: np.asarray(v, dtype=np.float64) for k, v in rows.items()})
 
     @classmethod
     def _from_text(cls, text: str, source: str) -> "Schedule":

@@ -1,13 +1,13 @@
 """The native half of glider_toolkit (Rust, PyO3): one function per command of the `glider`
 tool, taking the vehicle and the schedule as (file text, source name) and returning the
-command's JSON report as text. Use the functions of `glider_toolkit` instead."""
+command's JSON report as a dict (numpy arrays for the lists of numbers). Use the functions of `glider_toolkit` instead."""
 from typing import Any
 
 def vehicle_from_path(path: str) -> tuple[str, str]:
     """Reads and validates a vehicle file: (text, source)."""
 def vehicle_report() -> tuple[str, str]:
     """The report's glider: (canonical text, source)."""
-def vehicle_sections(text: str, source: str) -> str:
+def vehicle_sections(text: str, source: str) -> dict[str, Any]:
     """The validated sections of a vehicle as JSON."""
 def vehicle_set(text: str, source: str, name: str, value: float) -> str:
     """The vehicle with one parameter set, validated: its canonical text."""
@@ -15,38 +15,38 @@ def vehicle_canonical(text: str, source: str) -> str:
     """The canonical TOML text of a vehicle."""
 def schedule_from_path(path: str) -> tuple[str, str]:
     """Reads a schedule CSV: (text, source)."""
-def schedule_rows(text: str, source: str, capacity: float | None = None) -> str:
+def schedule_rows(text: str, source: str, capacity: float | None = None) -> dict[str, Any]:
     """The validated stages of a schedule as JSON columns."""
-def steady(vehicle: tuple[str, str], glide_angle_deg: float, speed: float | None = None, excess_mass: float | None = None) -> str:
+def steady(vehicle: tuple[str, str], glide_angle_deg: float, speed: float | None = None, excess_mass: float | None = None) -> dict[str, Any]:
     """`glider steady --json`."""
 def simulate(
     vehicle: tuple[str, str], schedule: tuple[str, str] | None, duration: float, dt: float, model: str,
     integrator: str, step: float | None, rtol: float, atol: float, glide_angle_deg: float, speed: float,
     rp2: float, heading_deg: float,
-) -> str:
-    """The trajectory as JSON columns."""
+) -> list[tuple[str, Any]]:
+    """The trajectory as (column, array) pairs in the order of the CSV header."""
 def fisher(
     vehicle: tuple[str, str], schedule: tuple[str, str], duration: float, sample_interval: float,
     noise: list[float], parameters: list[str], glide_angle_deg: float, speed: float, rtol: float, atol: float,
-) -> str:
+) -> dict[str, Any]:
     """`glider fisher --json`."""
-def design(vehicle: tuple[str, str], config_file: tuple[str, str] | None, overrides: str) -> str:
+def design(vehicle: tuple[str, str], config_file: tuple[str, str] | None, overrides: str) -> dict[str, Any]:
     """`glider design --json` (without timings), with each schedule also as CSV text."""
 def design_config_from_path(path: str) -> tuple[str, str]:
     """Reads and validates a design.toml: (text, source)."""
 def identify(
     vehicle: tuple[str, str], schedule: tuple[str, str], path: str | None,
     columns: list[tuple[str, list[float]]] | None, options: dict[str, Any],
-) -> str:
+) -> dict[str, Any]:
     """`glider identify --json`."""
 def flight_fit(
     path: str | None, columns: list[tuple[str, list[float]]] | None, fit: list[str], min_depth: float,
     max_depth: float, rho0: float, set: list[tuple[str, float]], initial: list[tuple[str, float]],
     adcp_weight: float | None, max_iterations: int,
-) -> str:
+) -> dict[str, Any]:
     """`glider flight-fit --json` plus the per-sample trace."""
 def hull(
     nose_length: float, body_length: float, tail_length: float, diameter: float, nose_index: float,
     tail_angle_deg: float, speed: float | None, density: float | None, viscosity: float | None, y_plus: float,
-) -> str:
+) -> dict[str, Any]:
     """`glider hull --json`."""
