@@ -39,6 +39,7 @@ mod conventional;
 mod decision;
 mod error;
 mod refine;
+mod report;
 
 pub use beam::{DesignResult, Evaluation, StageRecord, design, evaluate_schedule};
 pub use config::{Constraints, DesignConfig, Grid, SearchConfig};
@@ -47,3 +48,4 @@ pub use decision::{Decision, legal_decisions, schedule_of};
 pub use error::DesignError;
 pub use refine::DesignFills;
 pub(crate) use refine::refine;
+pub use report::{DesignReport, ResultReport, StageRow, schedule_rows};

@@ -1,10 +1,10 @@
 //! `design`: the optimal input by dynamic programming and gradient refinement, and the
 //! conventional baseline (`glider design`), with the configuration file's keys overridable.
-use crate::vehicle::{VehicleText, load_vehicle, schedule_json};
+use crate::vehicle::{VehicleText, load_vehicle};
 use crate::{Done, bad, detached, read_file, to_json, value};
-use dp_optimizer::{DesignConfig, DesignResult, design as run_design};
+use dp_optimizer::{DesignConfig, DesignReport, design as run_design};
 use pyo3::prelude::*;
-use serde_json::{Value, json};
+use serde_json::Value;
 
 /// Reads a design configuration file: its text and its name.
 pub(crate) fn config_from_path(path: &str) -> Done<(String, String)> {
@@ -34,19 +34,6 @@ fn config(text: Option<(String, String)>, overrides: &str) -> Done<DesignConfig>
     DesignConfig::from_toml_str(&merged, &source).map_err(value)
 }
 
-fn result_json(r: &DesignResult) -> Value {
-    json!({
-        "cost": r.cost,
-        "duration": r.duration,
-        "schedule": schedule_json(&r.schedule),
-        "schedule_csv": r.schedule.to_csv_string(),
-        "max_abs_alpha_deg": r.max_abs_alpha_deg,
-        "depth_range": [r.depth_range.0, r.depth_range.1],
-        "constraints_ok": r.constraints_ok,
-        "crb_sd": r.fim.crb_sd().ok(),
-    })
-}
-
 /// Designs the optimal input and the conventional baseline; the report of `glider design
 /// --json` (without its timings) as JSON text.
 #[pyfunction]
@@ -61,16 +48,11 @@ pub(crate) fn design(
         let file = load_vehicle(&vehicle)?;
         let cfg = config(config_file, &overrides)?;
         let (opt, conv) = run_design(&file, &cfg, &|_, _| {}).map_err(value)?;
-        to_json(&json!({
-            "criterion": cfg.search.criterion,
-            "optimal": result_json(&opt),
-            "conventional": result_json(&conv),
-            "constraints_ok": opt.constraints_ok,
-            "max_abs_alpha_deg": opt.max_abs_alpha_deg,
-            "cost_ratio": opt.cost / conv.cost,
-            "search_cost": opt.search_cost,
-            "evaluations": opt.evaluations,
-        }))
+        let mut report = to_json(&DesignReport::new(&cfg, &opt, &conv))?;
+        // The schedules also as CSV text, for the Python Schedule objects.
+        report["optimal"]["schedule_csv"] = Value::String(opt.schedule.to_csv_string());
+        report["conventional"]["schedule_csv"] = Value::String(conv.schedule.to_csv_string());
+        Ok(report)
     })
 }
 

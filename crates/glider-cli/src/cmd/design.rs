@@ -2,8 +2,7 @@
 //! refinement, and the conventional yo-yo baseline over the same duration.
 use crate::common::{Outputs, ParamsArg, print_json};
 use anyhow::Result;
-use ballast_actuator::Schedule;
-use dp_optimizer::{DesignConfig, DesignResult, design};
+use dp_optimizer::{DesignConfig, DesignReport, design};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::{Value, json};
 use std::io::IsTerminal;
@@ -38,31 +37,6 @@ pub struct Args {
     /// Print one JSON object instead of a summary.
     #[arg(long)]
     json: bool,
-}
-
-/// A schedule as JSON rows.
-pub fn schedule_json(s: &Schedule) -> Value {
-    Value::Array(
-        s.stages()
-            .iter()
-            .map(|st| {
-                json!({"t_start_s": st.t_start, "fore_cmd_kg": st.fore_cmd, "aft_cmd_kg": st.aft_cmd,
-                       "max_rate_kg_per_s": st.max_rate})
-            })
-            .collect(),
-    )
-}
-
-fn result_json(r: &DesignResult) -> Value {
-    json!({
-        "cost": r.cost,
-        "duration": r.duration,
-        "schedule": schedule_json(&r.schedule),
-        "max_abs_alpha_deg": r.max_abs_alpha_deg,
-        "depth_range": [r.depth_range.0, r.depth_range.1],
-        "constraints_ok": r.constraints_ok,
-        "crb_sd": r.fim.crb_sd().ok(),
-    })
 }
 
 /// Runs the command.
@@ -118,20 +92,11 @@ pub fn run(a: Args) -> Result<()> {
                    "fore": format!("{:?}", d.fore).to_lowercase(), "aft": format!("{:?}", d.aft).to_lowercase()})
         })
         .collect();
-    let out = json!({
-        "criterion": cfg.search.criterion,
-        "optimal": result_json(&opt),
-        "conventional": result_json(&conv),
-        "constraints_ok": opt.constraints_ok,
-        "max_abs_alpha_deg": opt.max_abs_alpha_deg,
-        "cost_ratio": opt.cost / conv.cost,
-        "search_cost": opt.search_cost,
-        "stages": stages,
-        "evaluations": opt.evaluations,
-        "elapsed_s": started.elapsed().as_secs_f64(),
-        "search_s": opt.timings.0,
-        "refine_s": opt.timings.1,
-    });
+    let mut out = serde_json::to_value(DesignReport::new(&cfg, &opt, &conv))?;
+    out["stages"] = Value::Array(stages);
+    out["elapsed_s"] = json!(started.elapsed().as_secs_f64());
+    out["search_s"] = json!(opt.timings.0);
+    out["refine_s"] = json!(opt.timings.1);
     if a.json {
         return print_json(&out);
     }
