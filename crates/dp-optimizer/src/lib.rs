@@ -41,7 +41,10 @@ mod error;
 mod refine;
 mod report;
 
-pub use beam::{DesignResult, Evaluation, StageRecord, design, evaluate_schedule};
+pub use beam::{
+    DesignResult, Evaluation, Observation, StageRecord, design, design_observed, evaluate_schedule,
+    evaluate_schedule_observed,
+};
 pub use config::{Constraints, DesignConfig, Grid, SearchConfig};
 pub use conventional::conventional;
 pub use decision::{Decision, legal_decisions, schedule_of};

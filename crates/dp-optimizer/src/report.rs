@@ -1,7 +1,8 @@
 //! A design and its baseline as a report, in the form the `glider design --json` output and
 //! the Python bindings share (the CLI adds the stages of the search and its timings).
-use crate::{DesignConfig, DesignResult};
+use crate::{DesignConfig, DesignResult, Observation};
 use ballast_actuator::Schedule;
+use sensitivity::OutputsReport;
 use serde::Serialize;
 
 /// One stage of a schedule, with the CSV's column names.
@@ -69,6 +70,12 @@ impl ResultReport {
 pub struct DesignReport {
     /// The design criterion.
     pub criterion: String,
+    /// The estimated parameters (and initial-state unknowns), in the order of `crb_sd`.
+    pub parameters: Vec<String>,
+    /// The sampled outputs and their noise standard deviations.
+    pub outputs: OutputsReport,
+    /// How the initial state enters: `known`, `trim` or `estimate`.
+    pub initial_state: String,
     /// The optimal input.
     pub optimal: ResultReport,
     /// The conventional input over the same duration.
@@ -86,10 +93,21 @@ pub struct DesignReport {
 }
 
 impl DesignReport {
-    /// The report of the optimal `opt` and conventional `conv` inputs designed with `cfg`.
-    pub fn new(cfg: &DesignConfig, opt: &DesignResult, conv: &DesignResult) -> Self {
+    /// The report of the optimal `opt` and conventional `conv` inputs designed with `cfg` for
+    /// the observation `obs`.
+    pub fn new(cfg: &DesignConfig, obs: &Observation, opt: &DesignResult, conv: &DesignResult) -> Self {
+        let outputs = match &obs.sensors {
+            Some(s) => OutputsReport::new(s),
+            None => OutputsReport {
+                names: ["omega2", "v1", "v3"].map(String::from).to_vec(),
+                noise: cfg.experiment.noise.to_vec(),
+            },
+        };
         Self {
             criterion: cfg.search.criterion.clone(),
+            parameters: opt.fim.names.clone(),
+            outputs,
+            initial_state: obs.initial.name().to_string(),
             optimal: ResultReport::new(opt),
             conventional: ResultReport::new(conv),
             constraints_ok: opt.constraints_ok,

@@ -13,6 +13,8 @@ macro_rules! outln {
 
 mod cmd;
 mod common;
+mod observe;
+mod plot;
 
 /// Underwater-glider dynamics, input design and parameter identification.
 #[derive(Debug, Parser)]
@@ -27,20 +29,29 @@ enum Command {
     /// Steady glide at a given glide-path angle and speed (or excess mass), with the internal
     /// mass configuration that holds it.
     Steady(cmd::steady::Args),
-    /// Simulate the vertical-plane twin-engine glider under a ballast schedule, from the steady
-    /// glide; writes the trajectory as CSV.
+    /// Simulate the twin-engine glider under a ballast schedule from the steady glide, in the
+    /// vertical plane or in 6-DOF (`--model six-dof`); writes the trajectory as CSV.
     Simulate(cmd::simulate::Args),
     /// Fisher information of an input schedule: exact sensitivities, Cramer-Rao bounds and the
     /// A/D/E-optimal design criteria.
     Fisher(cmd::fisher::Args),
     /// Optimal input design (dynamic programming over stages + gradient refinement) and the
-    /// conventional baseline; writes both schedules.
+    /// conventional baseline; `--out-optimal`/`--out-conventional` write the schedules.
     Design(cmd::design::Args),
     /// Steady-state flight-model calibration of a real glider log (Merckelbach et al. 2019):
     /// fitted constants, standard errors, the K form and a figure.
     FlightFit(cmd::flight_fit::Args),
+    /// Apply a flight-fit calibration (its --toml-out file) to a log: the flight along the
+    /// mission and the vertical water velocity.
+    FlightModel(cmd::flight_model::Args),
     /// Myring hull: dimensions, hydrostatics, added mass, ITTC meshing numbers, STL and SVG.
     Hull(cmd::hull::Args),
+    /// Slocum binary files (.dbd/.ebd/... and compressed .dcd/.ecd/...): what they hold, and
+    /// their sensors as CSV.
+    Dbd(cmd::dbd::Args),
+    /// The flight-fit input log made from Slocum binary files (CTD samples, pitch, engine,
+    /// TEOS-10 in-situ density).
+    FlightLog(cmd::flight_log::Args),
     /// Identify the hydrodynamic coefficients from measured (Omega2, v1, v3): the report's
     /// equation error (biased under noise) or output error (maximum likelihood), with
     /// conventional and colored-residual standard errors.
@@ -55,8 +66,11 @@ fn main() {
         Command::Fisher(a) => cmd::fisher::run(a),
         Command::Design(a) => cmd::design::run(a),
         Command::FlightFit(a) => cmd::flight_fit::run(a),
+        Command::FlightModel(a) => cmd::flight_model::run(a),
         Command::Hull(a) => cmd::hull::run(a),
         Command::Identify(a) => cmd::identify::run(a),
+        Command::Dbd(a) => cmd::dbd::run(a),
+        Command::FlightLog(a) => cmd::flight_log::run(a),
     };
     if let Err(e) = result {
         // A reader that closed the pipe early (`glider ... | head`) has what it wanted.

@@ -2,7 +2,7 @@
 //! conventional baseline (`glider design`), with the configuration file's keys overridable.
 use crate::vehicle::{VehicleText, load_vehicle};
 use crate::{Done, bad, detached, read_file, to_json, value};
-use dp_optimizer::{DesignConfig, DesignReport, design as run_design};
+use dp_optimizer::{DesignConfig, DesignReport, Observation, design_observed};
 use pyo3::prelude::*;
 use serde_json::Value;
 
@@ -47,8 +47,9 @@ pub(crate) fn design(
     detached(py, move || {
         let file = load_vehicle(&vehicle)?;
         let cfg = config(config_file, &overrides)?;
-        let (opt, conv) = run_design(&file, &cfg, &|_, _| {}).map_err(value)?;
-        let mut report = to_json(&DesignReport::new(&cfg, &opt, &conv))?;
+        let obs = Observation::default();
+        let (opt, conv) = design_observed(&file, &cfg, &obs, &|_, _| {}).map_err(value)?;
+        let mut report = to_json(&DesignReport::new(&cfg, &obs, &opt, &conv))?;
         // The schedules also as CSV text, for the Python Schedule objects.
         report["optimal"]["schedule_csv"] = Value::String(opt.schedule.to_csv_string());
         report["conventional"]["schedule_csv"] = Value::String(conv.schedule.to_csv_string());

@@ -3,7 +3,7 @@
 use crate::{Done, bad, detached, read_file, value, within};
 use lsq_ident::NalgebraSvd;
 use lsq_ident::flight::{
-    ADCP_COLUMN, FitConfig, FlightLog, FlightParam, FlightParams, FlightReport, KForm, calibrate, trace,
+    ADCP_COLUMN, FitConfig, FlightLog, FlightParam, FlightParams, FlightReport, FlightTrace, KForm, calibrate,
 };
 use pyo3::prelude::*;
 use std::fmt::Write as _;
@@ -90,10 +90,11 @@ pub(crate) fn flight_fit(
         let result = calibrate(&log, &config, &NalgebraSvd::new()).map_err(|e| within(&source, e))?;
         let k = KForm::from_params(&result.params, rho0);
         let mut report = serde_json::to_value(FlightReport::new(&result, &k)).map_err(value)?;
-        let tr = trace(&log, &result.params, &config);
+        let tr = FlightTrace::new(&log, |i| result.params_for(i), rho0, (min_depth, max_depth));
         report["trace"] = serde_json::json!({
             "time_s": tr.time_s, "w_observed": tr.w_observed, "w_model": tr.w_model,
-            "speed": tr.speed, "in_window": tr.in_window,
+            "speed": tr.speed, "in_window": tr.in_window, "pitch": tr.pitch, "alpha": tr.alpha,
+            "horizontal_speed": tr.horizontal_speed,
         });
         Ok(report)
     })

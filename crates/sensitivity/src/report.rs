@@ -1,7 +1,7 @@
 //! The Fisher information of one experiment as a report: the matrix, its Cramer-Rao bounds and
 //! the A/D/E criteria (docs/model.md, "Sensitivities and information"), in the form the
 //! `glider fisher --json` output and the Python bindings share.
-use crate::{AOptimal, DOptimal, DesignCriterion, EOptimal, Experiment, SensitivityError};
+use crate::{AOptimal, DOptimal, DesignCriterion, EOptimal, Experiment, SensitivityError, Sensors};
 use ballast_actuator::Schedule;
 use glider_model::integrate::Integrator;
 use nalgebra::SVector;
@@ -16,6 +16,25 @@ pub struct Criteria {
     pub d_optimal: f64,
     /// E-optimal cost.
     pub e_optimal: f64,
+}
+
+/// The observed outputs and their noise standard deviations.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OutputsReport {
+    /// Output names (`omega2`, `v1`, `v3`, `pitch`, `depth`, `speed`, ...).
+    pub names: Vec<String>,
+    /// Noise standard deviation of each output (units of each output).
+    pub noise: Vec<f64>,
+}
+
+impl OutputsReport {
+    /// The outputs and noise of a sensor set.
+    pub fn new(sensors: &Sensors) -> Self {
+        Self {
+            names: sensors.outputs().names().iter().map(|n| n.to_string()).collect(),
+            noise: sensors.sigma().to_vec(),
+        }
+    }
 }
 
 /// The Fisher information of a schedule, with what it was computed from.
@@ -35,8 +54,13 @@ pub struct FisherReport {
     pub samples: usize,
     /// Interval between samples `[s]`.
     pub sample_interval: f64,
-    /// Noise standard deviations of the outputs (rad/s, m/s, m/s).
-    pub noise: [f64; 3],
+    /// Noise standard deviation of each output, in the order of `outputs.names` (units of
+    /// each output).
+    pub noise: Vec<f64>,
+    /// The outputs the information is computed from.
+    pub outputs: OutputsReport,
+    /// How the initial state enters: `known`, `trim` or `estimate`.
+    pub initial_state: String,
     /// Duration of the experiment `[s]`.
     pub duration: f64,
 }
@@ -67,7 +91,9 @@ impl FisherReport {
             criteria,
             samples: fim.samples,
             sample_interval: exp.sample_interval(),
-            noise: exp.noise().sigma(),
+            noise: exp.sensors().sigma().to_vec(),
+            outputs: OutputsReport::new(exp.sensors()),
+            initial_state: exp.initial_state().name().to_string(),
             duration,
         })
     }
