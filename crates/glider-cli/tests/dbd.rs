@@ -67,9 +67,10 @@ fn flight_log_reproduces_the_comet_csv() {
     assert_eq!(summary["engine"], "m_ballast_pumped");
     let ours = std::fs::read_to_string(&out).unwrap();
     let _ = std::fs::remove_file(&out);
-    let reference =
-        std::fs::read_to_string(data().join("../../crates/lsq-ident/tests/data/comet-2016-174/comet-2016-174.csv"))
-            .unwrap();
+    let reference = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../lsq-ident/tests/data/comet-2016-174/comet-2016-174.csv"),
+    )
+    .unwrap();
     // The reference has a sixth column (ADCP speed, not from these files); the first five
     // agree to the last bit (required: 1e-9 relative, density 1e-3 kg/m^3).
     let numbers = |l: &str| l.split(',').take(5).map(|x| x.parse::<f64>().unwrap()).collect::<Vec<f64>>();
