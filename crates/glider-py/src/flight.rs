@@ -12,8 +12,8 @@ use std::fmt::Write as _;
 pub(crate) type Columns = Vec<(String, Vec<f64>)>;
 
 /// Columns as CSV text, every value written exactly (it reads back bit for bit); a NaN in a
-/// column of `empty_nan` is an empty cell (no value), elsewhere it stays NaN for the reader to
-/// refuse. Line k of the text is data row k - 2 (the header is line 1).
+/// column of `empty_nan` is an empty cell (no value), elsewhere it stays NaN (the reader counts
+/// it and leaves the sample out, as it does with a file's NaN or empty cell). Line k of the text is data row k - 2 (the header is line 1).
 pub(crate) fn columns_csv(what: &str, columns: &Columns, empty_nan: &[&str]) -> Done<String> {
     let Some((first, head)) = columns.first() else { return Err(bad(format!("{what}: no columns"))) };
     if let Some((name, c)) = columns.iter().find(|(_, c)| c.len() != head.len()) {

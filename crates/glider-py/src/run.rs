@@ -11,7 +11,7 @@ use glider_model::six_dof::{SixDofSection, TwinGlider3d, from_planar};
 use glider_model::steady::{SteadyGlide, steady_glide, twin_fills};
 use glider_model::{GlideSpec, Parameter, TwinEngineGlider, VehicleFile};
 use pyo3::prelude::*;
-use sensitivity::{Experiment, FisherReport, NoiseModel};
+use sensitivity::{Experiment, FisherReport, InitialState, OutputSet, Sensors};
 
 /// The steady glide at `glide_angle_deg` (deg) with the speed (m/s) or the excess mass (kg).
 #[pyfunction]
@@ -167,18 +167,23 @@ impl Job<'_> {
     }
 }
 
-/// The Fisher information of `schedule` over `duration` (s), the report of `glider fisher
-/// --json` as JSON text.
+/// The Fisher information of `schedule` over `duration` (s) from the sampled `outputs`
+/// (comma separated) with one `noise` standard deviation each (default: omega2, v1, v3 with
+/// 1e-3, 5e-3, 5e-3), the initial state `known`, `trim` or `estimate` and the depth at t = 0
+/// (m) when known: the report of `glider fisher --json`.
 #[pyfunction]
-#[pyo3(signature = (vehicle, schedule, duration, sample_interval, noise, parameters, glide_angle_deg, speed, rtol, atol))]
+#[pyo3(signature = (vehicle, schedule, duration, sample_interval, outputs, noise, parameters, initial_state, initial_depth, glide_angle_deg, speed, rtol, atol))]
 pub(crate) fn fisher(
     py: Python<'_>,
     vehicle: VehicleText,
     schedule: ScheduleText,
     duration: f64,
     sample_interval: f64,
-    noise: Vec<f64>,
+    outputs: String,
+    noise: Option<Vec<f64>>,
     parameters: Vec<String>,
+    initial_state: String,
+    initial_depth: Option<f64>,
     glide_angle_deg: f64,
     speed: f64,
     rtol: f64,
@@ -189,20 +194,59 @@ pub(crate) fn fisher(
         let engines = file.require_engines().map_err(value)?;
         let (glide, fills0) = initial_glide(&file, glide_angle_deg, speed)?;
         let sched = load_schedule(&schedule, engines.capacity)?;
-        let [s1, s2, s3] = noise[..] else {
-            return Err(bad(format!("noise: expected three values (Omega2, v1, v3), got {}", noise.len())));
-        };
+        let sensors = sensors(&outputs, noise)?;
+        let initial = initial_state_of(&initial_state)?;
+        if let Some(d) = initial_depth.filter(|d| !d.is_finite()) {
+            return Err(bad(format!("initial_depth {d}: must be a finite depth in m")));
+        }
         let params: Vec<Parameter> = parameters
             .iter()
             .map(|s| s.trim().parse::<Parameter>().map_err(|e| within("parameters", e)))
             .collect::<Done<_>>()?;
         let exp = Experiment::from_file(&file)
             .and_then(|e| e.with_parameters(&params))
-            .and_then(|e| Ok(e.with_noise(NoiseModel::new([s1, s2, s3])?)))
+            .and_then(|e| e.with_sensors(sensors))
+            .and_then(|e| e.with_initial_state(initial))
+            .map(|e| e.with_depth0_known(initial_depth.is_some()))
             .and_then(|e| e.with_sample_interval(sample_interval))
             .map_err(value)?
             .with_integrator(Dop853::new(rtol, atol).map_err(value)?);
         positive_duration(duration)?;
-        to_json(&FisherReport::compute(&exp, &sched, &glide.twin_state(), fills0, duration).map_err(value)?)
+        let mut y0 = glide.twin_state();
+        y0[1] = initial_depth.unwrap_or(0.0);
+        to_json(&FisherReport::compute(&exp, &sched, &y0, fills0, duration).map_err(value)?)
     })
+}
+
+/// The sensors of `outputs` (comma separated) with one noise standard deviation each; the
+/// default outputs omega2, v1, v3 take 1e-3, 5e-3, 5e-3 without `noise`.
+pub(crate) fn sensors(outputs: &str, noise: Option<Vec<f64>>) -> Done<Sensors> {
+    let set: OutputSet = outputs.parse().map_err(|e| within(&format!("outputs {outputs}"), e))?;
+    let sigma = match noise {
+        Some(n) => n,
+        None if set.is_report() => vec![1e-3, 5e-3, 5e-3],
+        None => {
+            return Err(bad(format!(
+                "noise: give one standard deviation per output of {set} (in their units: rad, m, m/s, rad/s)"
+            )));
+        }
+    };
+    if sigma.len() != set.outputs().len() {
+        return Err(bad(format!(
+            "noise: {} values for the {} outputs {set}: give one standard deviation per output",
+            sigma.len(),
+            set.outputs().len()
+        )));
+    }
+    Sensors::new(set, &sigma).map_err(|e| within("noise", e))
+}
+
+/// `known`, `trim` or `estimate`.
+pub(crate) fn initial_state_of(name: &str) -> Done<InitialState> {
+    match name {
+        "known" => Ok(InitialState::Known),
+        "trim" => Ok(InitialState::Trim),
+        "estimate" => Ok(InitialState::Estimate),
+        other => Err(bad(format!("initial_state {other}: expected known, trim or estimate"))),
+    }
 }

@@ -109,14 +109,20 @@ def test_simulate_arguments():
 
 
 def test_fisher_arguments():
-    with raises(ValueError, "noise: expected three values", "got 2"):
+    with raises(ValueError, "noise: 2 values for the 3 outputs"):
         gt.fisher(None, PULSES, 250, noise=(1e-3, 5e-3))
     with raises(ValueError, "parameters", "k_xx"):
         gt.fisher(None, PULSES, 250, parameters=("k_d0", "k_xx"))
     with raises(ValueError, "duration 0"):
         gt.fisher(None, PULSES, 0)
-    with raises(ValueError, "outputs depth"):
+    with raises(ValueError, "noise: give one standard deviation per output"):
         gt.fisher(None, PULSES, 250, outputs=("depth",))
+    with raises(ValueError, "outputs depht"):
+        gt.fisher(None, PULSES, 250, outputs=("depht",), noise=(0.02,))
+    with raises(ValueError, "initial_state sideways", "known, trim or estimate"):
+        gt.fisher(None, PULSES, 250, initial_state="sideways")
+    with raises(ValueError, "initial_depth NaN: must be a finite depth in m"):
+        gt.fisher(None, PULSES, 250, outputs=("depth",), noise=(0.02,), initial_depth=float("nan"))
     with raises(ValueError, "sample_interval"):
         gt.fisher(None, PULSES, 0.5)
     with pytest.raises(TypeError):
@@ -172,8 +178,12 @@ def test_flight_fit_arguments(tmp_path):
         gt.flight_fit(cols)
     nan = frame.copy()
     nan.loc[5, "density_kg_m3"] = np.nan
-    with raises(ValueError, "data: line 7", "density_kg_m3"):
-        gt.flight_fit(nan)
+    # The log reader counts a NaN or empty cell and leaves its sample out (as `glider flight-fit`
+    # does with a file): the DataFrame with a NaN and its CSV with an empty cell fit alike.
+    path = tmp_path / "nan.csv"
+    nan.to_csv(path, index=False, float_format="%.17g")
+    assert path.read_text().splitlines()[6].split(",")[list(nan.columns).index("density_kg_m3")] == ""
+    assert gt.flight_fit(nan)["fitted"] == gt.flight_fit(str(path))["fitted"]
     with raises(OSError, "cannot read"):
         gt.flight_fit(str(tmp_path / "log.csv"))
     with pytest.raises(TypeError):

@@ -17,8 +17,10 @@ def _same(py: dict, cli: dict) -> None:
         assert np.array_equal(a, b), key  # bit for bit
         assert a.tobytes() == b.tobytes(), key
     assert py["criteria"] == cli["criteria"]
-    for key in ("samples", "sample_interval", "duration"):
+    for key in ("samples", "sample_interval", "duration", "initial_state"):
         assert py[key] == cli[key]
+    assert list(py["outputs"]["names"]) == cli["outputs"]["names"]
+    assert np.array_equal(np.asarray(py["outputs"]["noise"], dtype=np.float64), np.array(cli["outputs"]["noise"]))
 
 
 def test_fisher_equals_the_committed_cli_output():
@@ -39,6 +41,28 @@ def test_fisher_equals_the_cli_on_other_options():
         "--sample-interval", "2.5", "--noise", "2e-3,4e-3,6e-3", "--glide-angle-deg", "-25", "--speed", "0.35",
         "--parameters", "k_d0,k_d,pitch_inertia",
     )
+    _same(py, cli)
+
+
+@pytest.mark.skipif(GLIDER is None, reason="no glider binary")
+def test_fisher_equals_the_cli_on_other_outputs_and_an_unknown_start():
+    # Pitch, depth and speed with the depth offset depth0 and the start as trim, then as
+    # estimated unknowns (omega2_0, v1_0, v3_0, theta_0).
+    for initial in ("trim", "estimate"):
+        py = gt.fisher(str(PARAMS), str(PULSES), 250, outputs=("theta", "depth", "speed"), noise=(2e-3, 0.02, 0.01),
+                       initial_state=initial)
+        cli = glider_json(
+            "fisher", "--params", str(PARAMS), "--schedule", str(PULSES), "--duration", "250",
+            "--outputs", "theta,depth,speed", "--noise", "2e-3,0.02,0.01", "--initial-state", initial,
+        )
+        assert "depth0" in py["parameters"]
+        _same(py, cli)
+    py = gt.fisher(str(PARAMS), str(PULSES), 250, outputs=("depth",), noise=(0.02,), initial_depth=3.0)
+    cli = glider_json(
+        "fisher", "--params", str(PARAMS), "--schedule", str(PULSES), "--duration", "250",
+        "--outputs", "depth", "--noise", "0.02", "--initial-depth", "3",
+    )
+    assert "depth0" not in py["parameters"]
     _same(py, cli)
 
 

@@ -10,8 +10,8 @@ use anyhow::{Context, Result, bail};
 use lsq_ident::NalgebraSvd;
 use lsq_ident::flight::profiles::{ProfileKind, ProfileRule, Segment, detect_profiles, period_segments, yo_segments};
 use lsq_ident::flight::{
-    Calibration, ColumnMap, FitConfig, FlightFit, FlightLog, FlightParam, FlightParams, FlightTrace, KForm, LogReport,
-    calibrate, calibrate_segments,
+    Calibration, ColumnMap, FitConfig, FlightFit, FlightLog, FlightParam, FlightParams, FlightReport, FlightTrace,
+    KForm, LogReport, calibrate, calibrate_segments,
 };
 use serde_json::{Map, Value, json};
 use std::path::{Path, PathBuf};
@@ -326,7 +326,7 @@ pub fn run(a: Args) -> Result<()> {
     }
     outputs.commit()?;
     if a.json {
-        return print_json(&fit_json(&result, &k, a.rho0, &report, profiles_found));
+        return print_json(&fit_json(&result, &k, &report, profiles_found)?);
     }
     print_table(&name, &a, &result, &k, &report)
 }
@@ -334,69 +334,18 @@ pub fn run(a: Args) -> Result<()> {
 fn fit_json(
     result: &FlightFit,
     k: &KForm,
-    rho0: f64,
     report: &LogReport,
     profiles: Option<(usize, usize, ProfileRule)>,
-) -> Value {
-    let mut fitted = Map::new();
-    let mut se = Map::new();
-    for ((q, v), s) in result.names.iter().zip(&result.values).zip(&result.std_error) {
-        fitted.insert(q.name().into(), json!(v));
-        se.insert(q.name().into(), json!(s));
-    }
-    let corr: Vec<Vec<f64>> =
-        (0..result.names.len()).map(|i| result.correlation.row(i).iter().copied().collect()).collect();
-    let all: Map<String, Value> = [
-        FlightParam::Cd0,
-        FlightParam::Cd1,
-        FlightParam::Ah,
-        FlightParam::Mg,
-        FlightParam::Vg,
-        FlightParam::Epsilon,
-        FlightParam::S,
-        FlightParam::Ar,
-        FlightParam::Sweep,
-    ]
-    .iter()
-    .map(|q| (q.name().to_string(), json!(result.params.get(*q))))
-    .collect();
-    let mut v = json!({
-        "fitted": fitted,
-        "std_error": se,
-        "correlation": { "parameters": result.names.iter().map(|q| q.name()).collect::<Vec<_>>(), "matrix": corr },
-        "rms_vertical_speed": result.rms_vertical_speed,
-        "samples_used": result.samples_used,
-        "samples_without_flight": result.samples_without_flight,
-        "dives_and_climbs": { "dives": result.dives_and_climbs.0, "climbs": result.dives_and_climbs.1 },
-        "condition_number": result.condition_number,
-        "iterations": result.iterations,
-        "parameters": all,
-        "a_w": result.params.a_w(),
-        "k_l0": k.k_l0, "k_l": k.k_l, "k_d0": k.k_d0, "k_d": k.k_d, "rho0": rho0,
-        "adcp": result.adcp.map(|c| json!({ "rms": c.rms, "bias": c.bias, "samples": c.samples })),
-        "identifiability": result.identifiability_notes(),
-        "warnings": result.warnings,
-        "log": report_json(report),
-    });
-    if let Some((q, est)) = &result.per_segment {
-        let rows: Vec<Value> = est
-            .iter()
-            .map(|e| {
-                json!({
-                    "label": e.label, "start_time_s": e.time_s.0, "end_time_s": e.time_s.1, "samples": e.samples,
-                    "value": e.value, "std_error": e.std_error, "rms_vertical_speed": e.rms_vertical_speed,
-                })
-            })
-            .collect();
-        v["per_segment"] = json!({ "parameter": q.name(), "segments": rows });
-    }
+) -> Result<Value> {
+    let mut v = serde_json::to_value(FlightReport::new(result, k))?;
+    v["log"] = report_json(report);
     if let Some((dives, climbs, rule)) = profiles {
         v["profiles"] = json!({
             "dives": dives, "climbs": climbs,
             "rule": { "hysteresis_m": rule.hysteresis_m, "min_range_m": rule.min_range_m, "min_duration_s": rule.min_duration_s },
         });
     }
-    v
+    Ok(v)
 }
 
 fn print_table(name: &str, a: &Args, result: &FlightFit, k: &KForm, report: &LogReport) -> Result<()> {

@@ -84,10 +84,12 @@ def fisher(
     schedule: Schedule | str | os.PathLike,
     duration: float,
     outputs: Iterable[str] = DEFAULT_OUTPUTS,
-    noise: Iterable[float] = (1e-3, 5e-3, 5e-3),
+    noise: Iterable[float] | None = None,
     *,
     sample_interval: float = 1.0,
     parameters: Iterable[str] = SIX,
+    initial_state: str = "known",
+    initial_depth: float | None = None,
     glide_angle_deg: float = -30.0,
     speed: float = 0.4,
     rtol: float = 1e-8,
@@ -95,12 +97,21 @@ def fisher(
 ) -> dict:
     """The Fisher information of the schedule over `duration` [s] (``glider fisher --json``):
     keys parameters, nominal, fim (matrix), crb_sd, criteria {a_optimal, d_optimal, e_optimal},
-    samples, sample_interval, noise, duration."""
-    _outputs(outputs)
+    samples, sample_interval, noise, outputs {names, noise}, initial_state, duration.
+
+    `outputs` are any of omega2 [rad/s], v1, v3 [m/s], theta [rad], depth [m, positive down],
+    speed [m/s], alpha [rad], w [m/s, positive down], with one `noise` standard deviation each
+    (in their units; the default outputs omega2, v1, v3 default to 1e-3, 5e-3, 5e-3).
+    `initial_state` is ``known``, ``trim`` (steady glide of the initial fills, with its
+    derivative) or ``estimate`` (omega2_0, v1_0, v3_0, theta_0 as extra unknowns);
+    `initial_depth` [m] is the known depth at t = 0 (without it and with depth among the
+    outputs, the offset depth0 is an extra unknown)."""
     v, s = _vehicle(vehicle), _schedule(schedule)
     return _native.fisher(
-        v._arg, s._arg, float(duration), float(sample_interval), [float(x) for x in noise],
-        list(parameters), float(glide_angle_deg), float(speed), float(rtol), float(atol),
+        v._arg, s._arg, float(duration), float(sample_interval), ",".join(outputs),
+        None if noise is None else [float(x) for x in noise], list(parameters), str(initial_state),
+        None if initial_depth is None else float(initial_depth),
+        float(glide_angle_deg), float(speed), float(rtol), float(atol),
     )
 
 

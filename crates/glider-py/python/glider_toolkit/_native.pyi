@@ -27,7 +27,8 @@ def simulate(
     """The trajectory as (column, array) pairs in the order of the CSV header."""
 def fisher(
     vehicle: tuple[str, str], schedule: tuple[str, str], duration: float, sample_interval: float,
-    noise: list[float], parameters: list[str], glide_angle_deg: float, speed: float, rtol: float, atol: float,
+    outputs: str, noise: list[float] | None, parameters: list[str], initial_state: str,
+    initial_depth: float | None, glide_angle_deg: float, speed: float, rtol: float, atol: float,
 ) -> dict[str, Any]:
     """`glider fisher --json`."""
 def design(vehicle: tuple[str, str], config_file: tuple[str, str] | None, overrides: str) -> dict[str, Any]:

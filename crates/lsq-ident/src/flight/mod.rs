@@ -48,7 +48,9 @@ pub use fit::{
 pub use k_form::KForm;
 pub use log::{ADCP_COLUMN, ClockStep, ColumnMap, FlightLog, LogError, LogReport, REQUIRED_COLUMNS};
 pub use model::{FlightInput, FlightParam, FlightParams, SteadyFlight};
-pub use report::{ALL_PARAMS, AdcpReport, CorrelationReport, FlightReport};
+pub use report::{
+    ALL_PARAMS, AdcpReport, CorrelationReport, DivesAndClimbs, FlightReport, PerSegmentReport, SegmentReport,
+};
 pub use trace::{FlightTrace, TRACE_HEADER};
 
 use crate::LsqError;
