@@ -103,6 +103,21 @@ def test_design_schedules_reproduce_their_costs():
     assert r["criterion"] == "a_optimal"
 
 
+def test_design_for_pitch_depth_and_speed_is_reproduced_by_fisher():
+    # The design's observation (outputs, noise, trim start, depth0 unknown, three parameters)
+    # and fisher's on its schedules give the same criterion.
+    obs = dict(outputs=("theta", "depth", "speed"), noise=(2e-3, 0.02, 0.01), initial_state="trim")
+    r = gt.design(None, estimate=("k_d0", "k_d", "k_m"), **obs, **SMALL)
+    assert list(r["parameters"]) == ["k_d0", "k_d", "k_m", "depth0"]
+    assert list(r["outputs"]["names"]) == ["theta", "depth", "speed"] and r["initial_state"] == "trim"
+    for which in ("optimal", "conventional"):
+        part = r[which]
+        f = gt.fisher(None, part["schedule"], part["duration"], parameters=("k_d0", "k_d", "k_m"), **obs)
+        assert f["criteria"]["a_optimal"] == pytest.approx(part["cost"], rel=1e-9), which
+    with pytest.raises(ValueError, match="estimate"):
+        gt.design(None, estimate=("k_xx",), **SMALL)
+
+
 def test_identify_recovers_the_coefficients_of_noiseless_data():
     truth = gt.Vehicle.report()
     data = gt.simulate(truth, PULSES, 250, dt=1.0, rtol=1e-12, atol=1e-13)

@@ -118,17 +118,31 @@ def fisher(
 def design(
     vehicle: Vehicle | str | os.PathLike | None,
     config: str | os.PathLike | None = None,
+    *,
+    outputs: Iterable[str] = DEFAULT_OUTPUTS,
+    noise: Iterable[float] | None = None,
+    initial_state: str = "known",
+    initial_depth: float | None = None,
+    estimate: Iterable[str] = SIX,
     **overrides: Mapping[str, Any],
 ) -> dict:
     """The optimal input and the conventional baseline (``glider design --json``). `config` is
     a design.toml; each override is a section with keys in place of the file's, e.g.
     ``design(v, grid={"stages": 2}, search={"beam_width": 8})``. ``optimal`` and
-    ``conventional`` each hold a `Schedule`, its ``cost`` and ``duration`` [s]."""
+    ``conventional`` each hold a `Schedule`, its ``cost`` and ``duration`` [s].
+
+    `outputs`, `noise`, `initial_state` and `initial_depth` say what the experiment observes,
+    as in `fisher` (without `noise`, the default outputs take the configuration's noise);
+    `estimate` names the estimated parameters (``--estimate``)."""
     cfg = None if config is None else _native.design_config_from_path(os.fspath(config))
     for section, keys in overrides.items():
         if not isinstance(keys, Mapping):
             raise ValueError(f"{section}: an override section takes a dict of keys, e.g. search={{'beam_width': 8}}")
-    r = _native.design(_vehicle(vehicle)._arg, cfg, json.dumps(overrides))
+    r = _native.design(
+        _vehicle(vehicle)._arg, cfg, json.dumps(overrides), ",".join(outputs),
+        None if noise is None else [float(x) for x in noise], str(initial_state),
+        None if initial_depth is None else float(initial_depth), list(estimate),
+    )
     for which in ("optimal", "conventional"):
         part = r[which]
         part["schedule"] = Schedule._from_text(part.pop("schedule_csv"), f"{which} schedule")

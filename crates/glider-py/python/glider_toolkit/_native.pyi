@@ -31,7 +31,10 @@ def fisher(
     initial_depth: float | None, glide_angle_deg: float, speed: float, rtol: float, atol: float,
 ) -> dict[str, Any]:
     """`glider fisher --json`."""
-def design(vehicle: tuple[str, str], config_file: tuple[str, str] | None, overrides: str) -> dict[str, Any]:
+def design(
+    vehicle: tuple[str, str], config_file: tuple[str, str] | None, overrides: str, outputs: str,
+    noise: list[float] | None, initial_state: str, initial_depth: float | None, estimate: list[str],
+) -> dict[str, Any]:
     """`glider design --json` (without timings), with each schedule also as CSV text."""
 def design_config_from_path(path: str) -> tuple[str, str]:
     """Reads and validates a design.toml: (text, source)."""
