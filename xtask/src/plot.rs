@@ -143,6 +143,18 @@ where
     Ok(())
 }
 
+/// Writes `stem.svg` and `stem.png` (both 900 px wide, 260 px per panel).
+pub fn figure(stem: &Path, title: &str, panels: &[Panel]) -> Result<()> {
+    register_font();
+    let size = (900u32, 60 + 260 * panels.len() as u32);
+    let svg = stem.with_extension("svg");
+    draw(SVGBackend::new(&svg, size).into_drawing_area(), title, panels).with_context(|| svg.display().to_string())?;
+    let png = stem.with_extension("png");
+    draw(BitMapBackend::new(&png, size).into_drawing_area(), title, panels)
+        .with_context(|| png.display().to_string())?;
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -159,16 +171,4 @@ mod tests {
         assert_eq!(scale_exponent(-20.0, 10.0), 0);
         assert_eq!(scale_exponent(0.0, 2.5e4), 4);
     }
-}
-
-/// Writes `stem.svg` and `stem.png` (both 900 px wide, 260 px per panel).
-pub fn figure(stem: &Path, title: &str, panels: &[Panel]) -> Result<()> {
-    register_font();
-    let size = (900u32, 60 + 260 * panels.len() as u32);
-    let svg = stem.with_extension("svg");
-    draw(SVGBackend::new(&svg, size).into_drawing_area(), title, panels).with_context(|| svg.display().to_string())?;
-    let png = stem.with_extension("png");
-    draw(BitMapBackend::new(&png, size).into_drawing_area(), title, panels)
-        .with_context(|| png.display().to_string())?;
-    Ok(())
 }
