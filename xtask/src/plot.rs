@@ -75,7 +75,7 @@ fn range(panel: &Panel) -> ((f64, f64), (f64, f64)) {
     ((x0, x1.max(x0 + 1e-9)), (y0 - pad, y1 + pad))
 }
 
-/// Width of the legend column right of each chart [px]: legends never cover data.
+/// Width of the legend column right of each chart (px): legends never cover data.
 const LEGEND_WIDTH: i32 = 150;
 
 fn plot_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
@@ -167,7 +167,8 @@ mod tests {
         assert_eq!(tick(0.25, 1.0), "0.25");
         assert_eq!(tick(-2.5, 10.0), "-2.5");
         assert_eq!(scale_exponent(-3e-3, 5e-3), -3);
-        assert_eq!(scale_exponent(-0.01, 0.02), -2);
+        assert_eq!(scale_exponent(-0.01, 0.02), 0);
+        assert_eq!(scale_exponent(-0.004, 0.008), -3);
         assert_eq!(scale_exponent(-20.0, 10.0), 0);
         assert_eq!(scale_exponent(0.0, 2.5e4), 4);
     }

@@ -21,7 +21,7 @@ pub enum ModelError {
         message: String,
     },
     /// A parameter is out of its valid range.
-    #[error("{file}: {field} = {value}: {range}")]
+    #[error("{file}: {field} = {}: {range}", ballast_actuator::show_number(*.value))]
     Invalid {
         /// The file (or `<parameters>` for values built in code).
         file: String,
@@ -37,15 +37,15 @@ pub enum ModelError {
         "glide angle {xi_deg:.4} deg is infeasible: with these coefficients |xi| must be at least {min_deg:.4} deg ({direction})"
     )]
     GlideTooShallow {
-        /// The glide angle asked for [deg].
+        /// The glide angle asked for (deg).
         xi_deg: f64,
-        /// The shallowest feasible glide angle in that direction [deg].
+        /// The shallowest feasible glide angle in that direction (deg).
         min_deg: f64,
         /// `descending` or `ascending`.
         direction: &'static str,
     },
     /// A request that is inconsistent (wrong sign of excess mass, |xi| >= 90 deg, ...).
-    #[error("{field} = {value}: {reason}")]
+    #[error("{field} = {}: {reason}", ballast_actuator::show_number(*.value))]
     Infeasible {
         /// The argument.
         field: &'static str,
@@ -75,12 +75,14 @@ pub enum ModelError {
     },
     /// An output grid with more rows than the limit.
     #[error(
-        "duration = {duration} s at output_interval = {interval} s gives {rows} output rows, more than the limit of {limit}: use a longer output interval or a shorter duration"
+        "duration = {} s at output_interval = {} s gives {rows} output rows, more than the limit of {limit}: use a longer output interval or a shorter duration",
+        ballast_actuator::show_number(*.duration),
+        ballast_actuator::show_number(*.interval)
     )]
     TooManyRows {
-        /// The duration [s].
+        /// The duration (s).
         duration: f64,
-        /// The output interval [s].
+        /// The output interval (s).
         interval: f64,
         /// The rows the grid would have.
         rows: f64,
@@ -94,7 +96,7 @@ pub enum ModelError {
         file: String,
     },
     /// The integration failed.
-    #[error("integration failed at t = {t} s: {reason}")]
+    #[error("integration failed at t = {} s: {reason}", ballast_actuator::show_number(*.t))]
     Integration {
         /// Time reached.
         t: f64,

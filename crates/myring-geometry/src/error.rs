@@ -6,7 +6,7 @@ use thiserror::Error;
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum HullError {
     /// A parameter is outside its valid range.
-    #[error("{parameter} = {value}: {condition}")]
+    #[error("{parameter} = {}: {condition}", glider_model::ballast_actuator::show_number(*.value))]
     Invalid {
         /// The parameter, with its symbol, e.g. `nose_length a`.
         parameter: &'static str,
@@ -23,15 +23,15 @@ pub enum HullError {
          use a smaller tail angle or a shorter tail"
     )]
     TailNotMonotone {
-        /// The tail angle [deg].
+        /// The tail angle (deg).
         theta_t_deg: f64,
         /// tan(theta_t).
         tan_theta_t: f64,
         /// The largest admissible tan(theta_t), 3 D / (2 c).
         limit: f64,
-        /// Hull diameter D [m].
+        /// Hull diameter D (m).
         diameter: f64,
-        /// Tail length c [m].
+        /// Tail length c (m).
         tail_length: f64,
     },
     /// The adaptive quadrature did not reach its tolerance within its subdivision budget.

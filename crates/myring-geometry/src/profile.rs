@@ -22,6 +22,9 @@ use crate::HullError;
 use crate::error::{check, positive};
 use serde::Serialize;
 
+/// The smallest nose index accepted (see [`crate::hydrostatics`], "Sharp noses").
+pub const MIN_NOSE_INDEX: f64 = 0.01;
+
 /// The three sections of a Myring hull.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -67,14 +70,19 @@ pub(crate) struct NosePoint {
 
 impl Myring {
     /// Validates and builds a hull: nose length `a`, mid-body length `b`, tail length `c`,
-    /// diameter `D` [m] (all > 0), nose index `n > 0` and tail half-angle `theta_t` [rad] in
+    /// diameter `D` (m) (all > 0), nose index `n >= 0.01` and tail half-angle `theta_t` (rad) in
     /// `(0, pi/2)` with `tan(theta_t) <= 3D/(2c)` (module docs).
     pub fn new(a: f64, b: f64, c: f64, d: f64, n: f64, theta_t: f64) -> Result<Self, HullError> {
         positive("nose_length a", a)?;
         positive("body_length b", b)?;
         positive("tail_length c", c)?;
         positive("diameter D", d)?;
-        positive("nose_index n", n)?;
+        check(
+            "nose_index n",
+            n,
+            n >= MIN_NOSE_INDEX,
+            "must be at least 0.01 (a sharper nose is a needle ending in a flat face, whose profile power 1/n overflows)",
+        )?;
         check(
             "tail_angle theta_t [rad]",
             theta_t,
@@ -101,19 +109,19 @@ impl Myring {
         Self::new(0.042, 0.688, 0.1, 0.085, 3.0, 25f64.to_radians()).expect("Hulke is a valid hull")
     }
 
-    /// Nose length a [m].
+    /// Nose length a (m).
     pub fn nose_length(&self) -> f64 {
         self.a
     }
-    /// Mid-body length b [m].
+    /// Mid-body length b (m).
     pub fn body_length(&self) -> f64 {
         self.b
     }
-    /// Tail length c [m].
+    /// Tail length c (m).
     pub fn tail_length(&self) -> f64 {
         self.c
     }
-    /// Maximum diameter D [m].
+    /// Maximum diameter D (m).
     pub fn diameter(&self) -> f64 {
         self.d
     }
@@ -121,11 +129,11 @@ impl Myring {
     pub fn nose_index(&self) -> f64 {
         self.n
     }
-    /// Tail half-angle theta_t [rad].
+    /// Tail half-angle theta_t (rad).
     pub fn tail_angle(&self) -> f64 {
         self.theta_t
     }
-    /// Total length L = a + b + c [m].
+    /// Total length L = a + b + c (m).
     pub fn length(&self) -> f64 {
         self.a + self.b + self.c
     }
@@ -134,7 +142,7 @@ impl Myring {
         self.length() / self.d
     }
 
-    /// The x-range of a section [m].
+    /// The x-range of a section (m).
     pub fn section_range(&self, s: Section) -> (f64, f64) {
         match s {
             Section::Nose => (0.0, self.a),
@@ -160,7 +168,7 @@ impl Myring {
         (1.5 * d / (c * c) - tan / c, d / (c * c * c) - tan / (c * c))
     }
 
-    /// Radius r(x) [m]; 0 outside `[0, L]`.
+    /// Radius r(x) (m); 0 outside `[0, L]`.
     pub fn radius(&self, x: f64) -> f64 {
         if !(0.0..=self.length()).contains(&x) {
             return 0.0;

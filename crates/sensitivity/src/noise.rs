@@ -16,8 +16,18 @@ impl Default for NoiseModel {
     }
 }
 
+/// The range of a standard deviation is [`NoiseModel::MIN_SIGMA`] to [`NoiseModel::MAX_SIGMA`]
+/// in SI units: far beyond any sensor, and narrow enough that the information `S^T R^-1 S`,
+/// its inverse and the design costs (which scale with `sigma^2`) stay inside the range of a
+/// double (at `sigma = 1e154` the weights `1 / sigma^2` underflow and the bounds overflow).
 impl NoiseModel {
-    /// A noise model with standard deviations `sigma` (all positive and finite).
+    /// The smallest standard deviation accepted (SI units).
+    pub const MIN_SIGMA: f64 = 1e-30;
+    /// The largest standard deviation accepted (SI units).
+    pub const MAX_SIGMA: f64 = 1e30;
+
+    /// A noise model with standard deviations `sigma`, each from [`Self::MIN_SIGMA`] to
+    /// [`Self::MAX_SIGMA`].
     pub fn new(sigma: [f64; 3]) -> Result<Self, SensitivityError> {
         for (name, s) in ["omega2", "v1", "v3"].iter().zip(sigma) {
             if !(s.is_finite() && s > 0.0) {
@@ -25,6 +35,17 @@ impl NoiseModel {
                     field: "noise",
                     value: format!("{name} = {s}"),
                     reason: "standard deviations must be positive and finite".into(),
+                });
+            }
+            if !(Self::MIN_SIGMA..=Self::MAX_SIGMA).contains(&s) {
+                return Err(SensitivityError::Invalid {
+                    field: "noise",
+                    value: format!("{name} = {s:e}"),
+                    reason: format!(
+                        "standard deviations must be in [{:e}, {:e}] (SI units): beyond that the information matrix and its bounds leave the range of a double",
+                        Self::MIN_SIGMA,
+                        Self::MAX_SIGMA
+                    ),
                 });
             }
         }
@@ -82,6 +103,18 @@ impl Sensors {
                     reason: format!("standard deviations must be positive and finite (in {})", o.unit()),
                 });
             }
+            if !(NoiseModel::MIN_SIGMA..=NoiseModel::MAX_SIGMA).contains(&s) {
+                return Err(SensitivityError::Invalid {
+                    field: "noise",
+                    value: format!("{o} = {s:e}"),
+                    reason: format!(
+                        "standard deviations must be in [{:e}, {:e}] {}: beyond that the information matrix and its bounds leave the range of a double",
+                        NoiseModel::MIN_SIGMA,
+                        NoiseModel::MAX_SIGMA,
+                        o.unit()
+                    ),
+                });
+            }
         }
         Ok(Self { outputs, sigma: sigma.to_vec() })
     }
@@ -114,8 +147,11 @@ mod tests {
         assert_eq!(s.weights(), vec![1.0 / 4e-6, 1.0 / 4e-4, 1.0 / 1e-4]);
         let e = Sensors::new(set.clone(), &[2e-3, 0.02]).unwrap_err().to_string();
         assert!(e.contains("one standard deviation per output") && e.contains("theta,depth,speed"), "{e}");
-        let e = Sensors::new(set, &[2e-3, 0.0, 0.01]).unwrap_err().to_string();
+        let e = Sensors::new(set.clone(), &[2e-3, 0.0, 0.01]).unwrap_err().to_string();
         assert!(e.contains("depth = 0") && e.contains("(in m)"), "{e}");
+        // At 1e154 the information underflows: refused, as for the report's noise model.
+        let e = Sensors::new(set, &[1e154, 0.02, 0.01]).unwrap_err().to_string();
+        assert!(e.contains("theta = 1e154") && e.contains("must be in [1e-30, 1e30]"), "{e}");
         assert_eq!(Sensors::default().sigma(), NoiseModel::default().sigma());
         assert!(Sensors::default().outputs().is_report());
     }

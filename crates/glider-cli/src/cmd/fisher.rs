@@ -26,10 +26,10 @@ pub struct Args {
     /// Input schedule (CSV: t_start_s,fore_cmd_kg,aft_cmd_kg,max_rate_kg_per_s).
     #[arg(long, value_name = "S.csv")]
     schedule: PathBuf,
-    /// Duration of the experiment [s].
+    /// Duration of the experiment (s).
     #[arg(long, value_name = "T")]
     duration: f64,
-    /// Interval between samples [s].
+    /// Interval between samples (s).
     #[arg(long, value_name = "DT", default_value_t = 1.0)]
     sample_interval: f64,
     /// Noise standard deviations, one per output of --outputs, in its units (default for
@@ -43,7 +43,7 @@ pub struct Args {
     /// fills for the current parameters) or estimate (Omega2, v1, v3, theta at t = 0 unknown).
     #[arg(long, value_enum, default_value_t = InitialArg::Known)]
     initial_state: InitialArg,
-    /// Initial fore and aft fills [kg]: the glider starts in their steady glide (instead of the
+    /// Initial fore and aft fills (kg): the glider starts in their steady glide (instead of the
     /// one of --glide-angle-deg/--speed).
     #[arg(long, value_name = "F,A", allow_hyphen_values = true)]
     initial_fills: Option<String>,
@@ -86,9 +86,18 @@ pub fn run(a: Args) -> Result<()> {
         .with_sample_interval(a.sample_interval)?
         .with_integrator(Dop853::new(a.rtol, a.atol)?);
     if !(a.duration.is_finite() && a.duration > 0.0) {
-        bail!("--duration {}: must be a positive time in s", a.duration);
+        bail!("--duration {}: must be a positive time in s", ballast_actuator::show_number(a.duration));
     }
     let report = FisherReport::compute(&exp, &sched, &y0, fills0, a.duration)?;
+    let c = &report.criteria;
+    crate::common::ensure_finite(
+        "fisher",
+        report.parameters.iter().zip(&report.crb_sd).map(|(n, v)| (format!("the CRB sd of {n}"), *v)).chain([
+            ("the A-optimal cost".to_string(), c.a_optimal),
+            ("the D-optimal cost".to_string(), c.d_optimal),
+            ("the E-optimal cost".to_string(), c.e_optimal),
+        ]),
+    )?;
     if a.json {
         return print_json(&serde_json::to_value(&report)?);
     }

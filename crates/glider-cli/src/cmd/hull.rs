@@ -12,22 +12,22 @@ use std::path::PathBuf;
     after_help = "Example (the CFD paper's \"Hulke\"):\n  glider hull --nose-length 0.042 --body-length 0.688 --tail-length 0.1 --diameter 0.085 \\\n      --nose-index 3 --tail-angle-deg 25 --speed 0.5 --density 1005 --viscosity 1.33e-3 --y-plus 2.4 --json"
 )]
 pub struct Args {
-    /// Nose length a [m].
+    /// Nose length a (m).
     #[arg(long, value_name = "A")]
     nose_length: f64,
-    /// Parallel mid-body length b [m].
+    /// Parallel mid-body length b (m).
     #[arg(long, value_name = "B")]
     body_length: f64,
-    /// Tail length c [m].
+    /// Tail length c (m).
     #[arg(long, value_name = "C")]
     tail_length: f64,
-    /// Maximum diameter D [m].
+    /// Maximum diameter D (m).
     #[arg(long, value_name = "D")]
     diameter: f64,
     /// Nose index n of the Myring profile.
     #[arg(long, value_name = "N")]
     nose_index: f64,
-    /// Tail half-angle theta_t [deg].
+    /// Tail half-angle theta_t (deg).
     #[arg(long, value_name = "T")]
     tail_angle_deg: f64,
     /// Flow speed V [m/s] (with --density and --viscosity: the ITTC numbers).
@@ -74,7 +74,17 @@ pub fn run(a: Args) -> Result<()> {
         a.nose_index,
         a.tail_angle_deg.to_radians(),
     )
-    .with_context(|| format!("--tail-angle-deg {} is {:.6} rad", a.tail_angle_deg, a.tail_angle_deg.to_radians()))?;
+    .map_err(|e| {
+        // The angle in radians helps only with an error about the tail angle.
+        let about_tail = matches!(e, myring_geometry::HullError::TailNotMonotone { .. })
+            || matches!(e, myring_geometry::HullError::Invalid { parameter, .. } if parameter.starts_with("tail_angle"));
+        let e = anyhow::Error::new(e);
+        if about_tail {
+            e.context(format!("--tail-angle-deg {} is {:.6} rad", a.tail_angle_deg, a.tail_angle_deg.to_radians()))
+        } else {
+            e
+        }
+    })?;
     let flow = match (a.speed, a.density, a.viscosity) {
         (Some(v), Some(rho), Some(mu)) => Some(FlowConditions::new(v, rho, mu, a.y_plus)?),
         (None, None, None) => None,

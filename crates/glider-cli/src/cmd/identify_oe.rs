@@ -92,6 +92,8 @@ pub(crate) fn run<S: LeastSquares>(a: &Args, file: &VehicleFile, outputs: &Outpu
         };
         let problem = IdentProblem::new(file.vehicle, file.hydrodynamics, engines, schedule, y0, fills0, t_end)
             .with_context(|| format!("identification problem of {shown}"))?;
+        // Samples after the end are named as such before the fills are compared.
+        data.check_span(t_end).with_context(|| format!("--duration {t_end}"))?;
         let fills = problem.fills()?;
         data.check_fills(|t| fills.fills(t), 1e-6, &format!("--schedule {}", sched_path.display()))?;
         sources.push(source);

@@ -2,13 +2,15 @@
 //! integrated adaptively (default) or by fixed-step RK4, sampled on an output grid.
 use super::noise::ColumnNoise;
 use crate::common::{InitialGlide, Outputs, ParamsArg, print_json};
+use crate::outputs::Stream;
 use anyhow::{Context, Result};
 use ballast_actuator::{FillTrajectory, Schedule};
 use glider_model::integrate::{Dop853, Dopri5, Integrator, Rk4, Stats};
-use glider_model::simulate::{Sample, output_grid, run as simulate};
+use glider_model::simulate::{Sample, output_grid, run_with as simulate_with};
 use glider_model::{QuadraticHydro, TwinEngineGlider};
 use serde_json::json;
 use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::PathBuf;
 
 /// The integrator to use.
@@ -46,7 +48,7 @@ pub struct Args {
     /// it the fills that hold the initial glide are kept.
     #[arg(long, value_name = "S.csv")]
     schedule: Option<PathBuf>,
-    /// Duration of the run [s].
+    /// Duration of the run (s).
     #[arg(long, value_name = "T")]
     duration: f64,
     #[command(flatten)]
@@ -54,18 +56,18 @@ pub struct Args {
     /// Integrator.
     #[arg(long, value_enum, default_value_t = Method::Adaptive)]
     integrator: Method,
-    /// Step [s]: the fixed step of RK4 (no error control: the accuracy is yours to check, e.g.
+    /// Step (s): the fixed step of RK4 (no error control: the accuracy is yours to check, e.g.
     /// against the adaptive run; at 0.1 s the two agree to about 1e-6 of each output's range on
     /// the report's glider), or the largest step of the adaptive method.
     #[arg(long, value_name = "H")]
     dt: Option<f64>,
     /// Relative tolerance of the adaptive method.
-    #[arg(long, default_value = "1e-8")]
+    #[arg(long, default_value_t = 1e-8)]
     rtol: f64,
     /// Absolute tolerance of the adaptive method.
-    #[arg(long, default_value = "1e-9")]
+    #[arg(long, default_value_t = 1e-9)]
     atol: f64,
-    /// Interval between output rows [s].
+    /// Interval between output rows (s).
     #[arg(long, value_name = "DT", default_value_t = 0.1)]
     output_interval: f64,
     /// Trajectory CSV to write (without it the CSV goes to stdout, unless --json is given).
@@ -78,12 +80,12 @@ pub struct Args {
     /// y,phi,psi,v2,omega1,omega3).
     #[arg(long, value_enum, default_value_t = Model::Planar)]
     model: Model,
-    /// Roll input of the six-dof model: lateral offset rP2 of the equivalent movable mass [m]
+    /// Roll input of the six-dof model: lateral offset rP2 of the equivalent movable mass (m)
     /// (starboard positive; default 0).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     rp2: Option<f64>,
-    /// Initial heading of the six-dof model [deg] (default 0).
-    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    /// Initial heading of the six-dof model (deg) (default 0).
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
     heading_deg: Option<f64>,
     /// Also write an SVG figure of the 3D path (oblique view and plan view; six-dof only).
     #[arg(long, value_name = "FILE.svg")]
@@ -119,44 +121,68 @@ fn planar_row(r: &Sample) -> Vec<f64> {
     row
 }
 
-/// The trajectory CSV: `header`, then one line per row, with the flags' noise added and the
-/// t = 0 row left out when asked. Returns the text and the number of rows written.
-fn to_csv(a: &Args, header: &str, rows: impl Iterator<Item = Vec<f64>>) -> Result<(String, usize)> {
-    let mut noise = match &a.noise {
-        Some(sigma) => Some(ColumnNoise::new(header, &a.noise_columns, sigma, a.seed, a.keep_clean)?),
-        None if a.keep_clean => anyhow::bail!("--keep-clean needs --noise"),
-        None => None,
-    };
-    let mut s = String::new();
-    s.push_str(&noise.as_ref().map_or_else(|| header.to_string(), |n| n.header(header)));
-    s.push('\n');
-    let mut written = 0;
-    for mut row in rows {
-        if a.no_initial_row && row[0] == 0.0 {
-            continue;
+/// How rows are written: with the flags' noise added and the t = 0 row left out when asked.
+struct RowFormat {
+    noise: Option<ColumnNoise>,
+    skip_initial: bool,
+}
+
+impl RowFormat {
+    fn new(a: &Args, header: &str) -> Result<Self> {
+        let noise = match &a.noise {
+            Some(sigma) => Some(ColumnNoise::new(header, &a.noise_columns, sigma, a.seed, a.keep_clean)?),
+            None if a.keep_clean => anyhow::bail!("--keep-clean needs --noise"),
+            None => None,
+        };
+        Ok(Self { noise, skip_initial: a.no_initial_row })
+    }
+
+    /// The header line of the CSV.
+    fn header(&self, header: &str) -> String {
+        let mut h = self.noise.as_ref().map_or_else(|| header.to_string(), |n| n.header(header));
+        h.push('\n');
+        h
+    }
+
+    /// The CSV line of `row` into `line` (cleared first); false when the row is left out.
+    fn line(&mut self, line: &mut String, mut row: Vec<f64>) -> bool {
+        line.clear();
+        if self.skip_initial && row[0] == 0.0 {
+            return false;
         }
-        if let Some(n) = noise.as_mut() {
+        if let Some(n) = self.noise.as_mut() {
             n.apply(&mut row);
         }
-        let _ = write!(s, "{}", row[0]);
+        let _ = write!(line, "{}", row[0]);
         for v in &row[1..] {
-            let _ = write!(s, ",{v}");
+            let _ = write!(line, ",{v}");
         }
-        s.push('\n');
-        written += 1;
+        line.push('\n');
+        true
+    }
+}
+
+/// The whole CSV of `rows` in memory (the 6-DOF run, which keeps its samples for the figure)
+/// and the number of rows written.
+fn to_csv(a: &Args, header: &str, rows: impl Iterator<Item = Vec<f64>>) -> Result<(String, usize)> {
+    let mut format = RowFormat::new(a, header)?;
+    let mut s = format.header(header);
+    let (mut line, mut written) = (String::new(), 0);
+    for row in rows {
+        if format.line(&mut line, row) {
+            s.push_str(&line);
+            written += 1;
+        }
     }
     Ok((s, written))
 }
 
-/// The one-line summary on stderr of a run written to a file.
-fn summary(a: &Args, rows: usize, stats: &Stats, model: &str) {
+/// The one-line note on stderr of a run written to a file.
+fn note_written(a: &Args, rows: usize, stats: &Stats, model: &str) {
     if let Some(out) = &a.out {
         let noise = a.noise.as_ref().map_or(String::new(), |s| {
-            format!(
-                ", noise on {} (seed {})",
-                a.noise_columns.iter().zip(s).map(|(c, s)| format!("{c} {s}")).collect::<Vec<_>>().join(", "),
-                a.seed
-            )
+            let each: Vec<String> = a.noise_columns.iter().zip(s).map(|(c, s)| format!("{c} {s}")).collect();
+            format!(", noise on {} (seed {})", each.join(", "), a.seed)
         });
         eprintln!(
             "wrote {}: {rows} rows over {} s ({model}, {}, {} steps{noise})",
@@ -165,6 +191,43 @@ fn summary(a: &Args, rows: usize, stats: &Stats, model: &str) {
             format!("{:?}", a.integrator).to_lowercase(),
             stats.steps
         );
+    }
+}
+
+/// What the JSON summary needs, gathered as the rows stream by.
+#[derive(Debug, Default)]
+struct Summary {
+    last: Option<Sample>,
+    max_abs_alpha: f64,
+    depth_range: Option<(f64, f64)>,
+}
+
+impl Summary {
+    fn add(&mut self, s: &Sample) {
+        self.last = Some(*s);
+        self.max_abs_alpha = self.max_abs_alpha.max(s.alpha.abs());
+        let z = s.state[1];
+        self.depth_range = Some(self.depth_range.map_or((z, z), |(lo, hi)| (lo.min(z), hi.max(z))));
+    }
+}
+
+/// Where the planar rows go.
+enum Destination {
+    /// The temporary file of `--out`.
+    File(Stream),
+    /// Standard output.
+    Stdout(std::io::BufWriter<std::io::Stdout>),
+    /// Nowhere (`--json` without `--out`).
+    Nowhere,
+}
+
+impl Destination {
+    fn write(&mut self, bytes: &[u8]) -> std::io::Result<()> {
+        match self {
+            Self::File(f) => f.write_all(bytes),
+            Self::Stdout(o) => o.write_all(bytes),
+            Self::Nowhere => Ok(()),
+        }
     }
 }
 
@@ -182,7 +245,7 @@ pub fn run(a: Args) -> Result<()> {
         }
         None => {
             if !(a.duration.is_finite() && a.duration > 0.0) {
-                anyhow::bail!("--duration {}: must be a positive time in s", a.duration);
+                anyhow::bail!("--duration {}: must be a positive time in s", ballast_actuator::show_number(a.duration));
             }
             FillTrajectory::constant(fills0, a.duration)
         }
@@ -200,23 +263,55 @@ pub fn run(a: Args) -> Result<()> {
     let glider = TwinEngineGlider { vehicle: file.vehicle, engines, hydro: file.hydrodynamics };
     let grid = output_grid(a.duration, a.output_interval).context("--duration and --output-interval")?;
     let y0 = glide.twin_state();
-    let (samples, stats) = with_integrator(&a, Planar { glider: &glider, fills: &fills, y0: &y0, grid: &grid })?;
-    let (csv, rows) = to_csv(&a, HEADER, samples.iter().map(planar_row))?;
-    if a.out.is_some() {
-        outputs.put("--out", csv.into_bytes());
-        outputs.commit()?;
-        summary(&a, rows, &stats, "planar");
+    // The rows are streamed to the temporary file of --out (or to stdout) as they are computed,
+    // so memory does not grow with the number of rows.
+    let mut dest = if a.out.is_some() {
+        Destination::File(outputs.stream("--out")?)
     } else if !a.json {
-        crate::common::print_stdout(&csv)?;
+        Destination::Stdout(std::io::BufWriter::with_capacity(1 << 16, std::io::stdout()))
+    } else {
+        Destination::Nowhere
+    };
+    let mut format = RowFormat::new(&a, HEADER)?;
+    let mut failed: Option<std::io::Error> = dest.write(format.header(HEADER).as_bytes()).err();
+    let mut summary = Summary::default();
+    let mut written = 0usize;
+    let mut line = String::with_capacity(256);
+    let mut sink = |s: &Sample| {
+        summary.add(s);
+        if failed.is_none() && format.line(&mut line, planar_row(s)) {
+            written += 1;
+            failed = dest.write(line.as_bytes()).err();
+        }
+    };
+    let stats = with_integrator(&a, Planar { glider: &glider, fills: &fills, y0: &y0, grid: &grid, sink: &mut sink })?;
+    let failed = match dest {
+        Destination::File(f) if failed.is_none() => {
+            outputs.finish(f)?;
+            outputs.commit()?;
+            note_written(&a, written, &stats, "planar");
+            None
+        }
+        Destination::Stdout(mut o) => failed.or_else(|| o.flush().err()),
+        _ => failed,
+    };
+    if let Some(e) = failed {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        let shown = a.out.as_ref().map_or("stdout".to_string(), |p| p.display().to_string());
+        return Err(e).with_context(|| format!("{shown}: cannot write"));
+    }
+    if let Some((top, _)) = summary.depth_range {
+        warn_above_surface(top);
     }
     if a.json {
-        let last = samples.last().context("no output samples")?;
-        let max_alpha = samples.iter().map(|s| s.alpha.abs()).fold(0.0, f64::max);
-        let max_depth = samples.iter().map(|s| s.state[1]).fold(f64::NEG_INFINITY, f64::max);
-        let min_depth = samples.iter().map(|s| s.state[1]).fold(f64::INFINITY, f64::min);
+        let last = summary.last.as_ref().context("no output samples")?;
+        let max_alpha = summary.max_abs_alpha;
+        let (min_depth, max_depth) = summary.depth_range.context("no output samples")?;
         print_json(&json!({
             "out": a.out.as_ref().map(|p| p.display().to_string()),
-            "rows": rows,
+            "rows": written,
             "duration": a.duration,
             "final": {
                 "t": last.t, "x": last.state[0], "z": last.state[1], "theta": last.state[2],
@@ -232,6 +327,17 @@ pub fn run(a: Args) -> Result<()> {
         }))?;
     }
     Ok(())
+}
+
+/// Warns when the run leaves the water (z < 0 is above the surface, which the model does
+/// not know): the trajectory is then not physical.
+fn warn_above_surface(min_depth: f64) {
+    if min_depth < 0.0 {
+        eprintln!(
+            "warning: the glider rises {:.3} m above the surface (z = {min_depth} m; z is positive down): the model has no free surface, so the run is not physical from there on",
+            -min_depth
+        );
+    }
 }
 
 /// Runs `job` with the integrator the flags choose.
@@ -265,24 +371,26 @@ trait IntegratorJob {
     fn run<I: Integrator>(self, integ: &I) -> Result<Self::Out>;
 }
 
-/// The planar run.
+/// The planar run, handing each sample to `sink`.
 struct Planar<'a> {
     glider: &'a TwinEngineGlider<f64, QuadraticHydro>,
     fills: &'a FillTrajectory,
     y0: &'a nalgebra::SVector<f64, 6>,
     grid: &'a [f64],
+    sink: &'a mut dyn FnMut(&Sample),
 }
 
 impl IntegratorJob for Planar<'_> {
-    type Out = (Vec<Sample>, Stats);
+    type Out = Stats;
     fn run<I: Integrator>(self, integ: &I) -> Result<Self::Out> {
-        Ok(simulate(self.glider, self.fills, self.y0, self.grid, integ)?)
+        let sink = self.sink;
+        Ok(simulate_with(self.glider, self.fills, self.y0, self.grid, integ, |s| sink(s))?)
     }
 }
 
 /// `--model six-dof`: the same vehicle, schedule and initial glide in the 6-DOF model.
 mod six_dof {
-    use super::{Args, IntegratorJob, summary, to_csv, with_integrator};
+    use super::{Args, IntegratorJob, note_written, to_csv, with_integrator};
     use crate::common::{Outputs, print_json};
     use anyhow::{Context, Result};
     use ballast_actuator::{FillTrajectory, TwinEngines};
@@ -315,6 +423,7 @@ mod six_dof {
         let grid = output_grid(a.duration, a.output_interval).context("--duration and --output-interval")?;
         let y0 = from_planar(&glide.twin_state(), heading.to_radians());
         let (samples, stats) = with_integrator(a, Spatial { glider: &glider, fills, y0: &y0, grid: &grid })?;
+        super::warn_above_surface(samples.iter().map(|s| s.position[2]).fold(f64::INFINITY, f64::min));
         let (csv, rows) = to_csv(a, HEADER_3D, samples.iter().map(|r| r.columns().to_vec()))?;
         let svg =
             a.svg.as_ref().map(|_| spiral_svg(&samples, &format!("6-DOF glide, rP2 = {rp2} m, {} s", a.duration)));
@@ -327,7 +436,7 @@ mod six_dof {
             outputs.put("--svg", svg.into_bytes());
         }
         outputs.commit()?;
-        summary(a, rows, &stats, "six-dof");
+        note_written(a, rows, &stats, "six-dof");
         if a.json {
             let last = samples.last().context("no output samples")?;
             let max_alpha = samples.iter().map(|s| s.alpha.abs()).fold(0.0, f64::max);
