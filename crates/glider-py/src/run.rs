@@ -167,15 +167,11 @@ impl Job<'_> {
     }
 }
 
-/// The Fisher information of `schedule` over `duration` (s), the report of `glider fisher
-/// --json` as JSON text.
-#[pyfunction]
-#[pyo3(signature = (vehicle, schedule, duration, sample_interval, noise, parameters, glide_angle_deg, speed, rtol, atol))]
-pub(crate) fn fisher(
-    py: Python<'_>,
-    vehicle: VehicleText,
-    schedule: ScheduleText,
-    duration: f64,
+/// What `fisher` takes besides the vehicle, the schedule and the duration: the flags of
+/// `glider fisher`, by their Python names (one place to add the new ones).
+#[derive(Debug, Clone, FromPyObject)]
+#[pyo3(from_item_all)]
+pub(crate) struct FisherOptions {
     sample_interval: f64,
     noise: Vec<f64>,
     parameters: Vec<String>,
@@ -183,25 +179,38 @@ pub(crate) fn fisher(
     speed: f64,
     rtol: f64,
     atol: f64,
+}
+
+/// The Fisher information of `schedule` over `duration` (s), the report of `glider fisher
+/// --json`.
+#[pyfunction]
+pub(crate) fn fisher(
+    py: Python<'_>,
+    vehicle: VehicleText,
+    schedule: ScheduleText,
+    duration: f64,
+    options: FisherOptions,
 ) -> PyResult<Py<PyAny>> {
+    let o = options;
     detached(py, move || {
         let file = load_vehicle(&vehicle)?;
         let engines = file.require_engines().map_err(value)?;
-        let (glide, fills0) = initial_glide(&file, glide_angle_deg, speed)?;
+        let (glide, fills0) = initial_glide(&file, o.glide_angle_deg, o.speed)?;
         let sched = load_schedule(&schedule, engines.capacity)?;
-        let [s1, s2, s3] = noise[..] else {
-            return Err(bad(format!("noise: expected three values (Omega2, v1, v3), got {}", noise.len())));
+        let [s1, s2, s3] = o.noise[..] else {
+            return Err(bad(format!("noise: expected three values (Omega2, v1, v3), got {}", o.noise.len())));
         };
-        let params: Vec<Parameter> = parameters
+        let params: Vec<Parameter> = o
+            .parameters
             .iter()
             .map(|s| s.trim().parse::<Parameter>().map_err(|e| within("parameters", e)))
             .collect::<Done<_>>()?;
         let exp = Experiment::from_file(&file)
             .and_then(|e| e.with_parameters(&params))
             .and_then(|e| Ok(e.with_noise(NoiseModel::new([s1, s2, s3])?)))
-            .and_then(|e| e.with_sample_interval(sample_interval))
+            .and_then(|e| e.with_sample_interval(o.sample_interval))
             .map_err(value)?
-            .with_integrator(Dop853::new(rtol, atol).map_err(value)?);
+            .with_integrator(Dop853::new(o.rtol, o.atol).map_err(value)?);
         positive_duration(duration)?;
         to_json(&FisherReport::compute(&exp, &sched, &glide.twin_state(), fills0, duration).map_err(value)?)
     })

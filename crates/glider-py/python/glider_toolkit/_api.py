@@ -98,10 +98,12 @@ def fisher(
     samples, sample_interval, noise, duration."""
     _outputs(outputs)
     v, s = _vehicle(vehicle), _schedule(schedule)
-    return _native.fisher(
-        v._arg, s._arg, float(duration), float(sample_interval), [float(x) for x in noise],
-        list(parameters), float(glide_angle_deg), float(speed), float(rtol), float(atol),
-    )
+    options = {
+        "sample_interval": float(sample_interval), "noise": [float(x) for x in noise],
+        "parameters": list(parameters), "glide_angle_deg": float(glide_angle_deg), "speed": float(speed),
+        "rtol": float(rtol), "atol": float(atol),
+    }
+    return _native.fisher(v._arg, s._arg, float(duration), options)
 
 
 def design(

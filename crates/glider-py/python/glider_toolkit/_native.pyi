@@ -25,10 +25,7 @@ def simulate(
     rp2: float, heading_deg: float,
 ) -> list[tuple[str, Any]]:
     """The trajectory as (column, array) pairs in the order of the CSV header."""
-def fisher(
-    vehicle: tuple[str, str], schedule: tuple[str, str], duration: float, sample_interval: float,
-    noise: list[float], parameters: list[str], glide_angle_deg: float, speed: float, rtol: float, atol: float,
-) -> dict[str, Any]:
+def fisher(vehicle: tuple[str, str], schedule: tuple[str, str], duration: float, options: dict[str, Any]) -> dict[str, Any]:
     """`glider fisher --json`."""
 def design(vehicle: tuple[str, str], config_file: tuple[str, str] | None, overrides: str) -> dict[str, Any]:
     """`glider design --json` (without timings), with each schedule also as CSV text."""
