@@ -167,17 +167,14 @@ impl Job<'_> {
     }
 }
 
-/// The Fisher information of `schedule` over `duration` (s) from the sampled `outputs`
-/// (comma separated) with one `noise` standard deviation each (default: omega2, v1, v3 with
-/// 1e-3, 5e-3, 5e-3), the initial state `known`, `trim` or `estimate` and the depth at t = 0
-/// (m) when known: the report of `glider fisher --json`.
-#[pyfunction]
-#[pyo3(signature = (vehicle, schedule, duration, sample_interval, outputs, noise, parameters, initial_state, initial_depth, glide_angle_deg, speed, rtol, atol))]
-pub(crate) fn fisher(
-    py: Python<'_>,
-    vehicle: VehicleText,
-    schedule: ScheduleText,
-    duration: f64,
+/// What `fisher` takes besides the vehicle, the schedule and the duration: the flags of
+/// `glider fisher`, by their Python names (one place to add the new ones). `outputs` is a
+/// comma-separated list with one `noise` standard deviation each (default: omega2, v1, v3 with
+/// 1e-3, 5e-3, 5e-3); `initial_state` is `known`, `trim` or `estimate`; `initial_depth` (m) the
+/// depth at t = 0 when known.
+#[derive(Debug, Clone, FromPyObject)]
+#[pyo3(from_item_all)]
+pub(crate) struct FisherOptions {
     sample_interval: f64,
     outputs: String,
     noise: Option<Vec<f64>>,
@@ -188,18 +185,31 @@ pub(crate) fn fisher(
     speed: f64,
     rtol: f64,
     atol: f64,
+}
+
+/// The Fisher information of `schedule` over `duration` (s), the report of `glider fisher
+/// --json`.
+#[pyfunction]
+pub(crate) fn fisher(
+    py: Python<'_>,
+    vehicle: VehicleText,
+    schedule: ScheduleText,
+    duration: f64,
+    options: FisherOptions,
 ) -> PyResult<Py<PyAny>> {
+    let o = options;
     detached(py, move || {
         let file = load_vehicle(&vehicle)?;
         let engines = file.require_engines().map_err(value)?;
-        let (glide, fills0) = initial_glide(&file, glide_angle_deg, speed)?;
+        let (glide, fills0) = initial_glide(&file, o.glide_angle_deg, o.speed)?;
         let sched = load_schedule(&schedule, engines.capacity)?;
-        let sensors = sensors(&outputs, noise)?;
-        let initial = initial_state_of(&initial_state)?;
-        if let Some(d) = initial_depth.filter(|d| !d.is_finite()) {
+        let sensors = sensors(&o.outputs, o.noise)?;
+        let initial = initial_state_of(&o.initial_state)?;
+        if let Some(d) = o.initial_depth.filter(|d| !d.is_finite()) {
             return Err(bad(format!("initial_depth {d}: must be a finite depth in m")));
         }
-        let params: Vec<Parameter> = parameters
+        let params: Vec<Parameter> = o
+            .parameters
             .iter()
             .map(|s| s.trim().parse::<Parameter>().map_err(|e| within("parameters", e)))
             .collect::<Done<_>>()?;
@@ -207,13 +217,13 @@ pub(crate) fn fisher(
             .and_then(|e| e.with_parameters(&params))
             .and_then(|e| e.with_sensors(sensors))
             .and_then(|e| e.with_initial_state(initial))
-            .map(|e| e.with_depth0_known(initial_depth.is_some()))
-            .and_then(|e| e.with_sample_interval(sample_interval))
+            .map(|e| e.with_depth0_known(o.initial_depth.is_some()))
+            .and_then(|e| e.with_sample_interval(o.sample_interval))
             .map_err(value)?
-            .with_integrator(Dop853::new(rtol, atol).map_err(value)?);
+            .with_integrator(Dop853::new(o.rtol, o.atol).map_err(value)?);
         positive_duration(duration)?;
         let mut y0 = glide.twin_state();
-        y0[1] = initial_depth.unwrap_or(0.0);
+        y0[1] = o.initial_depth.unwrap_or(0.0);
         to_json(&FisherReport::compute(&exp, &sched, &y0, fills0, duration).map_err(value)?)
     })
 }

@@ -107,12 +107,13 @@ def fisher(
     `initial_depth` [m] is the known depth at t = 0 (without it and with depth among the
     outputs, the offset depth0 is an extra unknown)."""
     v, s = _vehicle(vehicle), _schedule(schedule)
-    return _native.fisher(
-        v._arg, s._arg, float(duration), float(sample_interval), ",".join(outputs),
-        None if noise is None else [float(x) for x in noise], list(parameters), str(initial_state),
-        None if initial_depth is None else float(initial_depth),
-        float(glide_angle_deg), float(speed), float(rtol), float(atol),
-    )
+    options = {
+        "sample_interval": float(sample_interval), "outputs": ",".join(outputs),
+        "noise": None if noise is None else [float(x) for x in noise], "parameters": list(parameters),
+        "initial_state": str(initial_state), "initial_depth": None if initial_depth is None else float(initial_depth),
+        "glide_angle_deg": float(glide_angle_deg), "speed": float(speed), "rtol": float(rtol), "atol": float(atol),
+    }
+    return _native.fisher(v._arg, s._arg, float(duration), options)
 
 
 def design(
