@@ -11,8 +11,11 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
+/// A path in a directory of its own per call site and thread (the tests run in parallel and
+/// each writes its own measurements and guess).
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("glider-identify-test-{}", std::process::id()));
+    let thread = format!("{:?}", std::thread::current().id()).replace(|c: char| !c.is_ascii_alphanumeric(), "");
+    let d = std::env::temp_dir().join(format!("glider-identify-test-{}-{thread}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d.join(name)
 }
