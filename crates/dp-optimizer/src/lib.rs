@@ -39,6 +39,7 @@ mod conventional;
 mod decision;
 mod error;
 mod refine;
+mod report;
 
 pub use beam::{
     DesignResult, Evaluation, Observation, StageRecord, design, design_observed, evaluate_schedule,
@@ -50,3 +51,4 @@ pub use decision::{Decision, legal_decisions, schedule_of};
 pub use error::DesignError;
 pub use refine::DesignFills;
 pub(crate) use refine::refine;
+pub use report::{DesignReport, ResultReport, StageRow, schedule_rows};

@@ -5,7 +5,6 @@ use crate::cmd::fisher::parse_list;
 use anyhow::{Context, Result, bail};
 use glider_model::{OutputSet, Parameter};
 use sensitivity::{InitialState, Sensors};
-use serde_json::{Value, json};
 
 /// `--initial-state`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -78,11 +77,6 @@ impl ObserveArgs {
             Some(d) if !d.is_finite() => bail!("--initial-depth {d}: must be a finite depth in m"),
             other => Ok(other),
         }
-    }
-
-    /// The JSON `outputs` object: names and noise standard deviations.
-    pub fn json(sensors: &Sensors) -> Value {
-        json!({ "names": sensors.outputs().names(), "noise": sensors.sigma() })
     }
 }
 

@@ -6,7 +6,7 @@
 //! * [`hydro`]: the [`HydrodynamicModel`] trait and the quadratic model of report eq. 9.
 //! * [`general`]: the 11-state Leonard-Graver model with controls `u1, u3, u4`.
 //! * [`twin`]: the report's glider, 6 states driven by the two engine fills.
-//! * [`steady`]: steady glides from `(xi, V)` or `(xi, m0)`.
+//! * [`steady`]: steady glides from `(xi, V)` or `(xi, m0)`; [`report`]: one as a report.
 //! * [`tangent`]: the twin-engine glider's variational equations in closed form, for fast
 //!   sensitivities to the hydrodynamic coefficients.
 //! * [`observe`]: what a glider measures ([`Output`]: omega2, v1, v3, theta, depth, speed,
@@ -30,6 +30,7 @@ pub mod integrate;
 pub mod observe;
 pub mod parameter;
 pub mod params;
+pub mod report;
 mod scalar;
 pub mod simulate;
 pub mod six_dof;

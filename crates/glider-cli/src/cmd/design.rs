@@ -3,8 +3,7 @@
 use crate::common::{Outputs, ParamsArg, print_json};
 use crate::observe::{InitialArg, ObserveArgs, parse_parameters};
 use anyhow::Result;
-use ballast_actuator::Schedule;
-use dp_optimizer::{DesignConfig, DesignResult, Observation, design_observed};
+use dp_optimizer::{DesignConfig, DesignReport, Observation, design_observed};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::{Value, json};
 use std::io::IsTerminal;
@@ -57,31 +56,6 @@ pub struct Args {
     json: bool,
 }
 
-/// A schedule as JSON rows.
-pub fn schedule_json(s: &Schedule) -> Value {
-    Value::Array(
-        s.stages()
-            .iter()
-            .map(|st| {
-                json!({"t_start_s": st.t_start, "fore_cmd_kg": st.fore_cmd, "aft_cmd_kg": st.aft_cmd,
-                       "max_rate_kg_per_s": st.max_rate})
-            })
-            .collect(),
-    )
-}
-
-fn result_json(r: &DesignResult) -> Value {
-    json!({
-        "cost": r.cost,
-        "duration": r.duration,
-        "schedule": schedule_json(&r.schedule),
-        "max_abs_alpha_deg": r.max_abs_alpha_deg,
-        "depth_range": [r.depth_range.0, r.depth_range.1],
-        "constraints_ok": r.constraints_ok,
-        "crb_sd": r.fim.crb_sd().ok(),
-    })
-}
-
 /// Runs the command.
 pub fn run(a: Args) -> Result<()> {
     let mut outputs = Outputs::plan(&[
@@ -121,7 +95,7 @@ pub fn run(a: Args) -> Result<()> {
     let sensors =
         if output_set.is_report() && a.noise.is_none() { None } else { Some(a.observe.sensors(a.noise.as_deref())?) };
     let obs = Observation {
-        sensors: sensors.clone(),
+        sensors,
         initial: a.initial_state.into(),
         initial_depth: a.observe.depth()?,
         parameters: Some(parse_parameters("--estimate", &a.estimate)?),
@@ -144,26 +118,11 @@ pub fn run(a: Args) -> Result<()> {
                    "fore": d.fore.to_string(), "aft": d.aft.to_string()})
         })
         .collect();
-    let out = json!({
-        "criterion": cfg.search.criterion,
-        "parameters": opt.fim.names,
-        "outputs": match &sensors {
-            Some(s) => ObserveArgs::json(s),
-            None => json!({ "names": ["omega2", "v1", "v3"], "noise": cfg.experiment.noise }),
-        },
-        "initial_state": sensitivity::InitialState::from(a.initial_state).name(),
-        "optimal": result_json(&opt),
-        "conventional": result_json(&conv),
-        "constraints_ok": opt.constraints_ok,
-        "max_abs_alpha_deg": opt.max_abs_alpha_deg,
-        "cost_ratio": opt.cost / conv.cost,
-        "search_cost": opt.search_cost,
-        "stages": stages,
-        "evaluations": opt.evaluations,
-        "elapsed_s": started.elapsed().as_secs_f64(),
-        "search_s": opt.timings.0,
-        "refine_s": opt.timings.1,
-    });
+    let mut out = serde_json::to_value(DesignReport::new(&cfg, &obs, &opt, &conv))?;
+    out["stages"] = Value::Array(stages);
+    out["elapsed_s"] = json!(started.elapsed().as_secs_f64());
+    out["search_s"] = json!(opt.timings.0);
+    out["refine_s"] = json!(opt.timings.1);
     if a.json {
         return print_json(&out);
     }

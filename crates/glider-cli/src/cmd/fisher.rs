@@ -5,8 +5,7 @@ use crate::observe::{InitialArg, ObserveArgs, parse_parameters};
 use anyhow::{Context, Result, bail};
 use ballast_actuator::Schedule;
 use glider_model::integrate::Dop853;
-use sensitivity::{AOptimal, DOptimal, DesignCriterion, EOptimal, Experiment};
-use serde_json::json;
+use sensitivity::{Criteria, Experiment, FisherReport};
 use std::path::PathBuf;
 
 /// Flags of `glider fisher`.
@@ -89,38 +88,25 @@ pub fn run(a: Args) -> Result<()> {
     if !(a.duration.is_finite() && a.duration > 0.0) {
         bail!("--duration {}: must be a positive time in s", ballast_actuator::show_number(a.duration));
     }
-    let fim = exp.information(&sched, &y0, fills0, a.duration)?;
-    let crb = fim.crb_sd()?;
-    let (ca, cd, ce) = (AOptimal.cost(&fim)?, DOptimal.cost(&fim)?, EOptimal.cost(&fim)?);
-    let names = exp.names();
+    let report = FisherReport::compute(&exp, &sched, &y0, fills0, a.duration)?;
+    let c = &report.criteria;
     crate::common::ensure_finite(
         "fisher",
-        names.iter().zip(&crb).map(|(n, v)| (format!("the CRB sd of {n}"), *v)).chain([
-            ("the A-optimal cost".to_string(), ca),
-            ("the D-optimal cost".to_string(), cd),
-            ("the E-optimal cost".to_string(), ce),
+        report.parameters.iter().zip(&report.crb_sd).map(|(n, v)| (format!("the CRB sd of {n}"), *v)).chain([
+            ("the A-optimal cost".to_string(), c.a_optimal),
+            ("the D-optimal cost".to_string(), c.d_optimal),
+            ("the E-optimal cost".to_string(), c.e_optimal),
         ]),
     )?;
-    let rows: Vec<Vec<f64>> = (0..names.len()).map(|i| fim.matrix.row(i).iter().copied().collect()).collect();
     if a.json {
-        return print_json(&json!({
-            "parameters": names,
-            "nominal": fim.nominal,
-            "fim": rows,
-            "crb_sd": crb,
-            "criteria": { "a_optimal": ca, "d_optimal": cd, "e_optimal": ce },
-            "samples": fim.samples,
-            "sample_interval": a.sample_interval,
-            "noise": sensors.sigma(),
-            "outputs": ObserveArgs::json(&sensors),
-            "initial_state": exp.initial_state().name(),
-            "duration": a.duration,
-        }));
+        return print_json(&serde_json::to_value(&report)?);
     }
-    outln!("Fisher information of {} over {} s ({} samples)", a.schedule.display(), a.duration, fim.samples)?;
+    let FisherReport { parameters: names, nominal, crb_sd: crb, criteria, samples, .. } = &report;
+    let Criteria { a_optimal: ca, d_optimal: cd, e_optimal: ce } = criteria;
+    outln!("Fisher information of {} over {} s ({samples} samples)", a.schedule.display(), a.duration)?;
     outln!("  {:<18} {:>14} {:>14} {:>12}", "parameter", "nominal", "CRB sd", "CRB sd / scale")?;
     for (i, n) in names.iter().enumerate() {
-        let p = fim.nominal[i];
+        let p = nominal[i];
         outln!("  {n:<18} {p:>14.6} {:>14.6e} {:>12.4e}", crb[i], crb[i] / p.abs().max(1.0))?;
     }
     outln!("  (scale = max(|nominal|, 1): the CRB relative to the coefficient, or absolute where it is below 1)")?;

@@ -14,6 +14,8 @@
 //! * [`Calibration`]: the calibration as a TOML section, written and read back.
 //! * [`KForm`]: the result as the K coefficients of the dynamic model and a `[hydrodynamics]`
 //!   section.
+//! * [`FlightReport`]: a calibration as `glider flight-fit --json` and the Python bindings
+//!   report it.
 //!
 //! ```
 //! use lsq_ident::flight::{FlightInput, FlightLog, FlightParams, model::steady_flight};
@@ -35,6 +37,7 @@ mod log;
 pub mod model;
 mod problem;
 pub mod profiles;
+mod report;
 mod trace;
 
 pub use calibration::{Calibration, CalibrationError};
@@ -45,6 +48,9 @@ pub use fit::{
 pub use k_form::KForm;
 pub use log::{ADCP_COLUMN, ClockStep, ColumnMap, FlightLog, LogError, LogReport, REQUIRED_COLUMNS};
 pub use model::{FlightInput, FlightParam, FlightParams, SteadyFlight};
+pub use report::{
+    ALL_PARAMS, AdcpReport, CorrelationReport, DivesAndClimbs, FlightReport, PerSegmentReport, SegmentReport,
+};
 pub use trace::{FlightTrace, TRACE_HEADER};
 
 use crate::LsqError;
