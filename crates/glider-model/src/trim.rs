@@ -207,8 +207,10 @@ mod tests {
         #![proptest_config(ProptestConfig::with_cases(32))]
 
         /// The implicit-function derivative equals central finite differences of the steady
-        /// solver (step 1e-6 of max(|p|, 1); both the solver's rounding (1e-14 / 1e-6) and the
-        /// truncation are below 1e-7 of the derivative's scale).
+        /// solver (step 1e-6 of max(|p|, 1)): to 1e-6 of the derivative's scale (truncation),
+        /// plus the solver's rounding divided by the step, 1e-14 / 1e-6 = 1e-8 of the state's
+        /// scale, which is all there is where the derivative is zero (J2 leaves a steady glide
+        /// unchanged: the differences are rounding of order 1e-12).
         #[test]
         fn derivative_matches_finite_differences_of_the_solver(
             xi_deg in -60.0f64..-15.0, speed in 0.25f64..0.6,
@@ -229,9 +231,9 @@ mod tests {
                     trim_at_fills(&TwinEngineGlider { vehicle: v, engines: g.engines, hydro: hh }, fills, &[]).unwrap().state
                 };
                 let fd = (at(step) - at(-step)) / (2.0 * step);
-                let scale = fd.amax().max(1e-6);
+                let tol = 1e-6 * fd.amax() + 1e-8 * t.state.amax();
                 for i in 0..NS {
-                    prop_assert!((t.d_state[j][i] - fd[i]).abs() <= 1e-6 * scale,
+                    prop_assert!((t.d_state[j][i] - fd[i]).abs() <= tol,
                         "{p} state {i}: {} vs {}", t.d_state[j][i], fd[i]);
                 }
             }
