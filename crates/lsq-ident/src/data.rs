@@ -153,22 +153,7 @@ impl Measurements {
     /// `tol` kg): data from another schedule, or a schedule started from other fills, fail
     /// naming the first sample that disagrees.
     pub fn check_fills(&self, expected: impl Fn(f64) -> (f64, f64), tol: f64, what: &str) -> Result<(), IdentError> {
-        let Some(fills) = &self.fills else { return Ok(()) };
-        for (k, &(f, a)) in fills.iter().enumerate() {
-            let (ef, ea) = expected(self.t[k]);
-            if (f - ef).abs() > tol || (a - ea).abs() > tol {
-                return Err(line_error(
-                    &self.source,
-                    self.lines[k],
-                    &format!(
-                        "fills ({f}, {a}) kg at t = {} s, but {what} gives ({ef:.6}, {ea:.6}) kg: the data come from another \
-                         input",
-                        self.t[k]
-                    ),
-                ));
-            }
-        }
-        Ok(())
+        fills_agree(&self.source, &self.t, &self.lines, self.fills.as_deref(), expected, tol, what)
     }
 
     /// Number of samples (t > 0).
@@ -188,15 +173,7 @@ impl Measurements {
 
     /// Fails, naming the line, if a sample lies after `t_end` (the end of the experiment).
     pub fn check_span(&self, t_end: f64) -> Result<(), IdentError> {
-        let tiny = 1e-12 * t_end.abs().max(1.0);
-        match self.t.iter().position(|&t| t > t_end + tiny) {
-            Some(k) => Err(line_error(
-                &self.source,
-                self.lines[k],
-                &format!("sample at t = {} s is after the end of the experiment ({t_end} s)", self.t[k]),
-            )),
-            None => Ok(()),
-        }
+        samples_end_by(&self.source, &self.t, &self.lines, t_end)
     }
 
     /// The same samples with other output values (e.g. noise added), keeping times and lines.
@@ -204,6 +181,44 @@ impl Measurements {
         assert_eq!(y.len(), self.t.len(), "one output triple per sample");
         Self { y, ..self.clone() }
     }
+}
+
+/// Fails, naming the line, if a sample time of `t` lies after `t_end` (shared by the data types).
+pub(crate) fn samples_end_by(source: &str, t: &[f64], lines: &[usize], t_end: f64) -> Result<(), IdentError> {
+    let tiny = 1e-12 * t_end.abs().max(1.0);
+    match t.iter().position(|&t| t > t_end + tiny) {
+        Some(k) => Err(line_error(
+            source,
+            lines[k],
+            &format!("sample at t = {} s is after the end of the experiment ({t_end} s)", t[k]),
+        )),
+        None => Ok(()),
+    }
+}
+
+/// Checks fill columns, if any, against the fills a schedule produces (to `tol` kg), naming the
+/// first sample that disagrees (shared by the data types).
+pub(crate) fn fills_agree(
+    source: &str,
+    t: &[f64],
+    lines: &[usize],
+    fills: Option<&[(f64, f64)]>,
+    expected: impl Fn(f64) -> (f64, f64),
+    tol: f64,
+    what: &str,
+) -> Result<(), IdentError> {
+    let Some(fills) = fills else { return Ok(()) };
+    for (k, &(f, a)) in fills.iter().enumerate() {
+        let (ef, ea) = expected(t[k]);
+        if (f - ef).abs() > tol || (a - ea).abs() > tol {
+            let message = format!(
+                "fills ({f}, {a}) kg at t = {} s, but {what} gives ({ef:.6}, {ea:.6}) kg: the data come from another input",
+                t[k]
+            );
+            return Err(line_error(source, lines[k], &message));
+        }
+    }
+    Ok(())
 }
 
 fn check_row(file: &str, line: usize, t: f64, y: &[f64; 3], prev: f64, first: bool) -> Result<(), IdentError> {

@@ -226,32 +226,13 @@ impl ObservedData {
 
     /// Fails, naming the line, if a sample lies after `t_end` (the end of the experiment).
     pub fn check_span(&self, t_end: f64) -> Result<(), IdentError> {
-        let tiny = 1e-12 * t_end.abs().max(1.0);
-        match self.t.iter().position(|&t| t > t_end + tiny) {
-            Some(k) => Err(line_error(
-                &self.source,
-                self.lines[k],
-                &format!("sample at t = {} s is after the end of the experiment ({t_end} s)", self.t[k]),
-            )),
-            None => Ok(()),
-        }
+        crate::data::samples_end_by(&self.source, &self.t, &self.lines, t_end)
     }
 
     /// Checks the data's fill columns, if any, against the fills a schedule produces (to
     /// `tol` kg), naming the first sample that disagrees.
     pub fn check_fills(&self, expected: impl Fn(f64) -> (f64, f64), tol: f64, what: &str) -> Result<(), IdentError> {
-        let Some(fills) = &self.fills else { return Ok(()) };
-        for (k, &(f, a)) in fills.iter().enumerate() {
-            let (ef, ea) = expected(self.t[k]);
-            if (f - ef).abs() > tol || (a - ea).abs() > tol {
-                let message = format!(
-                    "fills ({f}, {a}) kg at t = {} s, but {what} gives ({ef:.6}, {ea:.6}) kg: the data come from another input",
-                    self.t[k]
-                );
-                return Err(line_error(&self.source, self.lines[k], &message));
-            }
-        }
-        Ok(())
+        crate::data::fills_agree(&self.source, &self.t, &self.lines, self.fills.as_deref(), expected, tol, what)
     }
 
     /// The same samples with other output values (e.g. noise added).
