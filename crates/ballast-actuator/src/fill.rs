@@ -17,6 +17,8 @@ struct Knot {
 #[derive(Debug, Clone, PartialEq)]
 pub struct FillTrajectory {
     knots: Vec<Knot>,
+    /// Per engine, the first time its fill reaches a command (infinite: never).
+    memory: [f64; 2],
     hint: Hint,
 }
 
@@ -75,6 +77,7 @@ impl FillTrajectory {
         }
         let mut knots = vec![Knot { t: t0, fill: [initial.0, initial.1] }];
         let mut fill = [initial.0, initial.1];
+        let mut memory = [f64::INFINITY; 2];
         for (k, stage) in stages.iter().enumerate() {
             let t_s = stage.t_start.max(t0);
             if t_s >= end {
@@ -98,6 +101,12 @@ impl FillTrajectory {
             };
             let mut events: Vec<f64> =
                 (0..2).map(|i| t_s + (cmd[i] - start[i]).abs() / r).filter(|&ta| ta > t_s && ta < t_e).collect();
+            for (i, m) in memory.iter_mut().enumerate() {
+                let ta = t_s + (cmd[i] - start[i]).abs() / r;
+                if m.is_infinite() && ta <= t_e {
+                    *m = ta;
+                }
+            }
             events.push(t_e);
             events.sort_by(f64::total_cmp);
             for t in events {
@@ -111,13 +120,14 @@ impl FillTrajectory {
             }
             fill = [at(0, t_e), at(1, t_e)];
         }
-        Ok(Self { knots, hint: Hint::default() })
+        Ok(Self { knots, memory, hint: Hint::default() })
     }
 
     /// A constant fill pair held over `[0, end]` (no schedule).
     pub fn constant(fill: (f64, f64), end: f64) -> Self {
         Self {
             knots: vec![Knot { t: 0.0, fill: [fill.0, fill.1] }, Knot { t: end, fill: [fill.0, fill.1] }],
+            memory: [f64::INFINITY; 2],
             hint: Hint::default(),
         }
     }
@@ -130,6 +140,14 @@ impl FillTrajectory {
     /// End of the trajectory (s).
     pub fn end(&self) -> f64 {
         self.knots.last().map_or(0.0, |k| k.t)
+    }
+
+    /// Per engine (fore, aft), the time until which its fill depends on the initial fill: a
+    /// ramp starting from `f0 + d` runs `d` ahead of the one from `f0` until it reaches its
+    /// command, so `d fill(t) / d f0` is 1 before this time and 0 from it on (infinite: the
+    /// engine reaches no command before the end; the start when it starts at its command).
+    pub fn initial_memory(&self) -> [f64; 2] {
+        self.memory
     }
 
     /// The times at which the fills have a kink (including 0 and the end), increasing.
@@ -205,6 +223,33 @@ mod tests {
         assert_eq!(f.rates(185.0), (0.0, 0.0));
         let bp = f.breakpoints();
         assert!(bp.iter().any(|&t| (t - 180.0).abs() < 1e-9), "{bp:?}");
+    }
+
+    /// The memory of the initial fill against finite differences of the fills in the
+    /// initial fill: the fore ramp is cut short by the next stage (0.5 -> 0.9 at 2 g/s for
+    /// 100 s reaches 0.7) and arrives in the second stage (0.7 -> 0.3 at 5 g/s: t = 180 s);
+    /// the aft engine reaches its first command at t = 50 s.
+    #[test]
+    fn the_initial_fill_is_remembered_until_the_first_arrival() {
+        let s = schedule(&[(0.0, 0.9, 0.3, 0.002), (100.0, 0.3, 0.4, 0.005)]);
+        let f = FillTrajectory::new(&s, (0.5, 0.4), 250.0).unwrap();
+        assert_relative_eq!(f.initial_memory()[0], 180.0, epsilon = 1e-9);
+        assert_relative_eq!(f.initial_memory()[1], 50.0, epsilon = 1e-9);
+        let h = 1e-6;
+        let plus = FillTrajectory::new(&s, (0.5 + h, 0.4 + h), 250.0).unwrap();
+        let minus = FillTrajectory::new(&s, (0.5 - h, 0.4 - h), 250.0).unwrap();
+        for t in [10.0, 49.0, 51.0, 99.0, 101.0, 179.0, 181.0, 240.0] {
+            let (p, m) = (plus.fills(t), minus.fills(t));
+            let fd = [(p.0 - m.0) / (2.0 * h), (p.1 - m.1) / (2.0 * h)];
+            for e in 0..2 {
+                let want = if t < f.initial_memory()[e] { 1.0 } else { 0.0 };
+                assert!((fd[e] - want).abs() < 1e-6, "t = {t}, engine {e}: {} vs {want}", fd[e]);
+            }
+        }
+        // A constant fill never forgets; an engine starting at its command forgets at once.
+        assert_eq!(FillTrajectory::constant((0.5, 0.5), 10.0).initial_memory(), [f64::INFINITY; 2]);
+        let at = FillTrajectory::new(&s, (0.9, 0.3), 250.0).unwrap();
+        assert_eq!(at.initial_memory(), [0.0, 0.0]);
     }
 
     #[test]

@@ -14,11 +14,11 @@
 //! with both Jacobians exact (dual numbers through [`TwinEngineGlider::rhs`]). This is the
 //! initial-state sensitivity of an experiment that starts in a steady glide whose fills are
 //! known but whose attitude and speed follow from the (unknown) coefficients.
-use crate::steady::{GlideSpec, min_glide_angle, steady_glide};
+use crate::steady::{GlideSpec, min_glide_angle, steady_glide, twin_fills};
 use crate::twin::NS;
 use crate::{ModelError, Parameter, QuadraticHydro, TwinEngineGlider, Vehicle};
 use ballast_actuator::TwinEngines;
-use nalgebra::{Matrix3, SVector, Vector3};
+use nalgebra::{Matrix3, Matrix5, SVector, Vector3, Vector5};
 use num_dual::{Derivative, DualSVec64};
 
 type D1 = DualSVec64<1>;
@@ -106,6 +106,128 @@ fn finish(
     Ok(Trim { state: SVector::from([0.0, 0.0, u[0], 0.0, u[1], u[2]]), d_state, iterations })
 }
 
+/// A steady glide of given glide-path angle and speed, the fills that hold it, and the
+/// derivatives of both with respect to the model parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GlideTrim {
+    /// The state `x, z, theta, Omega2, v1, v3` (x = z = 0, Omega2 = 0).
+    pub state: SVector<f64, NS>,
+    /// Fore and aft fills (kg).
+    pub fills: (f64, f64),
+    /// `d state / d p_j` for each requested parameter, in order.
+    pub d_state: Vec<[f64; NS]>,
+    /// `d (fore, aft) / d p_j` (kg per unit of p_j).
+    pub d_fills: Vec<[f64; 2]>,
+}
+
+/// The steady glide of glide-path angle `xi` (rad, negative descending) and speed `speed`
+/// (m/s) for `glider`'s coefficients: the attitude, velocities and the fills that hold it,
+/// and their derivatives with respect to `params` by the implicit function theorem on the
+/// five equations
+///
+/// ```text
+/// Omega2' = v1' = v3' = 0,   theta - atan2(v3, v1) = xi,   sqrt(v1^2 + v3^2) = V
+/// ```
+///
+/// in the five unknowns `(theta, v1, v3, m_bf, m_ba)`. An error when the glide is infeasible
+/// (too shallow) or its fills leave `0..=capacity`.
+pub fn trim_at_glide(
+    glider: &TwinEngineGlider<f64, QuadraticHydro>,
+    xi: f64,
+    speed: f64,
+    params: &[Parameter],
+) -> Result<GlideTrim, ModelError> {
+    let (vehicle, hydro) = (&glider.vehicle, &glider.hydro);
+    let glide = steady_glide(vehicle, hydro, xi, GlideSpec::Speed(speed))?;
+    let fills = twin_fills(vehicle, &glider.engines, &glide)?;
+    let mut u = Vector5::new(glide.theta, glide.v1, glide.v3, fills.0, fills.1);
+    let residual = |u: &Vector5<f64>| {
+        let f = glider.rhs(&SVector::from([0.0, 0.0, u[0], 0.0, u[1], u[2]]), (u[3], u[4]));
+        Vector5::new(f[3], f[4], f[5], u[0] - u[2].atan2(u[1]) - xi, u[1].hypot(u[2]) - speed)
+    };
+    // The closed form solves the equations to rounding; Newton polishes what is left.
+    let mut r = residual(&u);
+    for _ in 0..5 {
+        if r.amax() <= 1e-14 {
+            break;
+        }
+        let Some(step) = glide_jacobian(glider, &u).lu().solve(&-r) else { break };
+        let trial = u + step;
+        let rt = residual(&trial);
+        if rt.amax() >= r.amax() {
+            break;
+        }
+        (u, r) = (trial, rt);
+    }
+    if r.amax() > 1e-10 {
+        return Err(glide_not_converged(xi, speed, r.amax()));
+    }
+    let lu = glide_jacobian(glider, &u).lu();
+    let y = SVector::<f64, NS>::from([0.0, 0.0, u[0], 0.0, u[1], u[2]]).map(D1::from);
+    let mut d_state = Vec::with_capacity(params.len());
+    let mut d_fills = Vec::with_capacity(params.len());
+    for p in params {
+        let (mut v, mut h) = (glider.vehicle.cast::<D1>(), glider.hydro.cast::<D1>());
+        let slot = p.slot(&mut v, &mut h);
+        *slot = D1::new(slot.re, Derivative::some([1.0].into()));
+        let g = TwinEngineGlider { vehicle: v, engines: glider.engines, hydro: h };
+        let f = g.rhs(&y, (D1::from(u[3]), D1::from(u[4])));
+        // The two kinematic equations do not depend on the parameters.
+        let dgdp = Vector5::new(part(f[3]), part(f[4]), part(f[5]), 0.0, 0.0);
+        let du = lu.solve(&-dgdp).ok_or_else(|| glide_not_converged(xi, speed, f64::NAN))?;
+        d_state.push([0.0, 0.0, du[0], 0.0, du[1], du[2]]);
+        d_fills.push([du[3], du[4]]);
+    }
+    Ok(GlideTrim { state: SVector::from([0.0, 0.0, u[0], 0.0, u[1], u[2]]), fills: (u[3], u[4]), d_state, d_fills })
+}
+
+/// The Jacobian of the five glide equations of [`trim_at_glide`] in
+/// `(theta, v1, v3, m_bf, m_ba)`: the dynamics' columns by dual numbers, the kinematic rows
+/// in closed form.
+fn glide_jacobian(glider: &TwinEngineGlider<f64, QuadraticHydro>, u: &Vector5<f64>) -> Matrix5<f64> {
+    let g = TwinEngineGlider {
+        vehicle: glider.vehicle.cast::<D1>(),
+        engines: glider.engines,
+        hydro: glider.hydro.cast::<D1>(),
+    };
+    let seed = |x: f64, on: bool| if on { D1::new(x, Derivative::some([1.0].into())) } else { D1::from(x) };
+    let mut j = Matrix5::zeros();
+    for c in 0..5 {
+        let y = SVector::<D1, NS>::from([
+            D1::from(0.0),
+            D1::from(0.0),
+            seed(u[0], c == 0),
+            D1::from(0.0),
+            seed(u[1], c == 1),
+            seed(u[2], c == 2),
+        ]);
+        let f = g.rhs(&y, (seed(u[3], c == 3), seed(u[4], c == 4)));
+        for r in 0..3 {
+            j[(r, c)] = part(f[3 + r]);
+        }
+    }
+    let v_sq = u[1] * u[1] + u[2] * u[2];
+    let v = v_sq.sqrt();
+    // theta - atan2(v3, v1) and sqrt(v1^2 + v3^2).
+    j[(3, 0)] = 1.0;
+    j[(3, 1)] = u[2] / v_sq;
+    j[(3, 2)] = -u[1] / v_sq;
+    j[(4, 1)] = u[1] / v;
+    j[(4, 2)] = u[2] / v;
+    j
+}
+
+fn glide_not_converged(xi: f64, speed: f64, residual: f64) -> ModelError {
+    ModelError::Infeasible {
+        field: "glide",
+        value: xi.to_degrees(),
+        reason: format!(
+            "the steady glide at {} deg and {speed} m/s is singular or does not converge (residual {residual:e}) with these coefficients",
+            xi.to_degrees()
+        ),
+    }
+}
+
 fn part(x: D1) -> f64 {
     x.eps.0.map_or(0.0, |e| e[0])
 }
@@ -183,7 +305,6 @@ fn not_converged(fills: (f64, f64), residual: f64) -> ModelError {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::steady::twin_fills;
     use proptest::prelude::*;
 
     fn glider(h: QuadraticHydro) -> TwinEngineGlider<f64, QuadraticHydro> {
@@ -235,6 +356,44 @@ mod tests {
                 for i in 0..NS {
                     prop_assert!((t.d_state[j][i] - fd[i]).abs() <= tol,
                         "{p} state {i}: {} vs {}", t.d_state[j][i], fd[i]);
+                }
+            }
+        }
+        /// The glide trim's derivative (state and fills) equals central finite differences
+        /// of the solver, with the tolerance of the fills test above; its state is the
+        /// fills' trim.
+        #[test]
+        fn glide_derivative_matches_finite_differences(
+            xi_deg in -60.0f64..-15.0, speed in 0.25f64..0.6,
+            k in (110.0f64..150.0, 1.8f64..2.6, 20.0f64..35.0, -120.0f64..-80.0),
+        ) {
+            let h = QuadraticHydro { k_l0: 0.0, k_l: k.0, k_d0: k.1, k_d: k.2, k_m0: 0.0, k_m: k.3, k_omega2: 0.0 };
+            let g = glider(h);
+            let xi = xi_deg.to_radians();
+            let params = [Parameter::KL0, Parameter::KL, Parameter::KD0, Parameter::KD, Parameter::KM0, Parameter::KM,
+                Parameter::PitchInertia, Parameter::AddedMassNormal];
+            let t = trim_at_glide(&g, xi, speed, &params);
+            prop_assume!(t.is_ok());
+            let t = t.unwrap();
+            let back = trim_at_fills(&g, t.fills, &[]).unwrap();
+            prop_assert!((back.state - t.state).amax() < 1e-10, "{:?} vs {:?}", back.state, t.state);
+            for (j, p) in params.iter().enumerate() {
+                let step = 1e-6 * p.get(&g.vehicle, &g.hydro).abs().max(1.0);
+                let at = |d: f64| {
+                    let (mut v, mut hh) = (g.vehicle, g.hydro);
+                    *p.slot(&mut v, &mut hh) += d;
+                    trim_at_glide(&TwinEngineGlider { vehicle: v, engines: g.engines, hydro: hh }, xi, speed, &[]).unwrap()
+                };
+                let (a, b) = (at(step), at(-step));
+                let fd = (a.state - b.state) / (2.0 * step);
+                let tol = 1e-6 * fd.amax() + 1e-8 * t.state.amax();
+                for i in 0..NS {
+                    prop_assert!((t.d_state[j][i] - fd[i]).abs() <= tol, "{p} state {i}: {} vs {}", t.d_state[j][i], fd[i]);
+                }
+                let fd_f = [(a.fills.0 - b.fills.0) / (2.0 * step), (a.fills.1 - b.fills.1) / (2.0 * step)];
+                let tol_f = 1e-6 * fd_f[0].abs().max(fd_f[1].abs()) + 1e-8;
+                for e in 0..2 {
+                    prop_assert!((t.d_fills[j][e] - fd_f[e]).abs() <= tol_f, "{p} fill {e}: {} vs {}", t.d_fills[j][e], fd_f[e]);
                 }
             }
         }

@@ -30,6 +30,7 @@ pub struct Experiment<I = Dop853> {
     params: Vec<Parameter>,
     sensors: Sensors,
     initial: InitialState,
+    trim_glide: Option<(f64, f64)>,
     depth0_known: bool,
     sample_interval: f64,
     monitor_interval: Option<f64>,
@@ -63,6 +64,10 @@ pub struct Checkpoint {
     pub sens: DMatrix<f64>,
     /// Engine fills at `t` (kg).
     pub fills: (f64, f64),
+    /// `d fills / d p` at `t` (2 x P: fore, aft): zero unless the initial fills follow the
+    /// parameters (a trim start known by its glide angle and speed,
+    /// [`Experiment::with_trim_glide`]) and the engine has not yet reached a command.
+    pub fill_sens: DMatrix<f64>,
     /// Information accumulated from the samples in `(0, t]` (P x P).
     pub info: DMatrix<f64>,
     /// Number of samples accumulated.
@@ -98,6 +103,7 @@ impl Experiment<Dop853> {
             params: Parameter::SIX.to_vec(),
             sensors: Sensors::default(),
             initial: InitialState::Known,
+            trim_glide: None,
             depth0_known: false,
             sample_interval: 1.0,
             monitor_interval: None,
@@ -164,6 +170,32 @@ impl<I: Integrator> Experiment<I> {
         self.initial = initial;
         self.check_columns()?;
         Ok(self)
+    }
+
+    /// For a [`InitialState::Trim`] start: what is known of the steady glide at t = 0 is its
+    /// glide-path angle `xi` (rad, negative descending) and speed (m/s), not its fills. The
+    /// fills, the attitude and the velocities at t = 0 are then the steady glide of that angle
+    /// and speed for the current parameters, with their implicit-function derivatives
+    /// ([`glider_model::trim::trim_at_glide`]); the fills passed to [`Experiment::start`]
+    /// are replaced, and their derivative is carried along each engine's ramp until it
+    /// reaches a command. `None` (the default): the fills are known.
+    pub fn with_trim_glide(mut self, glide: Option<(f64, f64)>) -> Result<Self, SensitivityError> {
+        if let Some((xi, speed)) = glide {
+            if !(xi.is_finite() && xi.abs() < std::f64::consts::FRAC_PI_2 && speed.is_finite() && speed > 0.0) {
+                return Err(SensitivityError::Invalid {
+                    field: "trim glide",
+                    value: format!("{} deg, {speed} m/s", xi.to_degrees()),
+                    reason: "needs a glide-path angle in (-90, 90) deg and a positive speed".into(),
+                });
+            }
+        }
+        self.trim_glide = glide;
+        Ok(self)
+    }
+
+    /// The glide angle (rad) and speed (m/s) of a trim start known by them, if set.
+    pub fn trim_glide(&self) -> Option<(f64, f64)> {
+        self.trim_glide
     }
 
     /// Whether the depth at t = 0 (the state z passed as the initial state) is known. When it
@@ -251,6 +283,7 @@ impl<I: Integrator> Experiment<I> {
             params: self.params,
             sensors: self.sensors,
             initial: self.initial,
+            trim_glide: self.trim_glide,
             depth0_known: self.depth0_known,
             sample_interval: self.sample_interval,
             monitor_interval: self.monitor_interval,
@@ -336,16 +369,21 @@ impl<I: Integrator> Experiment<I> {
     /// The checkpoint at t = 0 with fills `fills0`, zero information and the initial state
     /// as the experiment defines it ([`InitialState`]): `y0` itself (known, estimate: `y0`
     /// is then the point at which the unknowns are evaluated) or, for a trim start, `y0`'s x
-    /// and z with the steady glide of `fills0` for the nominal parameters; `S(0)` accordingly.
+    /// and z with the steady glide of `fills0` for the nominal parameters (or, with
+    /// [`Experiment::with_trim_glide`], the steady glide of that angle and speed, whose fills
+    /// replace `fills0`); `S(0)` accordingly.
     pub fn start(&self, y0: &SVector<f64, 6>, fills0: (f64, f64)) -> Result<Checkpoint, SensitivityError> {
         let p = self.columns();
         let glider = TwinEngineGlider { vehicle: self.vehicle, engines: self.engines, hydro: self.hydro };
-        let (y, s0) = initial_sensitivity(self.initial, &glider, &self.params, &self.unknowns(), y0, fills0)?;
+        let start =
+            initial_sensitivity(self.initial, self.trim_glide, &glider, &self.params, &self.unknowns(), y0, fills0)?;
+        let y = start.state;
         Ok(Checkpoint {
             t: 0.0,
             state: y.into(),
-            sens: s0,
-            fills: fills0,
+            sens: start.sens,
+            fills: start.fills,
+            fill_sens: start.fill_sens,
             info: DMatrix::zeros(p, p),
             samples: 0,
             max_abs_alpha: y[5].atan2(y[4]).abs(),
@@ -385,8 +423,9 @@ impl<I: Integrator> Experiment<I> {
         t_end: f64,
         times: &[f64],
     ) -> Result<Vec<SensitivitySample>, SensitivityError> {
-        let fills = FillTrajectory::new(schedule, fills0, t_end)?;
-        let (_, hist) = propagate::advance(self, &self.start(y0, fills0)?, &fills, Some(times))?;
+        let cp = self.start(y0, fills0)?;
+        let fills = FillTrajectory::new(schedule, cp.fills, t_end)?;
+        let (_, hist) = propagate::advance(self, &cp, &fills, Some(times))?;
         Ok(hist)
     }
 }

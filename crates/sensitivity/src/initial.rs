@@ -5,14 +5,16 @@
 //!   `S(0) = 0`.
 //! * [`InitialState::Trim`]: the glider starts in the steady glide that its known fills hold
 //!   for the current parameters (`glider_model::trim`): theta, v1, v3 at t = 0 follow the
-//!   coefficients, `S(0)` is their implicit-function derivative.
+//!   coefficients, `S(0)` is their implicit-function derivative. When the glide angle and
+//!   speed are known instead of the fills, the fills follow the coefficients too, and their
+//!   derivative enters the dynamics until each engine reaches a command.
 //! * [`InitialState::Estimate`]: `Omega2, v1, v3, theta` at t = 0 are extra unknowns
 //!   (`omega2_0, v1_0, v3_0, theta_0`), each with a unit column of `S(0)`.
 //!
 //! When depth is an output, its offset `depth0 = z(0)` is an extra unknown unless it is given
 //! (a unit column on z: z enters no other equation).
 use crate::SensitivityError;
-use glider_model::trim::trim_at_fills;
+use glider_model::trim::{trim_at_fills, trim_at_glide};
 use glider_model::{Parameter, QuadraticHydro, TwinEngineGlider};
 use nalgebra::{DMatrix, SVector};
 
@@ -81,26 +83,54 @@ impl InitialUnknown {
     }
 }
 
-/// The state at t = 0 and `S(0)` (6 x (params + unknowns)): for [`InitialState::Trim`] the
-/// state's theta, Omega2, v1, v3 are replaced by the steady glide of `fills0` for `glider`'s
-/// parameters (x and z are kept from `y0`).
+/// The start of a propagation: state, fills and their sensitivities at t = 0.
+pub(crate) struct Start {
+    pub state: SVector<f64, 6>,
+    /// `S(0)` (6 x (params + unknowns)).
+    pub sens: DMatrix<f64>,
+    pub fills: (f64, f64),
+    /// `d fills(0) / dp` (2 x (params + unknowns)).
+    pub fill_sens: DMatrix<f64>,
+}
+
+/// The state at t = 0 and `S(0)`: for [`InitialState::Trim`] the state's theta, Omega2, v1,
+/// v3 are replaced by the steady glide of `fills0` for `glider`'s parameters (x and z are
+/// kept from `y0`), or, with `glide = Some((xi, speed))`, by the steady glide of that angle
+/// and speed, whose fills replace `fills0` and carry their own derivative.
 pub(crate) fn initial_sensitivity(
     mode: InitialState,
+    glide: Option<(f64, f64)>,
     glider: &TwinEngineGlider<f64, QuadraticHydro>,
     params: &[Parameter],
     unknowns: &[InitialUnknown],
     y0: &SVector<f64, 6>,
     fills0: (f64, f64),
-) -> Result<(SVector<f64, 6>, DMatrix<f64>), SensitivityError> {
+) -> Result<Start, SensitivityError> {
     let (p, q) = (params.len(), unknowns.len());
     let mut s0 = DMatrix::zeros(6, p + q);
+    let mut fill_sens = DMatrix::zeros(2, p + q);
     let mut y = *y0;
+    let mut fills = fills0;
     if mode == InitialState::Trim {
-        let trim = trim_at_fills(glider, fills0, params)?;
+        let (state, d_state) = match glide {
+            None => {
+                let trim = trim_at_fills(glider, fills0, params)?;
+                (trim.state, trim.d_state)
+            }
+            Some((xi, speed)) => {
+                let trim = trim_at_glide(glider, xi, speed, params)?;
+                fills = trim.fills;
+                for (j, d) in trim.d_fills.iter().enumerate() {
+                    fill_sens[(0, j)] = d[0];
+                    fill_sens[(1, j)] = d[1];
+                }
+                (trim.state, trim.d_state)
+            }
+        };
         for i in 2..6 {
-            y[i] = trim.state[i];
+            y[i] = state[i];
         }
-        for (j, d) in trim.d_state.iter().enumerate() {
+        for (j, d) in d_state.iter().enumerate() {
             for i in 0..6 {
                 s0[(i, j)] = d[i];
             }
@@ -109,5 +139,5 @@ pub(crate) fn initial_sensitivity(
     for (k, u) in unknowns.iter().enumerate() {
         s0[(u.state_index(), p + k)] = 1.0;
     }
-    Ok((y, s0))
+    Ok(Start { state: y, sens: s0, fills, fill_sens })
 }

@@ -23,6 +23,11 @@ pub trait BaseFills<B> {
     fn kinks(&self) -> Vec<f64>;
     /// End of the run (s).
     fn end(&self) -> f64;
+    /// Per engine, the time from which its fill no longer depends on the fill at the start
+    /// (it has reached a command): see [`FillTrajectory::initial_memory`]. Infinite by default.
+    fn initial_memory(&self) -> [f64; 2] {
+        [f64::INFINITY; 2]
+    }
 }
 
 impl BaseFills<f64> for FillTrajectory {
@@ -35,22 +40,49 @@ impl BaseFills<f64> for FillTrajectory {
     fn end(&self) -> f64 {
         FillTrajectory::end(self)
     }
+    fn initial_memory(&self) -> [f64; 2] {
+        FillTrajectory::initial_memory(self)
+    }
 }
 
-/// Base fills lifted to parameter duals (no parameter derivative).
-struct Lift<'a, F>(&'a F);
+/// Base fills lifted to parameter duals: their parameter derivative is the one of the start's
+/// fills (`d_start`, 2 x N row-major: zero unless the start's fills follow the parameters)
+/// until each engine reaches a command, zero from then on.
+struct Lift<'a, F, B> {
+    fills: &'a F,
+    d_start: &'a [B],
+    /// The columns of `d_start` (at most N).
+    p: usize,
+    memory: [f64; 2],
+}
 
-impl<B: Scalar, const N: usize, F: BaseFills<B>> FillSource<DualVec<B, Const<N>>> for Lift<'_, F>
+impl<B: Scalar, const N: usize, F: BaseFills<B>> FillSource<DualVec<B, Const<N>>> for Lift<'_, F, B>
 where
     DualVec<B, Const<N>>: Scalar,
 {
     #[inline]
     fn fills_at(&self, t: f64) -> (DualVec<B, Const<N>>, DualVec<B, Const<N>>) {
-        let (a, b) = self.0.fills_at(t);
-        (DualVec::new(a, Derivative::none()), DualVec::new(b, Derivative::none()))
+        let (a, b) = self.fills.fills_at(t);
+        let part = |e: usize| {
+            if self.d_start.is_empty() || t >= self.memory[e] {
+                Derivative::none()
+            } else {
+                Derivative::some(SVector::from_fn(
+                    |j, _| if j < self.p { self.d_start[e * self.p + j] } else { B::from(0.0) },
+                ))
+            }
+        };
+        (DualVec::new(a, part(0)), DualVec::new(b, part(1)))
     }
     fn kinks(&self) -> Vec<f64> {
-        self.0.kinks()
+        let mut k = self.fills.kinks();
+        // The derivative of a fill drops to zero at its engine's arrival.
+        if !self.d_start.is_empty() {
+            k.extend(self.memory.iter().filter(|m| m.is_finite()));
+            k.sort_by(f64::total_cmp);
+            k.dedup();
+        }
+        k
     }
 }
 
@@ -62,6 +94,8 @@ pub(crate) struct Run<B> {
     pub state: [B; 6],
     /// Final state sensitivities (6 x P, row-major).
     pub sens: Vec<B>,
+    /// Final fill sensitivities (2 x P, row-major; empty when the fills follow no parameter).
+    pub fill_sens: Vec<B>,
     pub samples: usize,
     pub max_abs_alpha: f64,
     pub depth_range: (f64, f64),
@@ -112,12 +146,14 @@ fn observation_times<I: Integrator>(
     Ok(obs.into_iter().unzip())
 }
 
-/// Propagates from `(t0, state, sens)` along `fills` to `fills.end()`.
+/// Propagates from `(t0, state, sens)` along `fills` to `fills.end()`; `fill_sens` (2 x P,
+/// row-major, or empty) is the fills' parameter derivative at `t0`.
 pub(crate) fn run<B, F, I: Integrator>(
     exp: &Experiment<I>,
     t0: f64,
     state: &[B; 6],
     sens: &[B],
+    fill_sens: &[B],
     start_alpha: f64,
     start_depth: (f64, f64),
     fills: &F,
@@ -135,7 +171,7 @@ where
     DualVec<B, Const<8>>: Scalar,
     DualVec<B, Const<14>>: Scalar,
 {
-    let a = (t0, state, sens, start_alpha, start_depth, fills, history);
+    let a = (t0, state, sens, fill_sens, start_alpha, start_depth, fills, history);
     // The flat state holds 6 values and 6 N derivative parts: D = 6 (N + 1).
     match exp.columns() {
         1 => run_n::<B, 1, 12, F, I>(exp, a),
@@ -149,7 +185,7 @@ where
     }
 }
 
-type RunArgs<'a, B, F> = (f64, &'a [B; 6], &'a [B], f64, (f64, f64), &'a F, Option<&'a [f64]>);
+type RunArgs<'a, B, F> = (f64, &'a [B; 6], &'a [B], &'a [B], f64, (f64, f64), &'a F, Option<&'a [f64]>);
 
 fn run_n<B, const N: usize, const D: usize, F, I: Integrator>(
     exp: &Experiment<I>,
@@ -160,7 +196,10 @@ where
     F: BaseFills<B>,
     DualVec<B, Const<N>>: Scalar,
 {
-    let (t0, state, sens, start_alpha, start_depth, fills, history) = args;
+    let (t0, state, sens, fill_sens, start_alpha, start_depth, fills, history) = args;
+    // The fills follow the parameters only where a start's fills did.
+    let fill_sens = if fill_sens.iter().any(|d| d.value() != 0.0) { fill_sens } else { &[] };
+    let memory = fills.initial_memory();
     let params = exp.params();
     let p = exp.columns();
     let zero = B::from(0.0);
@@ -188,7 +227,7 @@ where
     };
     let kinks = fills.kinks();
     let observe = |k: usize, t: f64, y: &SVector<B, D>| acc.observe::<N, D>(k, t, y);
-    let y1 = if exp.uses_closed_form() {
+    let y1 = if exp.uses_closed_form() && fill_sens.is_empty() {
         let (vehicle, hydro) = (exp.vehicle.cast::<B>(), exp.hydro.cast::<B>());
         let sys =
             Tangent::<_, _, N> { glider: TwinEngineGlider { vehicle, engines: exp.engines, hydro }, params, fills };
@@ -202,7 +241,7 @@ where
             *slot = DualVec::new(slot.re, Derivative::derivative_generic(Const::<N>, nalgebra::U1, j));
         }
         let glider = TwinEngineGlider { vehicle, engines: exp.engines, hydro };
-        let lifted = Lift(fills);
+        let lifted = Lift { fills, d_start: fill_sens, p, memory };
         let sys = Dual::<_, N>(glider.system(&lifted));
         exp.integrator().integrate(&sys, t0, &y0, t_end, &kinks, &times, observe)?.0
     };
@@ -213,10 +252,20 @@ where
         }
     }
     let sens1 = (0..6).flat_map(|i| (1..=p).map(move |j| y1[i * (N + 1) + j])).collect();
+    let zero = B::from(0.0);
+    let fill_sens1 = if fill_sens.is_empty() {
+        Vec::new()
+    } else {
+        (0..2)
+            .flat_map(|e| (0..p).map(move |j| (e, j)))
+            .map(|(e, j)| if t_end < memory[e] { fill_sens[e * p + j] } else { zero })
+            .collect()
+    };
     Ok(Run {
         info,
         state: std::array::from_fn(|i| y1[i * (N + 1)]),
         sens: sens1,
+        fill_sens: fill_sens1,
         samples,
         max_abs_alpha: max_alpha,
         depth_range: depth,
@@ -365,12 +414,18 @@ pub(crate) fn advance<I: Integrator>(
 ) -> Result<(Checkpoint, Vec<SensitivitySample>), SensitivityError> {
     let p = exp.columns();
     let sens: Vec<f64> = (0..6).flat_map(|i| (0..p).map(move |j| (i, j))).map(|(i, j)| cp.sens[(i, j)]).collect();
-    let r = run(exp, cp.t, &cp.state, &sens, cp.max_abs_alpha, cp.depth_range, fills, history)?;
+    let fill_sens: Vec<f64> = (0..2).flat_map(|e| (0..p).map(move |j| cp.fill_sens[(e, j)])).collect();
+    let r = run(exp, cp.t, &cp.state, &sens, &fill_sens, cp.max_abs_alpha, cp.depth_range, fills, history)?;
     let next = Checkpoint {
         t: fills.end(),
         state: r.state,
         sens: DMatrix::from_row_slice(6, p, &r.sens),
         fills: fills.fills(fills.end()),
+        fill_sens: if r.fill_sens.is_empty() {
+            DMatrix::zeros(2, p)
+        } else {
+            DMatrix::from_row_slice(2, p, &r.fill_sens)
+        },
         info: &cp.info + DMatrix::from_row_slice(p, p, &r.info),
         samples: cp.samples + r.samples,
         max_abs_alpha: r.max_abs_alpha,
@@ -410,7 +465,8 @@ pub fn information_directional<F: BaseFills<Dual64>, I: Integrator>(
     let cp = exp.start(y0, (fore.re, aft.re))?;
     let state: [Dual64; 6] = std::array::from_fn(|i| Dual64::from(cp.state[i]));
     let sens: Vec<Dual64> = (0..6 * p).map(|k| Dual64::from(cp.sens[(k / p, k % p)])).collect();
-    let r = run(exp, 0.0, &state, &sens, cp.max_abs_alpha, cp.depth_range, fills, None)?;
+    let fill_sens: Vec<Dual64> = (0..2 * p).map(|k| Dual64::from(cp.fill_sens[(k / p, k % p)])).collect();
+    let r = run(exp, 0.0, &state, &sens, &fill_sens, cp.max_abs_alpha, cp.depth_range, fills, None)?;
     Ok(DirectionalInfo {
         info: DMatrix::from_fn(p, p, |a, b| r.info[a * p + b].re),
         d_info: DMatrix::from_fn(p, p, |a, b| r.info[a * p + b].eps),

@@ -1,10 +1,12 @@
 //! Sensitivities of every built-in output (omega2, v1, v3, theta, depth, speed, alpha, w) from
 //! the three kinds of start (known, trim, estimate, with the depth offset estimated) equal
-//! central finite differences of independent f64 runs, by both propagations.
+//! central finite differences of independent f64 runs, by both propagations. The trim start
+//! is known either by its fills or by its glide angle and speed (the fills then follow the
+//! coefficients: their derivative enters until each engine reaches its command).
 use ballast_actuator::{FillTrajectory, Schedule, Stage, TwinEngines};
 use glider_model::integrate::{Dopri5, Integrator};
 use glider_model::steady::{steady_glide, twin_fills};
-use glider_model::trim::trim_at_fills;
+use glider_model::trim::{trim_at_fills, trim_at_glide};
 use glider_model::{GlideSpec, Output, OutputSet, Parameter, QuadraticHydro, TwinEngineGlider, Vehicle};
 use nalgebra::SVector;
 use proptest::prelude::*;
@@ -31,7 +33,7 @@ fn outputs(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(8))]
+    #![proptest_config(ProptestConfig::with_cases(16))]
 
     /// Tolerance 5e-6 of each column's largest |S| over the run, as for the state
     /// sensitivities (crate test `exact`): relative FD step 1e-4 of max(|p|, 1) (1e-5 for the
@@ -46,7 +48,11 @@ proptest! {
         depth0 in 0.0f64..200.0,
         mode in prop::sample::select(vec![InitialState::Known, InitialState::Trim, InitialState::Estimate]),
         dual in any::<bool>(),
+        glide in any::<bool>(),
     ) {
+        // A trim start known by its glide angle and speed: the fills follow the coefficients.
+        let glide = glide && mode == InitialState::Trim;
+        let xi = (-30f64).to_radians();
         let b = QuadraticHydro::report();
         let h = QuadraticHydro { k_l: b.k_l * scale[0], k_d0: b.k_d0 * scale[1], k_d: b.k_d * scale[2], k_m: b.k_m * scale[3], ..b };
         let engines = TwinEngines::new(0.5, -0.5, 1.0).unwrap();
@@ -75,20 +81,26 @@ proptest! {
             .with_sensors(sensors).unwrap()
             .with_initial_state(mode).unwrap()
             .with_method(method)
+            .with_trim_glide(glide.then_some((xi, 0.4))).unwrap()
             .with_integrator(Dopri5::new(1e-10, 1e-12).unwrap());
         let names = exp.names();
         let times: Vec<f64> = (1..=(t_end as usize)).map(|k| k as f64).collect();
         let hist = exp.history(&sched, &y0, f0, t_end, &times).unwrap();
         let fills = FillTrajectory::new(&sched, f0, t_end).unwrap();
-        // The perturbed start of each column.
+        // The perturbed start of each column, and its fills.
         let start = |hh: &QuadraticHydro, y: &SVector<f64, 6>| {
             if mode == InitialState::Trim {
                 let g = TwinEngineGlider { vehicle: v, engines, hydro: *hh };
                 let mut y = *y;
-                let trim = trim_at_fills(&g, f0, &[]).unwrap().state;
+                let (trim, f) = if glide {
+                    let t = trim_at_glide(&g, xi, 0.4, &[]).unwrap();
+                    (t.state, t.fills)
+                } else {
+                    (trim_at_fills(&g, f0, &[]).unwrap().state, f0)
+                };
                 for i in 2..6 { y[i] = trim[i]; }
-                y
-            } else { *y }
+                (y, FillTrajectory::new(&sched, f, t_end).unwrap())
+            } else { (*y, fills.clone()) }
         };
         for (j, name) in names.iter().enumerate() {
             let ((yp, ym), step) = if let Ok(p) = name.parse::<Parameter>() {
@@ -96,7 +108,10 @@ proptest! {
                 let (mut vp, mut hp, mut vm, mut hm) = (v, h, v, h);
                 *p.slot(&mut vp, &mut hp) += step;
                 *p.slot(&mut vm, &mut hm) -= step;
-                let run = |hh: &QuadraticHydro| outputs(hh, &engines, &fills, &start(hh, &y0), &times);
+                let run = |hh: &QuadraticHydro| {
+                    let (y, f) = start(hh, &y0);
+                    outputs(hh, &engines, &f, &y, &times)
+                };
                 ((run(&hp), run(&hm)), step)
             } else {
                 let i = match name.as_str() {
