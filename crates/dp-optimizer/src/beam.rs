@@ -94,7 +94,9 @@ impl DesignResult {
 pub struct Observation {
     /// The sampled outputs and their noise; `None`: `omega2, v1, v3` with `experiment.noise`.
     pub sensors: Option<Sensors>,
-    /// How the state at t = 0 is defined (the fills at t = 0 are the design's trim fills).
+    /// How the state at t = 0 is defined (the fills at t = 0 are the design's trim fills; a
+    /// trim start is known by the configuration's glide angle and speed, and the fills that
+    /// hold it follow the coefficients).
     pub initial: InitialState,
     /// The depth at t = 0 (m) when it is known; otherwise it is 0 and, when depth is an
     /// output, its offset `depth0` is estimated.
@@ -157,7 +159,11 @@ impl Setup {
         if let Some(sensors) = &obs.sensors {
             base = base.with_sensors(sensors.clone())?;
         }
-        let base = base.with_initial_state(obs.initial)?;
+        // A trim start of the design is known by its glide angle and speed (those of the
+        // configuration): the fills that hold it follow the coefficients, as in `glider fisher
+        // --initial-state trim` without --initial-fills.
+        let glide_known = (obs.initial == InitialState::Trim).then_some((xi, e.speed));
+        let base = base.with_initial_state(obs.initial)?.with_trim_glide(glide_known)?;
         let search = base.clone().with_integrator(Dop853::new(cfg.search.search_rtol, cfg.search.search_rtol * 0.1)?);
         let exact = base.with_integrator(Dop853::new(cfg.search.final_rtol, cfg.search.final_rtol * 0.1)?);
         let criterion = criterion_by_name(&cfg.search.criterion)?;

@@ -25,6 +25,8 @@ pub struct DesignFills<B> {
     /// Per stage: start time, fills at the start, commands, rate.
     stages: Vec<(B, [B; 2], [B; 2], B)>,
     end: B,
+    /// Per engine, the first time it reaches a command (infinite: never).
+    memory: [f64; 2],
 }
 
 impl<B: glider_model::Scalar> DesignFills<B> {
@@ -34,14 +36,21 @@ impl<B: glider_model::Scalar> DesignFills<B> {
         let mut t = B::from(0.0);
         let mut fill = [B::from(trim.0), B::from(trim.1)];
         let mut stages = Vec::with_capacity(vars.len());
+        let mut memory = [f64::INFINITY; 2];
         for (&(dur, amp, rate), &(df, da)) in vars.iter().zip(dirs) {
             let cmd = [B::from(trim.0) + amp * df.sign(), B::from(trim.1) + amp * da.sign()];
             stages.push((t, fill, cmd, rate));
+            for (e, m) in memory.iter_mut().enumerate() {
+                let ta = t.value() + (cmd[e] - fill[e]).value().abs() / rate.value();
+                if m.is_infinite() && ta <= (t + dur).value() {
+                    *m = ta;
+                }
+            }
             let end = t + dur;
             fill = [Self::ramp(fill[0], cmd[0], rate, dur), Self::ramp(fill[1], cmd[1], rate, dur)];
             t = end;
         }
-        Self { stages, end: t }
+        Self { stages, end: t, memory }
     }
 
     /// The fill after `dt` from `f` toward `c` at rate `r`.
@@ -84,6 +93,9 @@ impl<B: glider_model::Scalar> BaseFills<B> for DesignFills<B> {
     }
     fn end(&self) -> f64 {
         self.end.value()
+    }
+    fn initial_memory(&self) -> [f64; 2] {
+        self.memory
     }
 }
 

@@ -14,7 +14,8 @@ pub enum InitialArg {
     Known,
     /// The glider starts in a steady glide: its fills are known (--initial-fills or the fill
     /// columns of a t = 0 row) and its attitude and speed are the steady glide of those fills
-    /// for the current coefficients, with their exact derivative.
+    /// for the current coefficients, with their exact derivative; without known fills the
+    /// glide of --glide-angle-deg/--speed is known and its fills follow the coefficients too.
     Trim,
     /// Omega2, v1, v3 and theta at t = 0 are extra unknowns (omega2_0, v1_0, v3_0, theta_0).
     Estimate,

@@ -2,7 +2,8 @@
 //! `glider design --outputs theta,depth,speed` finds a design whose written schedule
 //! reproduces its cost in `glider fisher` with the same flags; `glider identify` recovers the
 //! coefficients and the depth offset from a log without a t = 0 row, starting from a wrong
-//! guess, and writes the fitted vehicle file; equation error refuses other outputs.
+//! guess, with the initial fills known or only the initial glide, and writes the fitted
+//! vehicle file; equation error refuses other outputs.
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -149,6 +150,20 @@ fn identify_from_pitch_depth_and_speed_without_a_start_row() {
     let k_l: f64 =
         written.lines().find(|l| l.starts_with("k_l ")).unwrap().split('=').nth(1).unwrap().trim().parse().unwrap();
     assert!((k_l - 132.5).abs() < 1e-4, "{written}");
+    // Without the fills the start is the glide of --glide-angle-deg/--speed (-30 deg, 0.4 m/s
+    // by default, the truth's), its fills following the coefficients: the same estimates, and
+    // the initial fills reported are the true trim's.
+    let no_fills: Vec<&str> =
+        common.iter().copied().filter(|a| !a.starts_with("--initial-fills") && !a.starts_with("0.76")).collect();
+    let d = json(&glider(&no_fills));
+    assert_eq!(d["initial_state"], "trim");
+    let est: Vec<f64> = d["estimate"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    for (i, (e, t)) in est.iter().zip(truth).enumerate() {
+        assert!((e - t).abs() <= 1e-6 * t.abs().max(1.0), "glide-known trim {}: {e} vs {t}", names[i]);
+    }
+    let initial = &d["initial"];
+    assert!((initial["fore_fill"].as_f64().unwrap() - 0.7600278257207909).abs() < 1e-7, "{d}");
+    assert!((initial["aft_fill"].as_f64().unwrap() - 0.31076095432046946).abs() < 1e-7, "{d}");
     // Estimate mode: the initial state is estimated too, the coefficients come out the same.
     let mut args = common.to_vec();
     args.extend(["--initial-state", "estimate"]);

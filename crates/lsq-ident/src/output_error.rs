@@ -64,6 +64,11 @@ pub struct OutputError {
     /// starting point of the estimated initial unknowns; a trim start replaces its attitude
     /// and speed by the steady glide of `fills0` at every iterate).
     pub initial: InitialState,
+    /// For a trim start known by its glide-path angle (rad) and speed (m/s) instead of its
+    /// fills: the fills at t = 0 (the problem's `fills0` is then only a placeholder) follow
+    /// the coefficients at every iterate, with their derivative
+    /// (`sensitivity::Experiment::with_trim_glide`).
+    pub trim_glide: Option<(f64, f64)>,
     /// Whether the depth at t = 0 (`y0`'s z) is known; otherwise, when depth is an output,
     /// `depth0` is estimated per experiment.
     pub depth0_known: bool,
@@ -92,6 +97,7 @@ impl Default for OutputError {
             noise: NoiseWeighting::Estimated,
             lags: LagWindow::Auto,
             initial: InitialState::Known,
+            trim_glide: None,
             depth0_known: false,
         }
     }
@@ -303,6 +309,7 @@ impl OutputError {
             .with_parameters(&self.parameters)?
             .with_sensors(sensors)?
             .with_initial_state(self.initial)?
+            .with_trim_glide(self.trim_glide)?
             .with_depth0_known(self.depth0_known)
             .with_sample_interval(2.0 * problem.t_end)?
             .with_integrator(*integrator))

@@ -61,13 +61,29 @@ fn guessed_problem() -> IdentProblem {
     IdentProblem { hydro: guess(), y0: g.twin_state(), ..p }
 }
 
-fn method(initial: InitialState) -> OutputError {
-    OutputError { initial, noise: NoiseWeighting::Estimated, ..OutputError::default() }
+/// How the start is defined: its mode and, for a trim start known by its glide angle and
+/// speed (the true -30 deg, 0.4 m/s) instead of its fills, that glide.
+#[derive(Debug, Clone, Copy)]
+struct Start(InitialState, Option<(f64, f64)>);
+
+const FILLS_KNOWN_TRIM: Start = Start(InitialState::Trim, None);
+
+fn glide_known_trim() -> Start {
+    Start(InitialState::Trim, Some(((-30f64).to_radians(), 0.4)))
 }
 
-fn monte_carlo(initial: InitialState, runs: usize) -> Vec<Identification> {
-    let (p, clean) = (guessed_problem(), clean());
-    let oe = method(initial);
+fn method(start: Start) -> OutputError {
+    OutputError { initial: start.0, trim_glide: start.1, noise: NoiseWeighting::Estimated, ..OutputError::default() }
+}
+
+fn monte_carlo(start: Start, runs: usize) -> Vec<Identification> {
+    let (mut p, clean) = (guessed_problem(), clean());
+    if start.1.is_some() {
+        // Known by the glide: the fills given are a placeholder (half full), replaced at
+        // every iterate by the fills of that glide for the current coefficients.
+        p.fills0 = (0.5, 0.5);
+    }
+    let oe = method(start);
     (0..runs)
         .into_par_iter()
         .map(|i| {
@@ -80,13 +96,15 @@ fn monte_carlo(initial: InitialState, runs: usize) -> Vec<Identification> {
 }
 
 /// The Cramer-Rao bounds at the truth for the same sensors and start.
-fn crb(initial: InitialState) -> Vec<f64> {
+fn crb(start: Start) -> Vec<f64> {
     let mut p = problem();
     p.y0[1] = DEPTH0;
     Experiment::new(p.vehicle, QuadraticHydro::report(), p.engines)
         .with_sensors(Sensors::new(outputs(), &SIGMA).unwrap())
         .unwrap()
-        .with_initial_state(initial)
+        .with_initial_state(start.0)
+        .unwrap()
+        .with_trim_glide(start.1)
         .unwrap()
         .with_integrator(Dop853::new(1e-10, 1e-12).unwrap())
         .information(&p.schedule, &p.y0, p.fills0, p.t_end)
@@ -115,12 +133,13 @@ fn stats(r: &[Identification], truth: &[f64]) -> Vec<Stats> {
         .collect()
 }
 
-fn check_efficient(initial: InitialState) {
-    let r = monte_carlo(initial, RUNS);
+fn check_efficient(start: Start) {
+    let initial = start;
+    let r = monte_carlo(start, RUNS);
     assert!(r.iter().all(|x| x.converged), "{initial:?}: every identification converges");
     let iterations = r.iter().map(|x| x.iterations).sum::<usize>() as f64 / r.len() as f64;
     eprintln!("{initial:?}: {} runs, {iterations:.1} iterations on average", r.len());
-    let crb = crb(initial);
+    let crb = crb(start);
     let mut truth = truth().to_vec();
     truth.push(DEPTH0);
     let s = stats(&r, &truth);
@@ -149,12 +168,19 @@ fn check_efficient(initial: InitialState) {
 
 #[test]
 fn trim_start_is_unbiased_and_efficient() {
-    check_efficient(InitialState::Trim);
+    check_efficient(FILLS_KNOWN_TRIM);
+}
+
+/// The start known only by its glide angle and speed (what a logger without fill columns
+/// gives): the fills follow the coefficients too.
+#[test]
+fn trim_start_known_by_its_glide_is_unbiased_and_efficient() {
+    check_efficient(glide_known_trim());
 }
 
 #[test]
 fn estimated_start_is_unbiased_and_efficient() {
-    check_efficient(InitialState::Estimate);
+    check_efficient(Start(InitialState::Estimate, None));
 }
 
 /// Why `trim` exists: the fixed start computed from the guessed coefficients puts every
@@ -164,8 +190,8 @@ fn estimated_start_is_unbiased_and_efficient() {
 /// probability below 1e-20).
 #[test]
 fn fixed_start_from_the_guess_is_biased() {
-    let r = monte_carlo(InitialState::Known, 100);
-    let crb = crb(InitialState::Known);
+    let r = monte_carlo(Start(InitialState::Known, None), 100);
+    let crb = crb(Start(InitialState::Known, None));
     let mut truth = truth().to_vec();
     truth.push(DEPTH0);
     let s = stats(&r, &truth);

@@ -180,14 +180,14 @@ impl<I: Integrator> Experiment<I> {
     /// are replaced, and their derivative is carried along each engine's ramp until it
     /// reaches a command. `None` (the default): the fills are known.
     pub fn with_trim_glide(mut self, glide: Option<(f64, f64)>) -> Result<Self, SensitivityError> {
-        if let Some((xi, speed)) = glide {
-            if !(xi.is_finite() && xi.abs() < std::f64::consts::FRAC_PI_2 && speed.is_finite() && speed > 0.0) {
-                return Err(SensitivityError::Invalid {
-                    field: "trim glide",
-                    value: format!("{} deg, {speed} m/s", xi.to_degrees()),
-                    reason: "needs a glide-path angle in (-90, 90) deg and a positive speed".into(),
-                });
-            }
+        if let Some((xi, speed)) = glide
+            && !(xi.is_finite() && xi.abs() < std::f64::consts::FRAC_PI_2 && speed.is_finite() && speed > 0.0)
+        {
+            return Err(SensitivityError::Invalid {
+                field: "trim glide",
+                value: format!("{} deg, {speed} m/s", xi.to_degrees()),
+                reason: "needs a glide-path angle in (-90, 90) deg and a positive speed".into(),
+            });
         }
         self.trim_glide = glide;
         Ok(self)

@@ -39,8 +39,10 @@ pub struct Args {
     #[command(flatten)]
     observe: ObserveArgs,
     /// How the state at t = 0 is defined: known (the steady glide of --glide-angle-deg/--speed
-    /// or of --initial-fills, independent of the parameters), trim (the steady glide of those
-    /// fills for the current parameters) or estimate (Omega2, v1, v3, theta at t = 0 unknown).
+    /// or of --initial-fills, independent of the parameters), trim (the steady glide of
+    /// --initial-fills for the current parameters or, without --initial-fills, the steady
+    /// glide of --glide-angle-deg/--speed, whose fills then follow the parameters) or
+    /// estimate (Omega2, v1, v3, theta at t = 0 unknown).
     #[arg(long, value_enum, default_value_t = InitialArg::Known)]
     initial_state: InitialArg,
     /// Initial fore and aft fills (kg): the glider starts in their steady glide (instead of the
@@ -82,6 +84,10 @@ pub fn run(a: Args) -> Result<()> {
         .with_parameters(&params)?
         .with_sensors(sensors.clone())?
         .with_initial_state(a.initial_state.into())?
+        .with_trim_glide(
+            (a.initial_state == InitialArg::Trim && a.initial_fills.is_none())
+                .then(|| (a.initial.glide_angle_deg.to_radians(), a.initial.speed)),
+        )?
         .with_depth0_known(a.observe.initial_depth.is_some())
         .with_sample_interval(a.sample_interval)?
         .with_integrator(Dop853::new(a.rtol, a.atol)?);

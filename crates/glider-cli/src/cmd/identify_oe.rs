@@ -6,7 +6,7 @@ use crate::cmd::identify::{Args, Fit, StartArg, duration, equation_error_method,
 use crate::observe::parse_parameters;
 use anyhow::{Context, Result, bail};
 use ballast_actuator::Schedule;
-use glider_model::trim::trim_at_fills;
+use glider_model::trim::{trim_at_fills, trim_at_glide};
 use glider_model::{Output, OutputSet, TwinEngineGlider, VehicleFile};
 use lsq_ident::{IdentProblem, LagWindow, LeastSquares, NoiseWeighting, ObservedData, OutputError};
 use sensitivity::InitialState;
@@ -28,15 +28,17 @@ pub(crate) fn run<S: LeastSquares>(a: &Args, file: &VehicleFile, outputs: &Outpu
     };
     let datas: Vec<ObservedData> =
         a.data.iter().map(|d| ObservedData::from_csv_path(d, outputs)).collect::<Result<_, _>>()?;
-    // Known when every file carries the whole state at t = 0, trim when the fills are known;
-    // with neither, known from the steady glide of --glide-angle-deg/--speed, with a warning.
+    // Known when every file carries the whole state at t = 0, trim otherwise: of the fills
+    // when they are known, else of the glide of --glide-angle-deg/--speed (its fills then
+    // follow the coefficients).
     let fills_known = flag_fills.is_some() || datas.iter().all(|d| d.initial.is_some_and(|i| i.fills.is_some()));
     let mode: InitialState = match a.initial_state {
         Some(m) => m.into(),
         None if datas.iter().all(|d| d.initial.is_some_and(|i| i.full_state().is_some())) => InitialState::Known,
-        None if fills_known => InitialState::Trim,
-        None => InitialState::Known,
+        None => InitialState::Trim,
     };
+    let glide = (a.initial.glide_angle_deg.to_radians(), a.initial.speed);
+    let trim_glide = (mode == InitialState::Trim && !fills_known).then_some(glide);
     let depth_flag = a.observe.depth()?;
     let depth_is_output = outputs.contains(Output::Depth);
     let depth0_known = depth_flag.is_some() || datas.iter().all(|d| d.initial.is_some_and(|i| i.depth.is_some()));
@@ -75,12 +77,26 @@ pub(crate) fn run<S: LeastSquares>(a: &Args, file: &VehicleFile, outputs: &Outpu
                     if row_fills.is_some() { "fills of the data row at t = 0" } else { "fills of --initial-fills" };
                 (y, f, source)
             }
+            (InitialState::Trim, None) => {
+                // Known by its glide: the fills and the attitude follow the coefficients; the
+                // guess's glide is only the starting point.
+                let t = trim_at_glide(&guess, glide.0, glide.1, &[])
+                    .with_context(|| format!("initial state of {shown}: --glide-angle-deg/--speed"))?;
+                let mut y = t.state;
+                if let Some(th) = row.and_then(|r| r.theta).or(a.initial_theta_deg.map(f64::to_radians)) {
+                    bail!(
+                        "--initial-state trim: {shown} gives theta = {th} rad at t = 0 but no fills: a trim start known by \
+                         --glide-angle-deg/--speed has the pitch of that glide; give the fills (--initial-fills or a \
+                         t = 0 row) or use --initial-state estimate"
+                    );
+                }
+                y[1] = 0.0;
+                (y, t.fills, "steady glide of --glide-angle-deg/--speed for the current coefficients")
+            }
             (_, None) => bail!(
-                "--initial-state {}: the initial fills of {shown} are needed (--initial-fills F,A or fore_fill, aft_fill \
-                 columns in a t = 0 row): a start known only by --glide-angle-deg/--speed, whose fills would follow \
-                 the coefficients, is not supported (or use --initial-state known, biased when the coefficients are a \
-                 guess)",
-                mode.name()
+                "--initial-state estimate: the initial fills of {shown} are needed (--initial-fills F,A or fore_fill, \
+                 aft_fill columns in a t = 0 row), or use --initial-state trim (the steady glide of \
+                 --glide-angle-deg/--speed, its fills following the coefficients)"
             ),
         };
         let mut y0 = y0;
@@ -94,8 +110,10 @@ pub(crate) fn run<S: LeastSquares>(a: &Args, file: &VehicleFile, outputs: &Outpu
             .with_context(|| format!("identification problem of {shown}"))?;
         // Samples after the end are named as such before the fills are compared.
         data.check_span(t_end).with_context(|| format!("--duration {t_end}"))?;
-        let fills = problem.fills()?;
-        data.check_fills(|t| fills.fills(t), 1e-6, &format!("--schedule {}", sched_path.display()))?;
+        if trim_glide.is_none() {
+            let fills = problem.fills()?;
+            data.check_fills(|t| fills.fills(t), 1e-6, &format!("--schedule {}", sched_path.display()))?;
+        }
         sources.push(source);
         experiments.push((problem, data));
     }
@@ -112,6 +130,7 @@ pub(crate) fn run<S: LeastSquares>(a: &Args, file: &VehicleFile, outputs: &Outpu
         noise: noise.clone(),
         lags,
         initial: mode,
+        trim_glide,
         depth0_known,
         ..OutputError::default()
     };
@@ -136,10 +155,24 @@ pub(crate) fn run<S: LeastSquares>(a: &Args, file: &VehicleFile, outputs: &Outpu
     }
     let at = TwinEngineGlider { vehicle, engines, hydro };
     let several = experiments.len() > 1;
-    for (e, ((p, _), source)) in experiments.iter().zip(&sources).enumerate() {
+    for (e, ((p, data), source)) in experiments.iter().zip(&sources).enumerate() {
         let mut y = p.y0;
+        let mut fills0 = p.fills0;
         if mode == InitialState::Trim {
-            let t = trim_at_fills(&at, p.fills0, &[]).context("trim at the estimate")?.state;
+            let t = match trim_glide {
+                None => trim_at_fills(&at, p.fills0, &[]).context("trim at the estimate")?.state,
+                Some((xi, speed)) => {
+                    let t = trim_at_glide(&at, xi, speed, &[]).context("trim at the estimate")?;
+                    fills0 = t.fills;
+                    // The data's fill columns, if any, against the fills of the estimate.
+                    let fills = ballast_actuator::FillTrajectory::new(&p.schedule, fills0, p.t_end)?;
+                    if let Err(e) = data.check_fills(|t| fills.fills(t), 1e-3, "the fills of the glide at the estimate")
+                    {
+                        eprintln!("warning: {e}");
+                    }
+                    t.state
+                }
+            };
             for i in 2..6 {
                 y[i] = t[i];
             }
@@ -150,7 +183,7 @@ pub(crate) fn run<S: LeastSquares>(a: &Args, file: &VehicleFile, outputs: &Outpu
                 y[i] = v;
             }
         }
-        initial.push(initial_json(source, &y, p.fills0));
+        initial.push(initial_json(source, &y, fills0));
     }
     let sigma = match &noise {
         NoiseWeighting::Sigma(s) => json!(s),
