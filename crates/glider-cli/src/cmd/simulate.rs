@@ -162,21 +162,6 @@ impl RowFormat {
     }
 }
 
-/// The whole CSV of `rows` in memory (the 6-DOF run, which keeps its samples for the figure)
-/// and the number of rows written.
-fn to_csv(a: &Args, header: &str, rows: impl Iterator<Item = Vec<f64>>) -> Result<(String, usize)> {
-    let mut format = RowFormat::new(a, header)?;
-    let mut s = format.header(header);
-    let (mut line, mut written) = (String::new(), 0);
-    for row in rows {
-        if format.line(&mut line, row) {
-            s.push_str(&line);
-            written += 1;
-        }
-    }
-    Ok((s, written))
-}
-
 /// The one-line note on stderr of a run written to a file.
 fn note_written(a: &Args, rows: usize, stats: &Stats, model: &str) {
     if let Some(out) = &a.out {
@@ -231,6 +216,60 @@ impl Destination {
     }
 }
 
+/// The CSV rows of a run, streamed to the temporary file of --out (or to stdout) as they are
+/// computed, so memory does not grow with the number of rows.
+struct RowWriter {
+    dest: Destination,
+    format: RowFormat,
+    failed: Option<std::io::Error>,
+    written: usize,
+    line: String,
+}
+
+impl RowWriter {
+    fn new(a: &Args, outputs: &mut Outputs, header: &str) -> Result<Self> {
+        let mut dest = if a.out.is_some() {
+            Destination::File(outputs.stream("--out")?)
+        } else if !a.json {
+            Destination::Stdout(std::io::BufWriter::with_capacity(1 << 16, std::io::stdout()))
+        } else {
+            Destination::Nowhere
+        };
+        let format = RowFormat::new(a, header)?;
+        let failed = dest.write(format.header(header).as_bytes()).err();
+        Ok(Self { dest, format, failed, written: 0, line: String::with_capacity(256) })
+    }
+
+    /// Writes one row (after the first write error, nothing more).
+    fn row(&mut self, row: Vec<f64>) {
+        if self.failed.is_none() && self.format.line(&mut self.line, row) {
+            self.written += 1;
+            self.failed = self.dest.write(self.line.as_bytes()).err();
+        }
+    }
+
+    /// Closes the stream (the file of --out waits in `outputs` for the commit) and returns the
+    /// rows written; a closed pipe on stdout ends the program quietly with exit 0.
+    fn finish(self, a: &Args, outputs: &mut Outputs) -> Result<usize> {
+        let failed = match self.dest {
+            Destination::File(f) if self.failed.is_none() => {
+                outputs.finish(f)?;
+                None
+            }
+            Destination::Stdout(mut o) => self.failed.or_else(|| o.flush().err()),
+            _ => self.failed,
+        };
+        if let Some(e) = failed {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+            let shown = a.out.as_ref().map_or("stdout".to_string(), |p| p.display().to_string());
+            return Err(e).with_context(|| format!("{shown}: cannot write"));
+        }
+        Ok(self.written)
+    }
+}
+
 /// Runs the command.
 pub fn run(a: Args) -> Result<()> {
     let mut outputs = Outputs::plan(&[("--out", a.out.as_ref()), ("--svg", a.svg.as_ref())])?;
@@ -263,45 +302,16 @@ pub fn run(a: Args) -> Result<()> {
     let glider = TwinEngineGlider { vehicle: file.vehicle, engines, hydro: file.hydrodynamics };
     let grid = output_grid(a.duration, a.output_interval).context("--duration and --output-interval")?;
     let y0 = glide.twin_state();
-    // The rows are streamed to the temporary file of --out (or to stdout) as they are computed,
-    // so memory does not grow with the number of rows.
-    let mut dest = if a.out.is_some() {
-        Destination::File(outputs.stream("--out")?)
-    } else if !a.json {
-        Destination::Stdout(std::io::BufWriter::with_capacity(1 << 16, std::io::stdout()))
-    } else {
-        Destination::Nowhere
-    };
-    let mut format = RowFormat::new(&a, HEADER)?;
-    let mut failed: Option<std::io::Error> = dest.write(format.header(HEADER).as_bytes()).err();
+    let mut rows = RowWriter::new(&a, &mut outputs, HEADER)?;
     let mut summary = Summary::default();
-    let mut written = 0usize;
-    let mut line = String::with_capacity(256);
     let mut sink = |s: &Sample| {
         summary.add(s);
-        if failed.is_none() && format.line(&mut line, planar_row(s)) {
-            written += 1;
-            failed = dest.write(line.as_bytes()).err();
-        }
+        rows.row(planar_row(s));
     };
     let stats = with_integrator(&a, Planar { glider: &glider, fills: &fills, y0: &y0, grid: &grid, sink: &mut sink })?;
-    let failed = match dest {
-        Destination::File(f) if failed.is_none() => {
-            outputs.finish(f)?;
-            outputs.commit()?;
-            note_written(&a, written, &stats, "planar");
-            None
-        }
-        Destination::Stdout(mut o) => failed.or_else(|| o.flush().err()),
-        _ => failed,
-    };
-    if let Some(e) = failed {
-        if e.kind() == std::io::ErrorKind::BrokenPipe {
-            std::process::exit(0);
-        }
-        let shown = a.out.as_ref().map_or("stdout".to_string(), |p| p.display().to_string());
-        return Err(e).with_context(|| format!("{shown}: cannot write"));
-    }
+    let written = rows.finish(&a, &mut outputs)?;
+    outputs.commit()?;
+    note_written(&a, written, &stats, "planar");
     if let Some((top, _)) = summary.depth_range {
         warn_above_surface(top);
     }
@@ -390,14 +400,14 @@ impl IntegratorJob for Planar<'_> {
 
 /// `--model six-dof`: the same vehicle, schedule and initial glide in the 6-DOF model.
 mod six_dof {
-    use super::{Args, IntegratorJob, note_written, to_csv, with_integrator};
+    use super::{Args, IntegratorJob, RowWriter, note_written, with_integrator};
     use crate::common::{Outputs, print_json};
     use anyhow::{Context, Result};
     use ballast_actuator::{FillTrajectory, TwinEngines};
     use glider_model::VehicleFile;
     use glider_model::integrate::{Integrator, Stats};
     use glider_model::simulate::output_grid;
-    use glider_model::six_dof::trajectory::{HEADER_3D, Sample3d, run as simulate3d, spiral_svg};
+    use glider_model::six_dof::trajectory::{HEADER_3D, Sample3d, run_with as simulate3d, spiral_svg};
     use glider_model::six_dof::{QuadraticHydro3d, SixDofSection, TwinGlider3d, from_planar};
     use glider_model::steady::SteadyGlide;
     use serde_json::json;
@@ -422,27 +432,33 @@ mod six_dof {
         let glider = TwinGlider3d { vehicle, engines, hydro, rp2 };
         let grid = output_grid(a.duration, a.output_interval).context("--duration and --output-interval")?;
         let y0 = from_planar(&glide.twin_state(), heading.to_radians());
-        let (samples, stats) = with_integrator(a, Spatial { glider: &glider, fills, y0: &y0, grid: &grid })?;
-        super::warn_above_surface(samples.iter().map(|s| s.position[2]).fold(f64::INFINITY, f64::min));
-        let (csv, rows) = to_csv(a, HEADER_3D, samples.iter().map(|r| r.columns().to_vec()))?;
-        let svg =
-            a.svg.as_ref().map(|_| spiral_svg(&samples, &format!("6-DOF glide, rP2 = {rp2} m, {} s", a.duration)));
-        if a.out.is_some() {
-            outputs.put("--out", csv.into_bytes());
-        } else if !a.json {
-            crate::common::print_stdout(&csv)?;
-        }
-        if let Some(svg) = svg {
+        // Rows stream to the file as they are computed; the figure keeps at most
+        // FIGURE_POINTS evenly spaced samples (a path drawn finer than that shows nothing more).
+        let mut writer = RowWriter::new(a, &mut outputs, HEADER_3D)?;
+        let stride = if a.svg.is_some() { grid.len().div_ceil(FIGURE_POINTS).max(1) } else { usize::MAX };
+        let mut figure = Vec::new();
+        let mut summary = Summary::default();
+        let mut k = 0usize;
+        let mut sink = |s: &Sample3d| {
+            summary.add(s);
+            if k.is_multiple_of(stride) || k + 1 == grid.len() {
+                figure.push(*s);
+            }
+            k += 1;
+            writer.row(s.columns().to_vec());
+        };
+        let stats = with_integrator(a, Spatial { glider: &glider, fills, y0: &y0, grid: &grid, sink: &mut sink })?;
+        let rows = writer.finish(a, &mut outputs)?;
+        super::warn_above_surface(summary.min_depth);
+        if a.svg.is_some() {
+            let svg = spiral_svg(&figure, &format!("6-DOF glide, rP2 = {rp2} m, {} s", a.duration));
             outputs.put("--svg", svg.into_bytes());
         }
         outputs.commit()?;
         note_written(a, rows, &stats, "six-dof");
         if a.json {
-            let last = samples.last().context("no output samples")?;
-            let max_alpha = samples.iter().map(|s| s.alpha.abs()).fold(0.0, f64::max);
-            let max_depth = samples.iter().map(|s| s.position[2]).fold(f64::NEG_INFINITY, f64::max);
-            let min_depth = samples.iter().map(|s| s.position[2]).fold(f64::INFINITY, f64::min);
-            let max_roll = samples.iter().map(|s| s.euler.phi.abs()).fold(0.0, f64::max);
+            let last = summary.last.context("no output samples")?;
+            let Summary { max_alpha, min_depth, max_depth, max_roll, .. } = summary;
             let (p, e, o, v) = (last.position, last.euler, last.omega, last.v);
             print_json(&json!({
                 "model": "six-dof",
@@ -470,18 +486,48 @@ mod six_dof {
         Ok(())
     }
 
-    /// The 6-DOF run.
+    /// The most samples drawn in the --svg figure.
+    const FIGURE_POINTS: usize = 20_000;
+
+    /// What the JSON summary needs, gathered as the rows stream by.
+    struct Summary {
+        last: Option<Sample3d>,
+        max_alpha: f64,
+        min_depth: f64,
+        max_depth: f64,
+        max_roll: f64,
+    }
+
+    impl Default for Summary {
+        fn default() -> Self {
+            Self { last: None, max_alpha: 0.0, min_depth: f64::INFINITY, max_depth: f64::NEG_INFINITY, max_roll: 0.0 }
+        }
+    }
+
+    impl Summary {
+        fn add(&mut self, s: &Sample3d) {
+            self.last = Some(*s);
+            self.max_alpha = self.max_alpha.max(s.alpha.abs());
+            self.min_depth = self.min_depth.min(s.position[2]);
+            self.max_depth = self.max_depth.max(s.position[2]);
+            self.max_roll = self.max_roll.max(s.euler.phi.abs());
+        }
+    }
+
+    /// The 6-DOF run, handing each sample to `sink`.
     struct Spatial<'a> {
         glider: &'a TwinGlider3d<f64, QuadraticHydro3d>,
         fills: &'a FillTrajectory,
         y0: &'a nalgebra::SVector<f64, 12>,
         grid: &'a [f64],
+        sink: &'a mut dyn FnMut(&Sample3d),
     }
 
     impl IntegratorJob for Spatial<'_> {
-        type Out = (Vec<Sample3d>, Stats);
+        type Out = Stats;
         fn run<I: Integrator>(self, integ: &I) -> Result<Self::Out> {
-            Ok(simulate3d(self.glider, self.fills, self.y0, self.grid, integ)?)
+            let sink = self.sink;
+            Ok(simulate3d(self.glider, self.fills, self.y0, self.grid, integ, |s| sink(s))?)
         }
     }
 }

@@ -71,11 +71,25 @@ pub fn run<I: Integrator, H: HydrodynamicModel3d<f64>>(
     outputs: &[f64],
     integrator: &I,
 ) -> Result<(Vec<Sample3d>, Stats), ModelError> {
-    let sys = glider.system::<EulerZyx<f64>, _>(fills);
     let mut samples = Vec::with_capacity(outputs.len());
+    let stats = run_with(glider, fills, y0, outputs, integrator, |s| samples.push(*s))?;
+    Ok((samples, stats))
+}
+
+/// As [`run`], handing each sample to `sink` as it is computed instead of keeping them
+/// (memory independent of the number of samples).
+pub fn run_with<I: Integrator, H: HydrodynamicModel3d<f64>>(
+    glider: &TwinGlider3d<f64, H>,
+    fills: &FillTrajectory,
+    y0: &SVector<f64, NS_EULER>,
+    outputs: &[f64],
+    integrator: &I,
+    mut sink: impl FnMut(&Sample3d),
+) -> Result<Stats, ModelError> {
+    let sys = glider.system::<EulerZyx<f64>, _>(fills);
     let (_, stats) = integrator.integrate(&sys, 0.0, y0, fills.end(), &fills.breakpoints(), outputs, |_, t, y| {
         let v = [y[9], y[10], y[11]];
-        samples.push(Sample3d {
+        sink(&Sample3d {
             t,
             position: [y[0], y[1], y[2]],
             euler: EulerZyx { phi: y[3], theta: y[4], psi: y[5] },
@@ -86,7 +100,7 @@ pub fn run<I: Integrator, H: HydrodynamicModel3d<f64>>(
             fills: fills.fills(t),
         })
     })?;
-    Ok((samples, stats))
+    Ok(stats)
 }
 
 /// Tick positions: about five round numbers covering `[lo, hi]`.
