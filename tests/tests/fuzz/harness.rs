@@ -80,7 +80,12 @@ fn number_spans(text: &[u8]) -> Vec<(usize, usize)> {
 
 /// One to four random edits of `seed`.
 pub fn mutate(rng: &mut ChaCha8Rng, seed: &str) -> String {
-    let mut b = seed.as_bytes().to_vec();
+    String::from_utf8_lossy(&mutate_bytes(rng, seed.as_bytes().to_vec())).into_owned()
+}
+
+/// One to four random edits of the bytes `b`: number substitutions (in text and in the ASCII
+/// parts of a binary file), byte changes, deletions, duplicated lines and truncation.
+pub fn mutate_bytes(rng: &mut ChaCha8Rng, mut b: Vec<u8>) -> Vec<u8> {
     for _ in 0..rng.random_range(1..=4) {
         let len = b.len();
         match rng.random_range(0..10) {
@@ -116,7 +121,7 @@ pub fn mutate(rng: &mut ChaCha8Rng, seed: &str) -> String {
             _ => {}
         }
     }
-    String::from_utf8_lossy(&b).into_owned()
+    b
 }
 
 /// The non-finite numbers printed in a `Debug` text (`NaN`, `inf`, `-inf` as whole tokens).
@@ -129,9 +134,16 @@ pub fn non_finite_tokens(debug: &str) -> Vec<&str> {
 
 /// Runs `run(input)` on its own thread; `Err` describes a panic or a hang.
 fn run_case(run: Run, input: String) -> Result<Result<String, String>, String> {
+    run_job(move || run(&input))
+}
+
+/// Runs `job` on its own thread; `Err` describes a panic or a hang (more than [`CASE_LIMIT`]).
+pub fn run_job(
+    job: impl FnOnce() -> Result<String, String> + Send + std::panic::UnwindSafe + 'static,
+) -> Result<Result<String, String>, String> {
     let (tx, rx) = mpsc::channel();
     std::thread::spawn(move || {
-        let out = std::panic::catch_unwind(|| run(&input));
+        let out = std::panic::catch_unwind(job);
         let _ = tx.send(out);
     });
     match rx.recv_timeout(CASE_LIMIT) {
@@ -150,9 +162,7 @@ fn run_case(run: Run, input: String) -> Result<Result<String, String>, String> {
 
 /// Fuzzes `target` for the configured time; panics with the input of the first failing case.
 pub fn fuzz(target: &Target) -> usize {
-    let seconds: f64 = std::env::var("FUZZ_SECONDS").ok().and_then(|s| s.parse().ok()).unwrap_or(DEFAULT_SECONDS);
-    let seed: u64 = std::env::var("FUZZ_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(20261216);
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ target.name.bytes().fold(0u64, |h, b| h.rotate_left(5) ^ b as u64));
+    let (seconds, mut rng) = budget(target.name);
     let check = |case: usize, input: &str, outcome: Result<Result<String, String>, String>| match outcome {
         Err(why) => panic!("fuzz {} case {case} {why}; input:\n{input}", target.name),
         Ok(Ok(debug)) => {
@@ -186,6 +196,14 @@ pub fn fuzz(target: &Target) -> usize {
         check(cases, &input, outcome);
     }
     cases
+}
+
+/// The time per target (`FUZZ_SECONDS`) and the target's random-number generator (from
+/// `FUZZ_SEED` and its name).
+pub fn budget(name: &str) -> (f64, ChaCha8Rng) {
+    let seconds: f64 = std::env::var("FUZZ_SECONDS").ok().and_then(|s| s.parse().ok()).unwrap_or(DEFAULT_SECONDS);
+    let seed: u64 = std::env::var("FUZZ_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(20261216);
+    (seconds, ChaCha8Rng::seed_from_u64(seed ^ name.bytes().fold(0u64, |h, b| h.rotate_left(5) ^ b as u64)))
 }
 
 /// The `key = value` numbers of an argument section (one per line; `#` starts a comment).

@@ -1,5 +1,5 @@
 //! Fuzzing on stable Rust, bounded in time: every reader (vehicle TOML, schedule CSV,
-//! measurement CSV, flight-log CSV, design.toml) and every numeric entry point (steady glide, simulation,
+//! measurement CSV, flight-log CSV, design.toml, Slocum binary files: `dbd`) and every numeric entry point (steady glide, simulation,
 //! Fisher information, design, identification, hull) is run on seeded mutations of the example
 //! inputs (`harness`), asserting no panic, no hang and no non-finite number in a successful
 //! result. docs/reliability.md says what is fuzzed and for how long.
@@ -8,6 +8,7 @@
 //! arguments are `key = value` lines. Runs whose size is bounded by limits tested elsewhere
 //! (durations, sample counts, grid sizes) are skipped above a small size, so that a case takes
 //! milliseconds.
+mod dbd;
 mod harness;
 mod targets;
 
