@@ -1,6 +1,6 @@
 //! `glider`: steady glides, simulation and the experiment-design and identification tools
 //! for underwater gliders. Every command explains itself with `--help`.
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 /// `println!` that returns the write error instead of panicking: a reader that closes the pipe
 /// early (`glider ... | head`) then ends the program quietly (see `main`).
@@ -59,8 +59,24 @@ enum Command {
     Identify(cmd::identify::Args),
 }
 
+/// The command line with negative numbers accepted as values everywhere: every flag that
+/// takes exactly one value takes one starting with `-` (`--speed -0.4`, `--rtol -1e-3`; clap's
+/// own negative-number test does not know exponents), so it reaches the flag's own range check
+/// instead of clap's "unexpected argument". A flag given as the value is then refused by the
+/// value's parser, naming the flag.
+fn command() -> clap::Command {
+    fn hyphen_values(c: clap::Command) -> clap::Command {
+        c.mut_args(|a| {
+            let one = a.get_num_args().is_none_or(|r| r.min_values() == 1 && r.max_values() == 1);
+            if a.get_long().is_some() && a.get_action().takes_values() && one { a.allow_hyphen_values(true) } else { a }
+        })
+        .mut_subcommands(hyphen_values)
+    }
+    hyphen_values(Cli::command())
+}
+
 fn main() {
-    let cli = Cli::parse();
+    let cli = Cli::from_arg_matches(&command().get_matches()).unwrap_or_else(|e| e.exit());
     let result = match cli.command {
         Command::Steady(a) => cmd::steady::run(a),
         Command::Simulate(a) => cmd::simulate::run(a),

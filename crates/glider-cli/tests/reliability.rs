@@ -305,6 +305,21 @@ fn messages_name_the_real_cause() {
         &glider(&["steady", "--glide-angle-deg", "-1e-3", "--speed", "0.4"]),
         &["glide angle -0.0010 deg is infeasible"],
     );
+    // Every float flag takes a negative value in the separate form (`--flag -1e-3`) and
+    // reaches its own check.
+    let pulses = file("examples/pulses.csv");
+    for (args, want) in [
+        (&["simulate", "--duration", "-1e-3"][..], "--duration -0.001"),
+        (&["simulate", "--duration", "10", "--rtol", "-1e-3"][..], "rtol"),
+        (&["simulate", "--duration", "10", "--output-interval", "-1"][..], "interval"),
+        (&["fisher", "--schedule", &pulses, "--duration", "250", "--sample-interval", "-1"][..], "sample"),
+        (&["hull", "--speed", "-0.5"][..], "speed"),
+        (&["steady", "--speed", "-0.4"][..], "speed"),
+    ] {
+        let out = glider(args);
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && e.contains(want) && !e.contains("unexpected argument"), "{args:?}: {e}");
+    }
     // A trailing slash names a folder.
     let out = tmp("x.csv/").display().to_string();
     fails_with(&glider(&["simulate", "--duration", "10", "--out", &out]), &["ends with a `/`"]);
