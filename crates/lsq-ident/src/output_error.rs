@@ -212,7 +212,7 @@ impl OutputError {
             let (a, b) = weighted_system(&ev, &r);
             let d: Vec<f64> = a.column_iter().map(|c| c.norm()).collect();
             loop {
-                let step = damped_step(solver, &a, &b, &d, lambda, &name_refs)?;
+                let step = crate::solver::marquardt_step(solver, &a, &b, &d, lambda, &name_refs)?;
                 let trial: Vec<f64> = k.iter().zip(step.iter()).map(|(x, s)| x + s).collect();
                 let next = self.evaluate(experiments, &layout, &trial, &integrator).ok();
                 let trial_cost = next.as_ref().map_or(f64::INFINITY, |e| cost_of(&e.resid, &r));
@@ -420,27 +420,4 @@ fn weighted_system(ev: &Eval, r: &[f64]) -> (DMatrix<f64>, DVector<f64>) {
     let a = DMatrix::from_fn(m * n, np, |row, c| ev.sens[row / m][(row % m, c)] * w[row % m]);
     let b = DVector::from_fn(m * n, |row, _| ev.resid[row / m][row % m] * w[row % m]);
     (a, b)
-}
-
-/// The Gauss-Newton (lambda = 0) or Marquardt-damped step.
-fn damped_step<S: LeastSquares>(
-    solver: &S,
-    a: &DMatrix<f64>,
-    b: &DVector<f64>,
-    d: &[f64],
-    lambda: f64,
-    names: &[&str],
-) -> Result<DVector<f64>, IdentError> {
-    if lambda == 0.0 {
-        return Ok(solver.solve(a, b, names)?.x);
-    }
-    let (m, np) = a.shape();
-    let mut aa = DMatrix::zeros(m + np, np);
-    aa.rows_mut(0, m).copy_from(a);
-    let mut bb = DVector::zeros(m + np);
-    bb.rows_mut(0, m).copy_from(b);
-    for j in 0..np {
-        aa[(m + j, j)] = lambda.sqrt() * d[j];
-    }
-    Ok(solver.solve(&aa, &bb, names)?.x)
 }

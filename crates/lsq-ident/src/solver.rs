@@ -159,3 +159,29 @@ fn non_finite_message(row: &usize, col: &Option<usize>) -> String {
 pub(crate) fn check_rcond(rcond: f64) -> Result<f64, LsqError> {
     if rcond > 0.0 && rcond < 1.0 { Ok(rcond) } else { Err(LsqError::InvalidRcond { rcond }) }
 }
+
+/// One step of Levenberg-Marquardt with Marquardt's scaling (Nocedal & Wright, *Numerical
+/// Optimization*, 2nd ed., section 10.3), shared by output error and the flight-model fit:
+/// the Gauss-Newton step `min |A x - b|` for `lambda = 0`, otherwise
+/// `min |[A; sqrt(lambda) D] x - [b; 0]|` with `D = diag(d)` (the column norms of `A`).
+pub fn marquardt_step<S: LeastSquares>(
+    solver: &S,
+    a: &DMatrix<f64>,
+    b: &DVector<f64>,
+    d: &[f64],
+    lambda: f64,
+    names: &[&str],
+) -> Result<DVector<f64>, LsqError> {
+    if lambda == 0.0 {
+        return Ok(solver.solve(a, b, names)?.x);
+    }
+    let (m, n) = a.shape();
+    let mut aa = DMatrix::zeros(m + n, n);
+    aa.rows_mut(0, m).copy_from(a);
+    let mut bb = DVector::zeros(m + n);
+    bb.rows_mut(0, m).copy_from(b);
+    for j in 0..n {
+        aa[(m + j, j)] = lambda.sqrt() * d[j];
+    }
+    Ok(solver.solve(&aa, &bb, names)?.x)
+}

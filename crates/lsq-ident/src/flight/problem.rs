@@ -114,7 +114,9 @@ pub(super) fn levenberg_marquardt<S: LeastSquares>(
     let mut iterations = 0;
     while iterations < config.max_iterations {
         iterations += 1;
-        let step = lm_step(solver, &j, &r, lambda, names).map_err(|e| identifiability(e, names.len()))?;
+        let d: Vec<f64> = j.column_iter().map(|c| c.norm().max(1e-300)).collect();
+        let step = crate::solver::marquardt_step(solver, &j, &(-&r), &d, lambda, names)
+            .map_err(|e| identifiability(e, names.len()))?;
         let small = step.iter().zip(&x).all(|(d, v)| d.abs() <= 1e-10 * (v.abs() + 1e-12));
         let trial: Vec<f64> = x.iter().zip(step.iter()).map(|(v, d)| v + d).collect();
         let accepted = match problem.params_at(&trial) {
@@ -143,30 +145,6 @@ pub(super) fn levenberg_marquardt<S: LeastSquares>(
         }
     }
     Err(FlightError::NoConvergence { iterations, cost })
-}
-
-/// One Levenberg-Marquardt step: Gauss-Newton for lambda = 0, else the augmented system.
-fn lm_step<S: LeastSquares>(
-    solver: &S,
-    j: &DMatrix<f64>,
-    r: &DVector<f64>,
-    lambda: f64,
-    names: &[&str],
-) -> Result<DVector<f64>, LsqError> {
-    let (m, n) = j.shape();
-    let sol = if lambda == 0.0 {
-        solver.solve(j, &(-r), names)
-    } else {
-        let mut a = DMatrix::zeros(m + n, n);
-        a.rows_mut(0, m).copy_from(j);
-        let mut b = DVector::zeros(m + n);
-        b.rows_mut(0, m).copy_from(&(-r));
-        for k in 0..n {
-            a[(m + k, k)] = lambda.sqrt() * j.column(k).norm().max(1e-300);
-        }
-        solver.solve(&a, &b, names)
-    };
-    Ok(sol?.x)
 }
 
 /// A rank-deficient step names the parameters; anything else is a least-squares failure.
