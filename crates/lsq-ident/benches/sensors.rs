@@ -1,7 +1,7 @@
 //! One output-error identification of the report's 250-s experiment from pitch, depth and
 //! speed (1-s samples from t = 1 s, noise 2e-3 rad, 0.02 m, 0.01 m/s), trim start, depth
 //! offset estimated: started at the truth (as in a Monte Carlo study) and from the wrong guess
-//! k_l 110, k_d0 2.6, k_d 35, k_m -80.
+//! k_l 110, k_d0 2.6, k_d 35, k_m -80; and from the guess with only the initial glide known.
 use ballast_actuator::{Schedule, TwinEngines};
 use criterion::{Criterion, criterion_group, criterion_main};
 use glider_model::integrate::Dop853;
@@ -39,6 +39,11 @@ fn bench(c: &mut Criterion) {
     let from_guess = [(p.with_hydro(guess), data)];
     c.bench_function("output_error_250s_theta_depth_speed_trim_from_guess", |b| {
         b.iter(|| oe.identify_observed(black_box(&from_guess), &solver).unwrap())
+    });
+    // Only the glide known: the fills follow the coefficients (dual-number propagation).
+    let glide = OutputError { trim_glide: Some(((-30f64).to_radians(), 0.4)), ..oe };
+    c.bench_function("output_error_250s_theta_depth_speed_trim_of_the_glide_from_guess", |b| {
+        b.iter(|| glide.identify_observed(black_box(&from_guess), &solver).unwrap())
     });
 }
 

@@ -1,6 +1,7 @@
 //! One Fisher matrix of the 250-s four-stage example for what a glider logs: pitch, depth and
 //! speed (three outputs), six coefficients and the depth offset, from a known start and from
-//! a trim start (the implicit-function derivative of the steady glide as `S(0)`).
+//! a trim start (the implicit-function derivative of the steady glide as `S(0)`), with its
+//! fills known or only its glide (-30 deg, 0.4 m/s: the fills then follow the coefficients).
 use criterion::{Criterion, criterion_group, criterion_main};
 use sensitivity::{AOptimal, DesignCriterion, Experiment, InitialState, Sensors};
 use std::hint::black_box;
@@ -20,6 +21,17 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    let exp = exp
+        .with_initial_state(InitialState::Trim)
+        .unwrap()
+        .with_trim_glide(Some(((-30f64).to_radians(), 0.4)))
+        .unwrap();
+    c.bench_function("fisher_250s_theta_depth_speed_trim_of_the_glide", |b| {
+        b.iter(|| {
+            let f = exp.information(&sched, black_box(&y0), f0, 250.0).unwrap();
+            AOptimal.cost(&f).unwrap()
+        })
+    });
 }
 
 criterion_group!(benches, bench);
