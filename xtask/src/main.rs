@@ -1,12 +1,14 @@
 //! Project automation, run as `cargo xtask <command>` (alias in `.cargo/config.toml`).
 //!
 //! `reproduce-table1 [--check | --bless] [--runs N]` runs the report's study end to end and
-//! writes docs/table1.md, docs/figures/ and tests/fixtures/table1.json.
+//! writes docs/table1.md, docs/figures/ and tests/fixtures/table1.json; `bench-summary
+//! [FILTER]` tabulates the criterion results of `cargo bench` (docs/performance.md).
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
 
+mod bench;
 mod figures;
 mod fixture;
 mod identify;
@@ -39,6 +41,14 @@ enum Command {
         /// Experiments per input (the report's count is 10).
         #[arg(long, value_name = "N", default_value_t = 10, value_parser = clap::value_parser!(u64).range(2..=10_000))]
         runs: u64,
+    },
+    /// Print the criterion results under target/criterion (after `cargo bench`) as a markdown
+    /// table: each bench's mean and the range of its per-sample means, with the machine (CPU,
+    /// cores, load).
+    #[command(name = "bench-summary")]
+    BenchSummary {
+        /// Only the benches whose id contains this text.
+        filter: Option<String>,
     },
 }
 
@@ -75,6 +85,7 @@ fn write(path: &Path, text: &str) -> Result<()> {
 fn run() -> Result<()> {
     match Cli::parse().command {
         Command::ReproduceTable1 { check, bless, runs } => reproduce(check, bless, runs as usize),
+        Command::BenchSummary { filter } => bench::summary(&root(), filter.as_deref()),
     }
 }
 
