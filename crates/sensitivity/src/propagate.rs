@@ -195,6 +195,7 @@ where
     B: Scalar,
     F: BaseFills<B>,
     DualVec<B, Const<N>>: Scalar,
+    DualVec<B, Const<2>>: Scalar,
 {
     let (t0, state, sens, fill_sens, start_alpha, start_depth, fills, history) = args;
     // The fills follow the parameters only where a start's fills did.
@@ -227,10 +228,22 @@ where
     };
     let kinks = fills.kinks();
     let observe = |k: usize, t: f64, y: &SVector<B, D>| acc.observe::<N, D>(k, t, y);
-    let y1 = if exp.uses_closed_form() && fill_sens.is_empty() {
+    let y1 = if exp.uses_closed_form() {
         let (vehicle, hydro) = (exp.vehicle.cast::<B>(), exp.hydro.cast::<B>());
-        let sys =
-            Tangent::<_, _, N> { glider: TwinEngineGlider { vehicle, engines: exp.engines, hydro }, params, fills };
+        let by_fills = TwinEngineGlider {
+            vehicle: exp.vehicle.cast::<DualVec<B, Const<2>>>(),
+            engines: exp.engines,
+            hydro: exp.hydro.cast::<DualVec<B, Const<2>>>(),
+        };
+        let sys = Tangent::<_, _, N> {
+            glider: TwinEngineGlider { vehicle, engines: exp.engines, hydro },
+            params,
+            fills,
+            fill_d: fill_sens,
+            p,
+            memory,
+            by_fills,
+        };
         exp.integrator().integrate(&sys, t0, &y0, t_end, &kinks, &times, observe)?.0
     } else {
         // Parameters as duals: the j-th carries the unit derivative e_j.
@@ -363,23 +376,65 @@ where
 
 /// The same flat state propagated by the variational equations in closed form
 /// ([`glider_model::tangent`]): one linearisation per evaluation, then a few multiply-adds per
-/// parameter. For hydrodynamic coefficients only (their partials are the model's).
-struct Tangent<'a, B, F, const N: usize> {
+/// parameter. For hydrodynamic coefficients only (their partials are the model's). When the
+/// fills follow the parameters (`fill_d`, 2 x p row-major, until each engine's `memory`), the
+/// term `(df/dfills) dfills/dp` is added, with `df/dfills` from one evaluation of the
+/// right-hand side in dual numbers over the two fills (`by_fills`).
+struct Tangent<'a, B, F, const N: usize>
+where
+    DualVec<B, Const<2>>: Scalar,
+    B: Scalar,
+{
     glider: TwinEngineGlider<B, QuadraticHydro<B>>,
     params: &'a [Parameter],
     fills: &'a F,
+    fill_d: &'a [B],
+    p: usize,
+    memory: [f64; 2],
+    by_fills: TwinEngineGlider<DualVec<B, Const<2>>, QuadraticHydro<DualVec<B, Const<2>>>>,
+}
+
+impl<B, F, const N: usize> Tangent<'_, B, F, N>
+where
+    B: Scalar,
+    DualVec<B, Const<2>>: Scalar,
+{
+    /// `df_i/d(fore, aft)` at `(x, fills)` for the engines still following their start
+    /// (zero for the others), or `None` when none does.
+    fn fill_partials(&self, t: f64, x: &SVector<B, 6>, fills: (B, B)) -> Option<[[B; 2]; 6]> {
+        let live = [t < self.memory[0], t < self.memory[1]];
+        if self.fill_d.is_empty() || !(live[0] || live[1]) {
+            return None;
+        }
+        let seed = |v: B, k: usize| {
+            if live[k] {
+                DualVec::new(v, Derivative::derivative_generic(Const::<2>, nalgebra::U1, k))
+            } else {
+                DualVec::new(v, Derivative::none())
+            }
+        };
+        let xd = x.map(|v| DualVec::new(v, Derivative::none()));
+        let f = self.by_fills.rhs(&xd, (seed(fills.0, 0), seed(fills.1, 1)));
+        let zero = B::from(0.0);
+        Some(std::array::from_fn(|i| match f[i].eps.0.as_ref() {
+            Some(e) => [e[0], e[1]],
+            None => [zero, zero],
+        }))
+    }
 }
 
 impl<B, F, const N: usize, const D: usize> OdeSystem<B, D> for Tangent<'_, B, F, N>
 where
     B: Scalar,
     F: BaseFills<B>,
+    DualVec<B, Const<2>>: Scalar,
 {
     #[inline]
     fn rhs(&self, t: f64, y: &SVector<B, D>) -> SVector<B, D> {
         const { assert!(D == 6 * (N + 1), "the flat state holds 6 (N + 1) numbers") };
         let x = SVector::<B, 6>::from_fn(|i, _| y[i * (N + 1)]);
-        let lin = self.glider.linearize(&x, self.fills.fills_at(t));
+        let fills = self.fills.fills_at(t);
+        let lin = self.glider.linearize(&x, fills);
         let zero = B::from(0.0);
         let none = HydroForces { lift: zero, drag: zero, moment: zero };
         let mut d_forces = [none; N];
@@ -394,7 +449,15 @@ where
         for (i, d) in dy.iter_mut().enumerate() {
             d.copy_from_slice(&y.as_slice()[i * (N + 1) + 1..i * (N + 1) + 1 + N]);
         }
-        let d = lin.tangents(&dy, &d_forces);
+        let mut d = lin.tangents(&dy, &d_forces);
+        if let Some(df) = self.fill_partials(t, &x, fills) {
+            let p = self.p;
+            for (di, dfi) in d.iter_mut().zip(&df) {
+                for (j, dij) in di.iter_mut().enumerate().take(p) {
+                    *dij += dfi[0] * self.fill_d[j] + dfi[1] * self.fill_d[p + j];
+                }
+            }
+        }
         let mut out = SVector::<B, D>::from_element(zero);
         for i in 0..6 {
             let k = i * (N + 1);
