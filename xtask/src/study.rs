@@ -65,7 +65,10 @@ fn input_run(
 
 /// Runs the design of the report's glider with the default configuration.
 pub fn designs(file: &VehicleFile, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Designs> {
-    let cfg = DesignConfig::default();
+    // Table 1 is the report's problem: its grid (one amplitude for both engines, commands beyond
+    // 0..capacity illegal), like for like with the report's DP.
+    let mut cfg = DesignConfig::default();
+    cfg.search.space = "report-grid".into();
     let (opt, conv) = design(file, &cfg, progress)?;
     let engines = file.require_engines()?;
     let glide = glider_model::steady::steady_glide(
@@ -223,16 +226,25 @@ impl Study {
             .result
             .stages
             .iter()
-            .map(|s| {
-                let x = &s.decision;
-                format!(
+            .map(|s| match &s.decision {
+                Some(x) => format!(
                     "{:.1} s at {:.2} g/s, amplitude {:.3} kg, fore {}, aft {}",
                     x.duration,
                     x.rate * 1e3,
                     x.amplitude,
                     format!("{:?}", x.fore).to_lowercase(),
                     format!("{:?}", x.aft).to_lowercase()
-                )
+                ),
+                None => {
+                    let c = &s.stage;
+                    format!(
+                        "{:.1} s at {:.2} g/s, fore command {:.3} kg, aft command {:.3} kg",
+                        c.duration,
+                        c.rate * 1e3,
+                        c.fore_cmd,
+                        c.aft_cmd
+                    )
+                }
             })
             .collect();
         format!(

@@ -1,6 +1,6 @@
 //! The stage-wise search (dynamic programming with a beam) and the evaluation of schedules.
-use crate::decision::{Decision, legal_decisions, schedule_of};
-use crate::{DesignConfig, DesignError, conventional, refine};
+use crate::decision::{Decision, StageChoice, legal_decisions, physical_decisions, schedule_of, schedule_of_stages};
+use crate::{DesignConfig, DesignError, Space, conventional, multistart, refine};
 use ballast_actuator::{Schedule, Stage};
 use glider_model::Parameter;
 use glider_model::VehicleFile;
@@ -17,8 +17,11 @@ use sensitivity::{
 /// One stage of a result with the cost of the partial design ending there.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StageRecord {
-    /// The decision.
-    pub decision: Decision,
+    /// The stage: commands, rate, stage time.
+    pub stage: StageChoice,
+    /// Its report-grid form (amplitude and directions) when the search space is the report's
+    /// grid; `None` in the physical space.
+    pub decision: Option<Decision>,
     /// Criterion of the information up to the end of this stage (with the weak prior).
     pub partial_cost: f64,
 }
@@ -263,7 +266,13 @@ pub(crate) fn search(
     cfg: &DesignConfig,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<(Finalists, usize), DesignError> {
-    let legal = legal_decisions(&cfg.grid, setup.trim, setup.capacity);
+    let legal: Vec<(StageChoice, Option<Decision>)> = match cfg.space() {
+        Space::ReportGrid => legal_decisions(&cfg.grid, setup.trim, setup.capacity)
+            .into_iter()
+            .map(|d| (StageChoice::of(&d, setup.trim), Some(d)))
+            .collect(),
+        Space::Physical => physical_decisions(cfg, setup.trim, setup.capacity).into_iter().map(|c| (c, None)).collect(),
+    };
     if legal.is_empty() {
         return Err(DesignError::Infeasible {
             reason: format!(
@@ -282,7 +291,7 @@ pub(crate) fn search(
         let jobs: Vec<(usize, usize)> = (0..beam.len())
             .flat_map(|p| (0..legal.len()).map(move |d| (p, d)))
             .filter(|&(p, d)| {
-                cfg.constraints.max_duration_s.is_none_or(|m| beam[p].duration() + legal[d].duration <= m + 1e-9)
+                cfg.constraints.max_duration_s.is_none_or(|m| beam[p].duration() + legal[d].0.duration <= m + 1e-9)
             })
             .collect();
         evaluations += jobs.len();
@@ -290,18 +299,23 @@ pub(crate) fn search(
             .par_iter()
             .map(|&(p, d)| {
                 let parent = &beam[p];
-                let dec = legal[d];
-                let (fore, aft) = dec.commands(setup.trim);
-                let stage = Stage { t_start: parent.cp.t, fore_cmd: fore, aft_cmd: aft, max_rate: dec.rate };
-                let out = setup.search.advance(&parent.cp, &[stage], parent.cp.t + dec.duration).ok().and_then(|cp| {
-                    if !setup.feasible(cfg, cp.max_abs_alpha, cp.depth_range) {
-                        return None;
-                    }
-                    let cost = setup.partial_cost(&cp);
-                    let mut stages = parent.stages.clone();
-                    stages.push(StageRecord { decision: dec, partial_cost: cost });
-                    Some(Node { stages, cp, cost })
-                });
+                let (choice, decision) = legal[d];
+                let stage = Stage {
+                    t_start: parent.cp.t,
+                    fore_cmd: choice.fore_cmd,
+                    aft_cmd: choice.aft_cmd,
+                    max_rate: choice.rate,
+                };
+                let out =
+                    setup.search.advance(&parent.cp, &[stage], parent.cp.t + choice.duration).ok().and_then(|cp| {
+                        if !setup.feasible(cfg, cp.max_abs_alpha, cp.depth_range) {
+                            return None;
+                        }
+                        let cost = setup.partial_cost(&cp);
+                        let mut stages = parent.stages.clone();
+                        stages.push(StageRecord { stage: choice, decision, partial_cost: cost });
+                        Some(Node { stages, cp, cost })
+                    });
                 let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 progress(n.min(total_work), total_work);
                 out
@@ -312,11 +326,20 @@ pub(crate) fn search(
             results.into_iter().enumerate().filter_map(|(i, n)| n.map(|n| (i, n))).collect();
         ranked.sort_by(|a, b| a.1.cost.total_cmp(&b.1.cost).then(a.0.cmp(&b.0)));
         let mut next: Vec<Node> = Vec::with_capacity(cfg.search.beam_width);
-        for (_, node) in ranked {
+        // Physical space: at most `search.children` continuations of one parent, so that the
+        // beam keeps several different prefixes (0: no limit; the report grid has none).
+        let cap = match cfg.space() {
+            Space::Physical if cfg.search.children > 0 && beam.len() > 1 => cfg.search.children,
+            _ => usize::MAX,
+        };
+        let mut children = vec![0usize; beam.len()];
+        for (i, node) in ranked {
             if next.len() == cfg.search.beam_width {
                 break;
             }
-            if !next.iter().any(|kept| same_point(&kept.cp, &node.cp)) {
+            let parent = jobs[i].0;
+            if children[parent] < cap && !next.iter().any(|kept| same_point(&kept.cp, &node.cp)) {
+                children[parent] += 1;
                 next.push(node);
             }
         }
@@ -354,42 +377,37 @@ pub fn design_observed(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<(DesignResult, DesignResult), DesignError> {
     cfg.validate(cfg.source_name())?;
-    let run = || -> Result<(DesignResult, DesignResult), DesignError> {
+    with_threads(cfg, || {
         let setup = Setup::observed(file, cfg, obs)?;
-        // The baseline first, over the shortest schedule of the grid: a baseline that cannot
-        // be evaluated is named before the search, not after it.
-        let shortest = cfg.grid.stages as f64 * cfg.grid.durations_s.iter().copied().fold(f64::INFINITY, f64::min);
-        baseline(&setup, cfg, shortest)?;
+        check_baseline(&setup, cfg)?;
         let clock = std::time::Instant::now();
-        let (finalists, evaluations) = search(&setup, cfg, progress)?;
-        // Re-evaluate the finalists at the final tolerance and without the prior.
-        let evaluated: Vec<Result<(usize, DesignResult), DesignError>> = finalists
-            .par_iter()
-            .enumerate()
-            .map(|(i, (stages, _))| {
-                let decisions: Vec<Decision> = stages.iter().map(|s| s.decision).collect();
-                let (schedule, duration) = schedule_of(&decisions, setup.trim, setup.capacity)?;
-                let e = setup.evaluate(cfg, &schedule, duration)?;
-                Ok((i, DesignResult::new(stages.clone(), schedule, duration, e, evaluations)))
-            })
-            .collect();
-        let mut best: Option<(usize, DesignResult)> = None;
-        for r in evaluated {
-            let (i, d) = r?;
-            if d.constraints_ok && best.as_ref().is_none_or(|(j, b)| d.cost < b.cost || (d.cost == b.cost && i < *j)) {
-                best = Some((i, d));
-            }
-        }
-        let (_, best) = best.ok_or_else(|| DesignError::Infeasible {
-            reason: "no finalist satisfies the constraints at the final tolerance".into(),
-        })?;
+        let mut feasible = finalists(&setup, cfg, progress)?;
         let t_search = clock.elapsed().as_secs_f64();
-        let mut optimal = if cfg.search.refine { refine(&setup, cfg, best)? } else { best };
+        let mut optimal = match cfg.space() {
+            Space::ReportGrid => {
+                let best = feasible.swap_remove(0);
+                if cfg.search.refine { refine(&setup, cfg, best)? } else { best }
+            }
+            Space::Physical => {
+                feasible.truncate(cfg.search.starts);
+                if cfg.search.refine {
+                    multistart::refine_all(&setup, &multistart::Objective::Nominal, cfg, feasible)?.0
+                } else {
+                    feasible.swap_remove(0)
+                }
+            }
+        };
         optimal.timings = (t_search, clock.elapsed().as_secs_f64() - t_search);
-        let (conv, e) = baseline(&setup, cfg, optimal.duration)?;
-        let conventional = DesignResult::new(Vec::new(), conv, optimal.duration, e, 0);
+        let conventional = conventional_for(&setup, cfg, optimal.duration)?;
         Ok((optimal, conventional))
-    };
+    })
+}
+
+/// Runs `run` on `search.threads` threads (0: rayon's global pool).
+pub(crate) fn with_threads<T: Send>(
+    cfg: &DesignConfig,
+    run: impl FnOnce() -> Result<T, DesignError> + Send,
+) -> Result<T, DesignError> {
     if cfg.search.threads > 0 {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(cfg.search.threads).build().map_err(|e| {
             DesignError::Infeasible { reason: format!("cannot start {} threads: {e}", cfg.search.threads) }
@@ -398,6 +416,65 @@ pub fn design_observed(
     } else {
         run()
     }
+}
+
+/// The baseline over the shortest schedule of the search space: a baseline that cannot be
+/// evaluated is named before the search, not after it.
+pub(crate) fn check_baseline(setup: &Setup, cfg: &DesignConfig) -> Result<(), DesignError> {
+    let shortest = cfg.grid.stages as f64 * cfg.stage_time_range().0;
+    baseline(setup, cfg, shortest).map(|_| ())
+}
+
+/// The conventional input over `duration`, evaluated.
+pub(crate) fn conventional_for(setup: &Setup, cfg: &DesignConfig, duration: f64) -> Result<DesignResult, DesignError> {
+    let (conv, e) = baseline(setup, cfg, duration)?;
+    Ok(DesignResult::new(Vec::new(), conv, duration, e, 0))
+}
+
+/// The search's final beam re-evaluated at the final tolerance without the prior: the feasible
+/// designs, best first (ties by the beam's order, independent of the number of threads).
+pub(crate) fn finalists(
+    setup: &Setup,
+    cfg: &DesignConfig,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Vec<DesignResult>, DesignError> {
+    let (finalists, evaluations) = search(setup, cfg, progress)?;
+    let evaluated: Vec<Result<(usize, DesignResult), DesignError>> = finalists
+        .par_iter()
+        .enumerate()
+        .map(|(i, (stages, _))| {
+            let (schedule, duration) = schedule_of_records(stages, setup)?;
+            let e = setup.evaluate(cfg, &schedule, duration)?;
+            Ok((i, DesignResult::new(stages.clone(), schedule, duration, e, evaluations)))
+        })
+        .collect();
+    let mut feasible: Vec<(usize, DesignResult)> = Vec::new();
+    for r in evaluated {
+        let (i, d) = r?;
+        if d.constraints_ok {
+            feasible.push((i, d));
+        }
+    }
+    feasible.sort_by(|a, b| a.1.cost.total_cmp(&b.1.cost).then(a.0.cmp(&b.0)));
+    if feasible.is_empty() {
+        return Err(DesignError::Infeasible {
+            reason: "no finalist satisfies the constraints at the final tolerance".into(),
+        });
+    }
+    Ok(feasible.into_iter().map(|(_, d)| d).collect())
+}
+
+/// The schedule of a design's stage records (the report grid's pulses, or the physical stages)
+/// and its duration (s).
+pub(crate) fn schedule_of_records(stages: &[StageRecord], setup: &Setup) -> Result<(Schedule, f64), DesignError> {
+    let decisions: Option<Vec<Decision>> = stages.iter().map(|s| s.decision).collect();
+    Ok(match decisions {
+        Some(d) => schedule_of(&d, setup.trim, setup.capacity)?,
+        None => {
+            let c: Vec<StageChoice> = stages.iter().map(|s| s.stage).collect();
+            schedule_of_stages(&c, setup.capacity)?
+        }
+    })
 }
 
 /// The conventional baseline over `duration` and its evaluation; any failure is

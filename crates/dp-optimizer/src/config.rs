@@ -1,15 +1,18 @@
-//! The design configuration (`design.toml`): grid, constraints, search, experiment and the
-//! conventional baseline. Every key is optional; the defaults are the report's.
+//! The design configuration (`design.toml`): the physical problem's bounds, the report's grid,
+//! constraints, search, experiment and the conventional baseline. Every key is optional; the
+//! defaults are the physical problem of the report's glider (`search.space = "physical"`); the
+//! report's narrow grid is `search.space = "report-grid"`.
 use crate::DesignError;
 use sensitivity::MAX_SAMPLES;
 use serde::Deserialize;
 use std::path::Path;
 
-/// The decision grid of one stage (report Fig. 6).
+/// The number of stages and the report's decision grid of one stage (report Fig. 6), which
+/// the search uses with `search.space = "report-grid"`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Grid {
-    /// Number of stages.
+    /// Number of stages (both search spaces).
     pub stages: usize,
     /// Maximum pumping rates [g/s].
     pub rates_g_per_s: Vec<f64>,
@@ -28,6 +31,46 @@ impl Default for Grid {
             durations_s: vec![40.0, 50.0, 60.0],
         }
     }
+}
+
+/// The physical problem (`search.space = "physical"`): per stage, each engine's command
+/// anywhere within `command_range_kg` of its trim fill and within `0..=capacity` (a command at
+/// 0 or at capacity is legal), one pumping rate and one stage time within their bounds.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Bounds {
+    /// Largest command offset from the trim fill, per engine (kg) (`a_max`).
+    pub command_range_kg: f64,
+    /// Slowest maximum pumping rate (g/s).
+    pub min_rate_g_per_s: f64,
+    /// Fastest maximum pumping rate (g/s).
+    pub max_rate_g_per_s: f64,
+    /// Shortest stage (s).
+    pub min_stage_s: f64,
+    /// Longest stage (s).
+    pub max_stage_s: f64,
+}
+
+impl Default for Bounds {
+    fn default() -> Self {
+        Self {
+            command_range_kg: 0.5,
+            min_rate_g_per_s: 3.0,
+            max_rate_g_per_s: 6.0,
+            min_stage_s: 40.0,
+            max_stage_s: 60.0,
+        }
+    }
+}
+
+/// The search space (`search.space`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Space {
+    /// The physical problem of `[bounds]`.
+    Physical,
+    /// The report's grid of `[grid]` (one amplitude for both engines, commands beyond
+    /// `0..capacity` illegal, refinement at the search's total duration).
+    ReportGrid,
 }
 
 /// Constraints every returned design satisfies.
@@ -67,6 +110,19 @@ impl Default for Constraints {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SearchConfig {
+    /// `physical` (the problem of `[bounds]`) or `report-grid` (the report's grid of `[grid]`).
+    pub space: String,
+    /// Physical space: grid points of each engine's command offset over `-a_max..=a_max` in
+    /// the search (commands beyond `0..capacity` saturate at the bound).
+    pub grid_commands: usize,
+    /// Physical space: grid points of the rate over its bounds in the search.
+    pub grid_rates: usize,
+    /// Physical space: grid points of the stage time over its bounds in the search.
+    pub grid_stage_times: usize,
+    /// Physical space: finalists of the search refined (multi-start, in parallel).
+    pub starts: usize,
+    /// Physical space: most continuations of one partial design kept in the beam (0: no limit).
+    pub children: usize,
     /// Partial designs kept per stage.
     pub beam_width: usize,
     /// Design criterion: `a_optimal`, `d_optimal` or `e_optimal`.
@@ -86,6 +142,12 @@ pub struct SearchConfig {
 impl Default for SearchConfig {
     fn default() -> Self {
         Self {
+            space: "physical".into(),
+            grid_commands: 5,
+            grid_rates: 2,
+            grid_stage_times: 3,
+            starts: 2,
+            children: 1,
             beam_width: 12,
             criterion: "a_optimal".into(),
             search_rtol: 1e-6,
@@ -147,6 +209,11 @@ pub const MAX_CANDIDATES: f64 = 1e6;
 pub const MAX_REFINE_ITERATIONS: usize = 1000;
 /// The most half periods of the conventional baseline (`conventional.half_periods`).
 pub const MAX_HALF_PERIODS: usize = 1000;
+/// The most finalists refined (`search.starts`).
+pub const MAX_STARTS: usize = 64;
+/// The most grid points per variable of the physical search (`search.grid_commands`,
+/// `search.grid_rates`, `search.grid_stage_times`).
+pub const MAX_GRID_POINTS: usize = 50;
 /// The tightest integration tolerance accepted (`search.search_rtol`, `search.final_rtol`):
 /// below it the 8th-order integrator's error test asks for more than the rounding of a double
 /// allows.
@@ -156,6 +223,8 @@ pub const MIN_RTOL: f64 = 1e-13;
 #[derive(Debug, Clone, PartialEq, Default, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DesignConfig {
+    /// `[bounds]`.
+    pub bounds: Bounds,
     /// `[grid]`.
     pub grid: Grid,
     /// `[constraints]`.
@@ -186,6 +255,31 @@ impl DesignConfig {
     /// The file the configuration was read from, or `<config>` for one built in code.
     pub fn source_name(&self) -> &str {
         if self.source.is_empty() { "<config>" } else { &self.source }
+    }
+
+    /// The search space of `search.space` (validated: anything else is refused on reading).
+    pub fn space(&self) -> Space {
+        if self.search.space == "report-grid" { Space::ReportGrid } else { Space::Physical }
+    }
+
+    /// The shortest and longest stage time of the search space (s).
+    pub fn stage_time_range(&self) -> (f64, f64) {
+        match self.space() {
+            Space::Physical => (self.bounds.min_stage_s, self.bounds.max_stage_s),
+            Space::ReportGrid => {
+                let d = &self.grid.durations_s;
+                (d.iter().copied().fold(f64::INFINITY, f64::min), d.iter().copied().fold(0.0, f64::max))
+            }
+        }
+    }
+
+    /// Decisions of one stage in the search, before removing illegal or duplicate ones.
+    pub fn decisions_per_stage(&self) -> f64 {
+        let (g, s) = (&self.grid, &self.search);
+        match self.space() {
+            Space::Physical => (s.grid_commands * s.grid_commands * s.grid_rates * s.grid_stage_times) as f64,
+            Space::ReportGrid => 4.0 * (g.rates_g_per_s.len() * g.amplitudes_kg.len() * g.durations_s.len()) as f64,
+        }
     }
 
     /// Reads a configuration file.
@@ -220,6 +314,11 @@ impl DesignConfig {
             ("experiment.glide_angle_deg", e.glide_angle_deg),
             ("experiment.speed", e.speed),
             ("conventional.rate_g_per_s", cv.rate_g_per_s),
+            ("bounds.command_range_kg", self.bounds.command_range_kg),
+            ("bounds.min_rate_g_per_s", self.bounds.min_rate_g_per_s),
+            ("bounds.max_rate_g_per_s", self.bounds.max_rate_g_per_s),
+            ("bounds.min_stage_s", self.bounds.min_stage_s),
+            ("bounds.max_stage_s", self.bounds.max_stage_s),
         ] {
             if !v.is_finite() {
                 return Err(bad(field, v.to_string(), "must be a finite number"));
@@ -245,6 +344,10 @@ impl DesignConfig {
                 return Err(bad(field, format!("{list:?}"), "must be a non-empty list of positive numbers"));
             }
         }
+        if !["physical", "report-grid"].contains(&s.space.as_str()) {
+            return Err(bad("search.space", s.space.clone(), "must be physical or report-grid"));
+        }
+        self.validate_bounds(file)?;
         if !(c.max_abs_alpha_deg > 0.0 && c.max_abs_alpha_deg < 90.0) {
             return Err(bad("constraints.max_abs_alpha_deg", c.max_abs_alpha_deg.to_string(), "must be in (0, 90)"));
         }
@@ -258,9 +361,10 @@ impl DesignConfig {
         {
             return Err(bad("constraints.max_duration_s", d.to_string(), "must be positive"));
         }
-        // Every design has grid.stages stages of one of grid.durations_s each.
-        let shortest_stage = g.durations_s.iter().copied().fold(f64::INFINITY, f64::min);
-        let longest_stage = g.durations_s.iter().copied().fold(0.0, f64::max);
+        // Every design has grid.stages stages of one of grid.durations_s each (report grid) or
+        // within bounds.min_stage_s..=bounds.max_stage_s (physical).
+        let (shortest_stage, longest_stage) = self.stage_time_range();
+        let shortest_key = if self.space() == Space::Physical { "bounds.min_stage_s" } else { "min(grid.durations_s)" };
         let shortest = g.stages as f64 * shortest_stage;
         let longest = c.max_duration_s.unwrap_or(f64::INFINITY).min(g.stages as f64 * longest_stage);
         if let Some(d) = c.max_duration_s
@@ -270,7 +374,7 @@ impl DesignConfig {
             // up front and with the numbers).
             return Err(DesignError::Infeasible {
                 reason: format!(
-                    "{file}: constraints.max_duration_s = {d}: shorter than the shortest possible schedule, grid.stages x min(grid.durations_s) = {} x {shortest_stage} s = {shortest} s: must be at least {shortest} s",
+                    "{file}: constraints.max_duration_s = {d}: shorter than the shortest possible schedule, grid.stages x {shortest_key} = {} x {shortest_stage} s = {shortest} s: must be at least {shortest} s",
                     g.stages
                 ),
             });
@@ -299,7 +403,7 @@ impl DesignConfig {
             return Err(bad("search.beam_width", s.beam_width.to_string(), &format!("must be 1 to {MAX_BEAM_WIDTH}")));
         }
         // Checked in floating point: the product of the counts may overflow.
-        let decisions = 4.0 * (g.rates_g_per_s.len() * g.amplitudes_kg.len() * g.durations_s.len()) as f64;
+        let decisions = self.decisions_per_stage();
         let candidates = decisions * (1.0 + (g.stages - 1) as f64 * s.beam_width as f64);
         if candidates > MAX_CANDIDATES {
             return Err(bad(
@@ -343,6 +447,9 @@ impl DesignConfig {
                 ));
             }
         }
+        if !(1..=MAX_STARTS).contains(&s.starts) {
+            return Err(bad("search.starts", s.starts.to_string(), &format!("must be 1 to {MAX_STARTS}")));
+        }
         if !(e.sample_interval_s.is_finite() && e.sample_interval_s > 0.0) {
             return Err(bad("experiment.sample_interval_s", e.sample_interval_s.to_string(), "must be positive"));
         }
@@ -351,7 +458,7 @@ impl DesignConfig {
                 "experiment.sample_interval_s",
                 e.sample_interval_s.to_string(),
                 &format!(
-                    "must be at most the shortest possible schedule, grid.stages x min(grid.durations_s) = {shortest} s (a shorter run would hold no sample)"
+                    "must be at most the shortest possible schedule, grid.stages x {shortest_key} = {shortest} s (a shorter run would hold no sample)"
                 ),
             ));
         }
@@ -398,6 +505,50 @@ impl DesignConfig {
         }
         Ok(())
     }
+
+    /// Checks `[bounds]` and the physical search's grid counts.
+    fn validate_bounds(&self, file: &str) -> Result<(), DesignError> {
+        let bad = |field: &str, value: f64, reason: &str| DesignError::Invalid {
+            file: file.into(),
+            field: field.into(),
+            value: value.to_string(),
+            reason: reason.into(),
+        };
+        let (b, s) = (&self.bounds, &self.search);
+        if !(b.command_range_kg > 0.0) {
+            return Err(bad("bounds.command_range_kg", b.command_range_kg, "must be a positive mass in kg"));
+        }
+        if !(b.min_rate_g_per_s > 0.0) {
+            return Err(bad("bounds.min_rate_g_per_s", b.min_rate_g_per_s, "must be a positive pumping rate in g/s"));
+        }
+        if !(b.max_rate_g_per_s >= b.min_rate_g_per_s) {
+            return Err(bad(
+                "bounds.max_rate_g_per_s",
+                b.max_rate_g_per_s,
+                &format!("must be at least bounds.min_rate_g_per_s = {}", b.min_rate_g_per_s),
+            ));
+        }
+        if !(b.min_stage_s > 0.0) {
+            return Err(bad("bounds.min_stage_s", b.min_stage_s, "must be a positive time in s"));
+        }
+        if !(b.max_stage_s >= b.min_stage_s) {
+            return Err(bad(
+                "bounds.max_stage_s",
+                b.max_stage_s,
+                &format!("must be at least bounds.min_stage_s = {}", b.min_stage_s),
+            ));
+        }
+        for (field, n) in [
+            ("search.grid_commands", s.grid_commands),
+            ("search.grid_rates", s.grid_rates),
+            ("search.grid_stage_times", s.grid_stage_times),
+        ] {
+            if !(1..=MAX_GRID_POINTS).contains(&n) {
+                return Err(bad(field, n as f64, &format!("must be 1 to {MAX_GRID_POINTS}")));
+            }
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]
@@ -437,13 +588,17 @@ mod tests {
         let e = error("[constraints]\nmax_duration_s = 100.0\n");
         assert!(
             e.contains("d.toml: constraints.max_duration_s = 100")
-                && e.contains("grid.stages x min(grid.durations_s) = 4 x 40 s = 160 s")
+                && e.contains("grid.stages x bounds.min_stage_s = 4 x 40 s = 160 s")
                 && e.contains("must be at least 160 s"),
             "{e}"
         );
         DesignConfig::from_toml_str("[constraints]\nmax_duration_s = 160.0\n", "d.toml").unwrap();
-        let e = error("[grid]\nstages = 2\ndurations_s = [45.0, 30.0]\n[constraints]\nmax_duration_s = 59.0\n");
-        assert!(e.contains("2 x 30 s = 60 s"), "{e}");
+        let e = error(
+            "[grid]\nstages = 2\ndurations_s = [45.0, 30.0]\n[search]\nspace = \"report-grid\"\n[constraints]\nmax_duration_s = 59.0\n",
+        );
+        assert!(e.contains("grid.stages x min(grid.durations_s) = 2 x 30 s = 60 s"), "{e}");
+        let e = error("[grid]\nstages = 2\n[bounds]\nmin_stage_s = 30.0\n[constraints]\nmax_duration_s = 59.0\n");
+        assert!(e.contains("grid.stages x bounds.min_stage_s = 2 x 30 s = 60 s"), "{e}");
     }
 
     /// The conventional section names the bad key, not a dump of the section.
@@ -507,8 +662,11 @@ mod tests {
             assert!(e.starts_with(start), "{text}: {e}");
         }
         assert!(error("[search]\nthreads = 100000").contains(&format!("{} available cores", cores)));
-        let e = error("[grid]\nstages = 12\n[search]\nbeam_width = 1000");
+        let e = error("[grid]\nstages = 12\n[search]\nspace = \"report-grid\"\nbeam_width = 1000");
         assert!(e.contains("up to 2.64024e6 candidates") && e.contains("more than the limit of 1e6"), "{e}");
+        // The physical grid: 5 x 5 commands x 2 rates x 3 stage times = 150 decisions per stage.
+        let e = error("[grid]\nstages = 12\n[search]\nbeam_width = 1000");
+        assert!(e.contains("up to 1.65015e6 candidates (150 decisions per stage"), "{e}");
         let e = error(&format!("[grid]\nrates_g_per_s = [{}]", vec!["3.0"; 101].join(", ")));
         assert!(e.starts_with("d.toml: grid.rates_g_per_s = a list of 101 numbers: must have at most 100"), "{e}");
         // The limits themselves are allowed.

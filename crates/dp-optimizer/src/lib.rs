@@ -38,17 +38,22 @@ mod config;
 mod conventional;
 mod decision;
 mod error;
+mod multistart;
 mod refine;
 mod report;
+mod robust;
 
 pub use beam::{
     DesignResult, Evaluation, Observation, StageRecord, design, design_observed, evaluate_schedule,
     evaluate_schedule_observed,
 };
-pub use config::{Constraints, DesignConfig, Grid, SearchConfig};
+pub use config::{Bounds, Constraints, DesignConfig, Grid, SearchConfig, Space};
 pub use conventional::conventional;
-pub use decision::{Decision, legal_decisions, schedule_of};
+pub use decision::{
+    Decision, StageChoice, command_box, legal_decisions, linspace, physical_decisions, schedule_of, schedule_of_stages,
+};
 pub use error::DesignError;
 pub use refine::DesignFills;
 pub(crate) use refine::refine;
 pub use report::{DesignReport, ResultReport, StageRow, schedule_rows};
+pub use robust::{Prior, PriorCosts, PriorEntry, RobustOptions, RobustResult, design_robust};

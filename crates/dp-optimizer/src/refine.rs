@@ -1,5 +1,7 @@
-//! Gradient refinement of a design's continuous variables: stage times (the switching times),
-//! amplitudes and rates, with exact gradients and projection onto the bounds.
+//! Gradient refinement of a report-grid design's continuous variables: stage times (the
+//! switching times), amplitudes and rates, with exact gradients and projection onto the bounds
+//! (the physical problem's refinement, over every variable and the total duration, is in
+//! `multistart`).
 //!
 //! The fills of a pulse design are written as functions of its variables ([`DesignFills`]);
 //! evaluated with a dual number seeded on one variable, they carry its derivative through the
@@ -12,7 +14,7 @@
 //! if it lowers the cost and keeps every constraint, so the result is never worse than the
 //! design it started from.
 use crate::beam::{DesignResult, Setup, StageRecord};
-use crate::decision::{Decision, schedule_of};
+use crate::decision::{Decision, StageChoice, schedule_of};
 use crate::{DesignConfig, DesignError};
 use ballast_actuator::generators::Direction;
 use num_dual::Dual64;
@@ -31,11 +33,24 @@ impl<B: glider_model::Scalar> DesignFills<B> {
     /// The fills of stages `(duration, amplitude, rate)` with the given directions from the
     /// trim fills, which are also the reference of the commands.
     pub fn new(vars: &[(B, B, B)], dirs: &[(Direction, Direction)], trim: (f64, f64)) -> Self {
+        let commands: Vec<(B, B, B, B)> = vars
+            .iter()
+            .zip(dirs)
+            .map(|(&(dur, amp, rate), &(df, da))| {
+                (dur, B::from(trim.0) + amp * df.sign(), B::from(trim.1) + amp * da.sign(), rate)
+            })
+            .collect();
+        Self::with_commands(&commands, trim)
+    }
+
+    /// The fills of stages `(duration, fore command, aft command, rate)` from the fills `start`
+    /// at t = 0 (the physical problem's variables).
+    pub fn with_commands(vars: &[(B, B, B, B)], start: (f64, f64)) -> Self {
         let mut t = B::from(0.0);
-        let mut fill = [B::from(trim.0), B::from(trim.1)];
+        let mut fill = [B::from(start.0), B::from(start.1)];
         let mut stages = Vec::with_capacity(vars.len());
-        for (&(dur, amp, rate), &(df, da)) in vars.iter().zip(dirs) {
-            let cmd = [B::from(trim.0) + amp * df.sign(), B::from(trim.1) + amp * da.sign()];
+        for &(dur, fore, aft, rate) in vars {
+            let cmd = [fore, aft];
             stages.push((t, fill, cmd, rate));
             let end = t + dur;
             fill = [Self::ramp(fill[0], cmd[0], rate, dur), Self::ramp(fill[1], cmd[1], rate, dur)];
@@ -108,9 +123,10 @@ fn bounds(cfg: &DesignConfig, d: &Decision, trim: (f64, f64), capacity: f64) -> 
     }
 }
 
-/// Projects the stage times onto `lo <= T_k <= hi`, `sum T_k = total` (bisection on a shift).
-fn project_durations(x: &mut [f64], b: &[Bounds], total: f64) {
-    let sum = |s: f64, x: &[f64]| -> f64 { x.iter().zip(b).map(|(v, b)| (v - s).clamp(b.dur.0, b.dur.1)).sum() };
+/// Projects the stage times onto `lo <= T_k <= hi`, `sum T_k = total` (bisection on a shift),
+/// `b` the `(lo, hi)` of each stage.
+pub(crate) fn project_durations(x: &mut [f64], b: &[(f64, f64)], total: f64) {
+    let sum = |s: f64, x: &[f64]| -> f64 { x.iter().zip(b).map(|(v, b)| (v - s).clamp(b.0, b.1)).sum() };
     let (mut lo, mut hi) = (-1e4, 1e4);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
@@ -118,13 +134,13 @@ fn project_durations(x: &mut [f64], b: &[Bounds], total: f64) {
     }
     let s = 0.5 * (lo + hi);
     for (v, b) in x.iter_mut().zip(b) {
-        *v = (*v - s).clamp(b.dur.0, b.dur.1);
+        *v = (*v - s).clamp(b.0, b.1);
     }
     // Close the sum exactly with the last stage (within its bounds), so the schedule ends on the
     // sample grid without rounding.
     if let Some((last, rest)) = x.split_last_mut() {
         let r = total - rest.iter().sum::<f64>();
-        let lb = b[b.len() - 1].dur;
+        let lb = b[b.len() - 1];
         if r >= lb.0 && r <= lb.1 {
             *last = r;
         }
@@ -141,9 +157,12 @@ fn decisions_of(x: &[f64], base: &[Decision]) -> Vec<Decision> {
 
 /// Refines `start` (a design of the search) and returns the better of the two.
 pub(crate) fn refine(setup: &Setup, cfg: &DesignConfig, start: DesignResult) -> Result<DesignResult, DesignError> {
-    let base: Vec<Decision> = start.stages.iter().map(|s| s.decision).collect();
+    let Some(base) = start.stages.iter().map(|s| s.decision).collect::<Option<Vec<Decision>>>() else {
+        return Ok(start);
+    };
     let n = base.len();
     let b: Vec<Bounds> = base.iter().map(|d| bounds(cfg, d, setup.trim, setup.capacity)).collect();
+    let durations: Vec<(f64, f64)> = b.iter().map(|b| b.dur).collect();
     let dirs: Vec<(Direction, Direction)> = base.iter().map(|d| (d.fore, d.aft)).collect();
     let total = start.duration;
     let range = |i: usize| -> (f64, f64) {
@@ -169,7 +188,14 @@ pub(crate) fn refine(setup: &Setup, cfg: &DesignConfig, start: DesignResult) -> 
         if !e.constraints_ok {
             return Ok(None);
         }
-        let stages = dec.iter().map(|&decision| StageRecord { decision, partial_cost: f64::NAN }).collect();
+        let stages = dec
+            .iter()
+            .map(|&decision| StageRecord {
+                stage: StageChoice::of(&decision, setup.trim),
+                decision: Some(decision),
+                partial_cost: f64::NAN,
+            })
+            .collect();
         let cost = e.cost;
         let mut r = DesignResult::new(stages, schedule, duration, e, evaluations);
         r.search_cost = search_cost;
@@ -192,7 +218,7 @@ pub(crate) fn refine(setup: &Setup, cfg: &DesignConfig, start: DesignResult) -> 
                     (x[i] - step * (hi - lo) * scaled[i] / norm).clamp(lo, hi)
                 })
                 .collect();
-            project_durations(&mut trial[..n], &b, total);
+            project_durations(&mut trial[..n], &durations, total);
             if let Some((cand, cost)) = evaluate(&trial)?
                 && cost < best.cost * (1.0 - 1e-9)
             {

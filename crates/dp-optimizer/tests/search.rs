@@ -1,6 +1,5 @@
 //! The search against exhaustive enumeration on a small grid, thread independence, the
 //! refinement, and the constraints.
-use ballast_actuator::generators::Direction;
 use dp_optimizer::{Decision, DesignConfig, DesignError, design, evaluate_schedule, legal_decisions, schedule_of};
 use glider_model::VehicleFile;
 use glider_model::steady::{steady_glide, twin_fills};
@@ -12,6 +11,7 @@ fn small() -> DesignConfig {
     c.grid.rates_g_per_s = vec![4.0];
     c.grid.amplitudes_kg = vec![0.1, 0.2];
     c.grid.durations_s = vec![40.0];
+    c.search.space = "report-grid".into();
     c.search.refine = false;
     c
 }
@@ -47,7 +47,7 @@ fn full_beam_finds_the_exhaustive_optimum_and_a_narrow_one_is_no_better() {
     let (best, decisions) = exhaustive(&cfg);
     cfg.search.beam_width = 8; // every partial design after stage 1: the search is exhaustive
     let (opt, _) = design(&VehicleFile::report(), &cfg, &|_, _| {}).unwrap();
-    let found: Vec<Decision> = opt.stages.iter().map(|s| s.decision).collect();
+    let found: Vec<Decision> = opt.stages.iter().map(|s| s.decision.unwrap()).collect();
     assert_eq!(found, decisions);
     assert!((opt.cost - best).abs() <= 1e-12 * best, "{} vs {best}", opt.cost);
     // A beam of one keeps only the best first stage: it can only be as good or worse.
@@ -105,5 +105,4 @@ fn grid_without_a_legal_decision_is_an_error() {
     cfg.grid.amplitudes_kg = vec![0.9];
     let e = design(&VehicleFile::report(), &cfg, &|_, _| {}).unwrap_err().to_string();
     assert!(e.contains("outside 0..=1"), "{e}");
-    let _ = Direction::Absorb;
 }

@@ -64,6 +64,9 @@ pub(crate) struct Run<B> {
     pub sens: Vec<B>,
     pub samples: usize,
     pub max_abs_alpha: f64,
+    /// The first derivative part of |alpha| at the observation where `max_abs_alpha` was
+    /// reached (0 when the maximum is the start's, or for `f64`).
+    pub max_abs_alpha_slope: f64,
     pub depth_range: (f64, f64),
     pub history: Vec<SensitivitySample>,
 }
@@ -183,6 +186,7 @@ where
         info: vec![zero; p * p],
         samples: 0,
         max_alpha: start_alpha,
+        max_alpha_slope: 0.0,
         depth: start_depth,
         history: vec![None; history.map_or(0, |h| h.len())],
     };
@@ -206,7 +210,7 @@ where
         let sys = Dual::<_, N>(glider.system(&lifted));
         exp.integrator().integrate(&sys, t0, &y0, t_end, &kinks, &times, observe)?.0
     };
-    let Accumulator { mut info, samples, max_alpha, depth, history: hist, .. } = acc;
+    let Accumulator { mut info, samples, max_alpha, max_alpha_slope, depth, history: hist, .. } = acc;
     for a in 0..p {
         for b in 0..a {
             info[a * p + b] = info[b * p + a];
@@ -219,6 +223,7 @@ where
         sens: sens1,
         samples,
         max_abs_alpha: max_alpha,
+        max_abs_alpha_slope: max_alpha_slope,
         depth_range: depth,
         history: hist.into_iter().flatten().collect(),
     })
@@ -234,6 +239,7 @@ struct Accumulator<'a, B> {
     info: Vec<B>,
     samples: usize,
     max_alpha: f64,
+    max_alpha_slope: f64,
     depth: (f64, f64),
     history: Vec<Option<SensitivitySample>>,
 }
@@ -244,7 +250,19 @@ impl<B: Scalar> Accumulator<'_, B> {
     fn observe<const N: usize, const D: usize>(&mut self, k: usize, t: f64, y: &SVector<B, D>) {
         let (o, p) = (self.obs[k], self.p);
         let value = |i: usize| y[i * (N + 1)].value();
-        self.max_alpha = self.max_alpha.max(value(5).atan2(value(4)).abs());
+        let alpha = value(5).atan2(value(4));
+        if alpha.abs() > self.max_alpha {
+            self.max_alpha = alpha.abs();
+            // d|alpha| = sign(alpha) (v1 dv3 - v3 dv1) / (v1^2 + v3^2), from the values' first
+            // derivative parts (a design direction's, when B carries one).
+            self.max_alpha_slope = if B::n_parts() > 0 {
+                let (v1, v3) = (y[4 * (N + 1)], y[5 * (N + 1)]);
+                let (a, b) = (v1.value(), v3.value());
+                alpha.signum() * (a * v3.part(0) - b * v1.part(0)) / (a * a + b * b)
+            } else {
+                0.0
+            };
+        }
         self.depth = (self.depth.0.min(value(1)), self.depth.1.max(value(1)));
         if !(o.sample || o.history.is_some()) {
             return;
@@ -392,6 +410,9 @@ pub struct DirectionalInfo {
     pub samples: usize,
     /// Largest |alpha| at the observation times (rad).
     pub max_abs_alpha: f64,
+    /// Its derivative along the direction (rad per unit of the direction), at the observation
+    /// time where the maximum is reached (0 when the maximum is the initial state's).
+    pub d_max_abs_alpha: f64,
     /// Depth range at the observation times (m).
     pub depth_range: (f64, f64),
 }
@@ -416,6 +437,7 @@ pub fn information_directional<F: BaseFills<Dual64>, I: Integrator>(
         d_info: DMatrix::from_fn(p, p, |a, b| r.info[a * p + b].eps),
         samples: r.samples,
         max_abs_alpha: r.max_abs_alpha,
+        d_max_abs_alpha: r.max_abs_alpha_slope,
         depth_range: r.depth_range,
     })
 }

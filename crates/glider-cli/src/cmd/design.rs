@@ -2,8 +2,11 @@
 //! refinement, and the conventional yo-yo baseline over the same duration.
 use crate::common::{Outputs, ParamsArg, print_json};
 use crate::observe::{InitialArg, ObserveArgs, parse_parameters};
-use anyhow::Result;
-use dp_optimizer::{DesignConfig, DesignReport, Observation, design_observed};
+use anyhow::{Context, Result};
+use dp_optimizer::{
+    DesignConfig, DesignReport, DesignResult, Observation, Prior, RobustOptions, design_observed, design_robust,
+    schedule_rows,
+};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::{Value, json};
 use std::io::IsTerminal;
@@ -51,9 +54,59 @@ pub struct Args {
     /// The parameters the experiment is designed to estimate, comma separated.
     #[arg(long, value_name = "LIST", default_value = "k_l0,k_l,k_d0,k_d,k_m0,k_m")]
     estimate: String,
+    /// Robust design: a prior of the coefficients, either a TOML file (`relative_sd = 0.2`
+    /// for every estimated coefficient, and/or tables `[k_l]` with `mean` (default: the
+    /// --params value) and `sd`) or the JSON of `glider identify --json` (its estimates as
+    /// means, its standard errors as standard deviations). The criterion becomes the mean over
+    /// coefficient samples (expected A-optimality); the output reports mean, worst sample and
+    /// nominal cost of the robust and of the nominal design.
+    #[arg(long, value_name = "prior.toml")]
+    prior: Option<PathBuf>,
+    /// Coefficient samples of the reported mean and worst costs (with --prior).
+    #[arg(long, value_name = "N", default_value_t = 100)]
+    prior_samples: usize,
+    /// Coefficient samples of the criterion the refinement minimises (with --prior): 0 (the
+    /// default) uses the prior's 2d cubature points (mean +- sqrt(d) sd along each of the d
+    /// uncertain coefficients, exact for cubic polynomials); M > 0 draws M random samples after
+    /// and independently of the reported ones. Each costs one propagation per variable.
+    #[arg(long, value_name = "M", default_value_t = 0)]
+    prior_search_samples: usize,
+    /// Seed of the coefficient samples (with --prior).
+    #[arg(long, value_name = "SEED", default_value_t = 1)]
+    seed: u64,
     /// Print one JSON object instead of a summary.
     #[arg(long)]
     json: bool,
+}
+
+/// The prior of `--prior`: a TOML prior file or the JSON of `glider identify --json`.
+fn read_prior(
+    path: &std::path::Path,
+    vehicle: &glider_model::VehicleFile,
+    estimated: &[glider_model::Parameter],
+) -> Result<Prior> {
+    let source = path.display().to_string();
+    let text = std::fs::read_to_string(path).with_context(|| format!("{source}: cannot read the prior"))?;
+    if text.trim_start().starts_with('{') {
+        let v: Value = serde_json::from_str(&text).with_context(|| format!("{source}: not valid JSON"))?;
+        let list = |key: &str| -> Result<Vec<Value>> {
+            v.get(key).and_then(Value::as_array).cloned().with_context(|| {
+                format!("{source}: no list `{key}` (the JSON of `glider identify --json` has parameters, estimate, std_error)")
+            })
+        };
+        let names: Vec<String> = list("parameters")?.iter().map(|x| x.as_str().unwrap_or("").to_string()).collect();
+        let number = |x: &Value| x.as_f64().unwrap_or(f64::NAN);
+        let mean: Vec<f64> = list("estimate")?.iter().map(number).collect();
+        let sd: Vec<f64> = list("std_error")?.iter().map(number).collect();
+        return Ok(Prior::from_estimates(&names, &mean, &sd, &source)?);
+    }
+    Ok(Prior::from_toml_str(&text, &source, vehicle, estimated)?)
+}
+
+/// The JSON of one design over the prior.
+fn prior_json(d: &DesignResult, c: &dp_optimizer::PriorCosts) -> Value {
+    json!({"mean": c.mean, "worst": c.worst, "nominal": c.nominal, "duration": d.duration,
+           "schedule": schedule_rows(&d.schedule), "max_abs_alpha_deg": d.max_abs_alpha_deg})
 }
 
 /// Runs the command.
@@ -100,7 +153,19 @@ pub fn run(a: Args) -> Result<()> {
         initial_depth: a.observe.depth()?,
         parameters: Some(parse_parameters("--estimate", &a.estimate)?),
     };
-    let (opt, conv) = design_observed(&file, &cfg, &obs, &progress)?;
+    let robust = match &a.prior {
+        Some(path) => {
+            let estimated = obs.parameters.clone().unwrap_or_default();
+            let prior = read_prior(path, &file, &estimated)?;
+            let opts = RobustOptions { samples: a.prior_samples, search_samples: a.prior_search_samples, seed: a.seed };
+            Some(design_robust(&file, &cfg, &obs, &prior, &opts, &progress)?)
+        }
+        None => None,
+    };
+    let (opt, conv) = match &robust {
+        Some(r) => (r.robust.clone(), r.conventional.clone()),
+        None => design_observed(&file, &cfg, &obs, &progress)?,
+    };
     bar.finish_and_clear();
     if a.out_optimal.is_some() {
         outputs.put("--out-optimal", opt.schedule.to_csv_string().into_bytes());
@@ -113,9 +178,15 @@ pub fn run(a: Args) -> Result<()> {
         .stages
         .iter()
         .map(|s| {
-            let d = &s.decision;
-            json!({"duration_s": d.duration, "amplitude_kg": d.amplitude, "rate_g_per_s": d.rate * 1e3,
-                   "fore": d.fore.to_string(), "aft": d.aft.to_string()})
+            let c = &s.stage;
+            let mut v = json!({"duration_s": c.duration, "rate_g_per_s": c.rate * 1e3,
+                               "fore_cmd_kg": c.fore_cmd, "aft_cmd_kg": c.aft_cmd});
+            if let Some(d) = &s.decision {
+                v["amplitude_kg"] = json!(d.amplitude);
+                v["fore"] = json!(d.fore.to_string());
+                v["aft"] = json!(d.aft.to_string());
+            }
+            v
         })
         .collect();
     let mut out = serde_json::to_value(DesignReport::new(&cfg, &obs, &opt, &conv))?;
@@ -123,8 +194,21 @@ pub fn run(a: Args) -> Result<()> {
     out["elapsed_s"] = json!(started.elapsed().as_secs_f64());
     out["search_s"] = json!(opt.timings.0);
     out["refine_s"] = json!(opt.timings.1);
+    if let Some(r) = &robust {
+        out["robust"] = json!({
+            "samples": a.prior_samples, "search_samples": a.prior_search_samples, "seed": a.seed,
+            "robust_design": prior_json(&r.robust, &r.robust_costs),
+            "nominal_design": prior_json(&r.nominal, &r.nominal_costs),
+        });
+    }
     if a.json {
         return print_json(&out);
+    }
+    if let Some(r) = &robust {
+        outln!("over {} prior samples (seed {}):      mean          worst         nominal", a.prior_samples, a.seed)?;
+        for (name, c) in [("robust design ", &r.robust_costs), ("nominal design", &r.nominal_costs)] {
+            outln!("  {name}              {:.6e}  {:.6e}  {:.6e}", c.mean, c.worst, c.nominal)?;
+        }
     }
     outln!(
         "criterion {}: optimal {:.6e}, conventional {:.6e} (ratio {:.4})",
@@ -140,16 +224,26 @@ pub fn run(a: Args) -> Result<()> {
         if opt.constraints_ok { "ok" } else { "VIOLATED" }
     )?;
     for (k, s) in opt.stages.iter().enumerate() {
-        let d = &s.decision;
-        outln!(
-            "  stage {}: {:.2} s, amplitude {:.4} kg, rate {:.3} g/s, fore {}, aft {}",
-            k + 1,
-            d.duration,
-            d.amplitude,
-            d.rate * 1e3,
-            d.fore,
-            d.aft
-        )?;
+        let c = &s.stage;
+        match &s.decision {
+            Some(d) => outln!(
+                "  stage {}: {:.2} s, amplitude {:.4} kg, rate {:.3} g/s, fore {}, aft {}",
+                k + 1,
+                c.duration,
+                d.amplitude,
+                c.rate * 1e3,
+                d.fore,
+                d.aft
+            )?,
+            None => outln!(
+                "  stage {}: {:.2} s, rate {:.3} g/s, fore command {:.4} kg, aft command {:.4} kg",
+                k + 1,
+                c.duration,
+                c.rate * 1e3,
+                c.fore_cmd,
+                c.aft_cmd
+            )?,
+        }
     }
     outln!("{} candidates evaluated in {:.2} s", opt.evaluations, started.elapsed().as_secs_f64())?;
     Ok(())
