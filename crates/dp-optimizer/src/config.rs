@@ -123,6 +123,8 @@ pub struct SearchConfig {
     pub starts: usize,
     /// Physical space: most continuations of one partial design kept in the beam (0: no limit).
     pub children: usize,
+    /// Physical space: most sweeps of the compass search that finishes the best refined design.
+    pub polish_sweeps: usize,
     /// Partial designs kept per stage.
     pub beam_width: usize,
     /// Design criterion: `a_optimal`, `d_optimal` or `e_optimal`.
@@ -148,6 +150,7 @@ impl Default for SearchConfig {
             grid_stage_times: 3,
             starts: 2,
             children: 1,
+            polish_sweeps: 12,
             beam_width: 12,
             criterion: "a_optimal".into(),
             search_rtol: 1e-6,
@@ -446,6 +449,13 @@ impl DesignConfig {
                     ),
                 ));
             }
+        }
+        if s.polish_sweeps > MAX_REFINE_ITERATIONS {
+            return Err(bad(
+                "search.polish_sweeps",
+                s.polish_sweeps.to_string(),
+                &format!("must be at most {MAX_REFINE_ITERATIONS}"),
+            ));
         }
         if !(1..=MAX_STARTS).contains(&s.starts) {
             return Err(bad("search.starts", s.starts.to_string(), &format!("must be 1 to {MAX_STARTS}")));

@@ -53,6 +53,7 @@ pub use decision::{
     Decision, StageChoice, command_box, legal_decisions, linspace, physical_decisions, schedule_of, schedule_of_stages,
 };
 pub use error::DesignError;
+pub use multistart::refine_stages;
 pub use refine::DesignFills;
 pub(crate) use refine::refine;
 pub use report::{DesignReport, ResultReport, StageRow, schedule_rows};

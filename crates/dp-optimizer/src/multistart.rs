@@ -303,6 +303,59 @@ impl<'a> Problem<'a> {
         Ok(best)
     }
 
+    /// Compass search from `p` at its total duration: every single-variable move (stage times
+    /// in opposite pairs, keeping the total) of `h` times the variable's range is evaluated in
+    /// parallel, the best improvement accepted and `h` doubled (up to 5e-2); `h` goes down to 1e-4
+    /// by quarters when none improves (Kolda, Lewis and Torczon, *Optimization by direct search*, SIAM Review
+    /// 45, 2003). It finishes what the gradient steps leave where a bound or |alpha| blocks
+    /// them; every accepted move is feasible and lowers the cost.
+    fn polish(&self, mut p: Point, sweeps: usize) -> Result<Point, DesignError> {
+        let (n, m) = (self.n, 4 * self.n);
+        let (search_cost, evaluations) = (p.result.search_cost, p.result.evaluations);
+        let mut h = 1e-2;
+        for _ in 0..sweeps {
+            let mut moves: Vec<Vec<f64>> = Vec::new();
+            for sign in [1.0, -1.0] {
+                for i in 0..n {
+                    for j in 0..n {
+                        if i != j {
+                            let mut y = p.x.clone();
+                            y[i] += sign * h * self.range(i);
+                            y[j] -= sign * h * self.range(j);
+                            moves.push(y);
+                        }
+                    }
+                }
+                for i in n..m {
+                    let mut y = p.x.clone();
+                    y[i] = (y[i] + sign * h * self.range(i)).clamp(self.lo[i], self.hi[i]);
+                    moves.push(y);
+                }
+            }
+            moves.retain(|y| (0..n).all(|k| y[k] >= self.lo[k] - 1e-9 && y[k] <= self.hi[k] + 1e-9) && y != &p.x);
+            let tried: Vec<Result<Option<Point>, DesignError>> =
+                moves.par_iter().map(|y| self.eval(y, search_cost, evaluations)).collect();
+            let mut best: Option<Point> = None;
+            for t in tried {
+                if let Some(q) = t?
+                    && q.cost < p.cost
+                    && best.as_ref().is_none_or(|b| q.cost < b.cost)
+                {
+                    best = Some(q);
+                }
+            }
+            match best {
+                Some(q) => {
+                    p = q;
+                    h = (2.0 * h).min(5e-2);
+                }
+                None if h > 1e-4 => h *= 0.25,
+                None => break,
+            }
+        }
+        Ok(p)
+    }
+
     /// A start evaluated as it is (its objective at the nominal design).
     fn eval_as_is(&self, start: &DesignResult) -> Result<Point, DesignError> {
         let n = self.n;
@@ -346,7 +399,77 @@ pub(crate) fn refine_all(
         }
     }
     let best = best.ok_or_else(|| DesignError::Infeasible { reason: "no start to refine".into() })?;
+    // The best start is finished by a compass search.
+    let best = problem.polish(best, cfg.search.polish_sweeps)?;
     let mut result = best.result;
     result.search_cost = search_cost;
     Ok((result, best.cost))
+}
+
+/// Refines the physical design `stages` (its stage times, commands and rates, and its total
+/// duration on the sample grid) for the experiment `obs`: the refinement of `glider design`
+/// from a start given by hand. The start must satisfy the constraints.
+pub fn refine_stages(
+    file: &glider_model::VehicleFile,
+    cfg: &DesignConfig,
+    obs: &crate::Observation,
+    stages: &[StageChoice],
+) -> Result<DesignResult, DesignError> {
+    cfg.validate(cfg.source_name())?;
+    crate::beam::with_threads(cfg, || {
+        let setup = Setup::observed(file, cfg, obs)?;
+        let (schedule, duration) = schedule_of_stages(stages, setup.capacity)?;
+        let e = setup.evaluate(cfg, &schedule, duration)?;
+        if !e.constraints_ok {
+            return Err(DesignError::Infeasible { reason: "the start of the refinement breaks a constraint".into() });
+        }
+        let records =
+            stages.iter().map(|&stage| StageRecord { stage, decision: None, partial_cost: f64::NAN }).collect();
+        let start = DesignResult::new(records, schedule, duration, e, 0);
+        Ok(refine_all(&setup, &Objective::Nominal, cfg, vec![start])?.0)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The exact gradient of the physical variables (commands, rates, stage times in opposite
+    /// pairs) and of the largest |alpha| agree with central differences.
+    #[test]
+    fn gradient_matches_central_differences() {
+        let file = glider_model::VehicleFile::report();
+        let mut cfg = DesignConfig::default();
+        cfg.grid.stages = 2;
+        cfg.search.final_rtol = 1e-11;
+        let setup = Setup::new(&file, &cfg).unwrap();
+        let obj = Objective::Nominal;
+        let p = Problem::new(&setup, &obj, &cfg, 2);
+        let x = [55.0, 45.0, 0.6, 0.9, 0.2, 0.5, 0.005, 0.004];
+        let (g, a) = p.gradient(&x).unwrap();
+        let f = |x: &[f64]| {
+            let (s, t) = schedule_of_stages(&p.stages(x), 1.0).unwrap();
+            let e = setup.evaluate(&cfg, &s, t).unwrap();
+            (e.cost, e.max_abs_alpha_deg.to_radians())
+        };
+        let mut dirs: Vec<[f64; 8]> = vec![[1.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]];
+        for i in 2..8 {
+            let mut d = [0.0; 8];
+            d[i] = 1.0;
+            dirs.push(d);
+        }
+        for d in dirs {
+            let i = d.iter().rposition(|v| *v != 0.0).unwrap();
+            let h = 1e-4 * x[i].abs();
+            let xp: Vec<f64> = x.iter().zip(&d).map(|(a, b)| a + h * b).collect();
+            let xm: Vec<f64> = x.iter().zip(&d).map(|(a, b)| a - h * b).collect();
+            let ((cp, ap), (cm, am)) = (f(&xp), f(&xm));
+            let fd = (cp - cm) / (2.0 * h);
+            let exact: f64 = g.iter().zip(&d).map(|(a, b)| a * b).sum();
+            assert!((exact - fd).abs() <= 1e-4 * exact.abs() + 1e-9, "direction {d:?}: exact {exact} vs fd {fd}");
+            let fda = (ap - am) / (2.0 * h);
+            let exact_a: f64 = a.iter().zip(&d).map(|(a, b)| a * b).sum();
+            assert!((exact_a - fda).abs() <= 1e-3 * exact_a.abs() + 1e-6, "alpha {d:?}: exact {exact_a} vs fd {fda}");
+        }
+    }
 }

@@ -18,6 +18,12 @@ fn json(out: &Output) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).expect("one JSON object")
 }
 
+/// `glider simulate` of a schedule on a 0.005-s grid (10x finer than the search's monitor).
+fn resimulate(schedule: &std::path::Path, duration: &str) -> serde_json::Value {
+    let path = schedule.to_str().unwrap();
+    json(&glider(&["simulate", "--schedule", path, "--duration", duration, "--output-interval", "0.005", "--json"]))
+}
+
 #[test]
 fn written_schedules_reproduce_the_costs_and_keep_the_constraints() {
     // A reduced grid keeps the test quick; the default grid is exercised by the xtask.
@@ -54,16 +60,7 @@ fn written_schedules_reproduce_the_costs_and_keep_the_constraints() {
     assert!(d["optimal"]["cost"].as_f64().unwrap() < d["conventional"]["cost"].as_f64().unwrap());
     // Re-simulated on a grid 10x finer than the search's monitor, the constraints hold.
     let duration = d["optimal"]["duration"].as_f64().unwrap().to_string();
-    let s = json(&glider(&[
-        "simulate",
-        "--schedule",
-        opt.to_str().unwrap(),
-        "--duration",
-        &duration,
-        "--output-interval",
-        "0.005",
-        "--json",
-    ]));
+    let s = resimulate(&opt, &duration);
     assert!(s["max_abs_alpha_deg"].as_f64().unwrap() < 20.0);
     assert!(s["depth_range"][1].as_f64().unwrap() <= 40.0);
 }
@@ -76,4 +73,42 @@ fn bad_design_config_names_the_key() {
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("bad.toml") && e.contains("search.beam_width"), "{e}");
+}
+
+/// The default problem (the physical one) on the report glider: the A-cost of the written
+/// schedule, re-evaluated by `glider fisher`, is at most 5.0e-3 (a random search refined by
+/// Powell's method found 5.279e-3 on the same problem); every stage is within its bounds, a
+/// command saturates at 0 or capacity, and |alpha| < 20 deg on a 0.005-s re-simulation.
+#[test]
+fn default_design_beats_the_random_search_and_keeps_its_bounds() {
+    let opt = tmp("default-opt.csv");
+    let d = json(&glider(&[
+        "design",
+        "--params",
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../params/report-glider.toml"),
+        "--out-optimal",
+        opt.to_str().unwrap(),
+        "--json",
+    ]));
+    assert_eq!(d["constraints_ok"], true);
+    let duration = d["optimal"]["duration"].as_f64().unwrap().to_string();
+    let f = json(&glider(&["fisher", "--schedule", opt.to_str().unwrap(), "--duration", &duration, "--json"]));
+    let cost = f["criteria"]["a_optimal"].as_f64().unwrap();
+    assert!(cost <= 5.0e-3, "A-cost {cost}");
+    assert!((cost - d["optimal"]["cost"].as_f64().unwrap()).abs() <= 1e-10 * cost);
+    // Bounds: stage times 40-60 s, rates 3-6 g/s, commands within trim +- 0.5 kg and [0, 1] kg
+    // (trim 0.760028, 0.310761 kg).
+    let stages = d["stages"].as_array().unwrap();
+    assert_eq!(stages.len(), 4);
+    let mut saturated = false;
+    for s in stages {
+        let (t, r) = (s["duration_s"].as_f64().unwrap(), s["rate_g_per_s"].as_f64().unwrap());
+        let (fc, ac) = (s["fore_cmd_kg"].as_f64().unwrap(), s["aft_cmd_kg"].as_f64().unwrap());
+        assert!((40.0 - 1e-9..=60.0 + 1e-9).contains(&t) && (3.0 - 1e-9..=6.0 + 1e-9).contains(&r), "{s}");
+        assert!((0.260028 - 1e-6..=1.0).contains(&fc) && (0.0..=0.810761 + 1e-6).contains(&ac), "{s}");
+        saturated |= fc == 1.0 || ac == 0.0;
+    }
+    assert!(saturated, "no command at 0 or capacity: {stages:?}");
+    let s = resimulate(&opt, &duration);
+    assert!(s["max_abs_alpha_deg"].as_f64().unwrap() < 20.0, "{}", s["max_abs_alpha_deg"]);
 }
