@@ -255,7 +255,7 @@ impl Study {
              of standard deviations 1e-3 rad/s, 5e-3 m/s, 5e-3 m/s (assumed: the report gives neither noise nor \
              sample rate); {} seeded experiments per input; A-optimal criterion sum_i (F^-1)_ii / max(|K_i|, 1)^2. \
              The optimal design ({:.0} s; {}) and the conventional yo-yo between the +-30 deg trims (one climb and one dive) over the same \
-             duration come from `glider design` with its defaults.\n\n\
+             duration come from `glider design` on the report's grid (`[search] space = \"report-grid\"`).\n\n\
              {}\n\n\
              **What does not, and why.** The absolute costs and errors cannot match: they scale with the noise \
              variance, the sample rate and the differentiator, none of which the report states, and its design \

@@ -105,8 +105,14 @@ pub fn render(s: &Study, figures: &[(String, String)]) -> String {
     }
     let _ = writeln!(
         out,
-        "\nThe inputs come from `glider design` with its defaults: dynamic programming over the report's grid, \
-         then gradient refinement (under a second; see docs/design.md and docs/performance.md).\n"
+        "\nWhich problem each column solved: the report's column, its own dynamic programming over its grid; \
+         this project's optimal input, `glider design` with `[search] space = \"report-grid\"`, the same grid \
+         (one amplitude for both engines, a command beyond 0..capacity illegal), dynamic programming, then \
+         gradient refinement at the search's total duration (about a second): like for like with the report. \
+         The default `glider design` solves the physical problem instead (each engine commanded anywhere \
+         within 0.5 kg of its trim fill and within [0, capacity], saturating commands legal, every variable and \
+         the total duration refined from several starts), whose optimum is about half this cost on the same \
+         glider: see docs/design.md.\n"
     );
     let costs = (s.designs.optimal.cost, s.designs.conventional.cost);
     method_table(&mut out, "Equation error (the report's method)", &s.truth, &s.ee.0, &s.ee.1, costs);

@@ -112,3 +112,70 @@ fn default_design_beats_the_random_search_and_keeps_its_bounds() {
     let s = resimulate(&opt, &duration);
     assert!(s["max_abs_alpha_deg"].as_f64().unwrap() < 20.0, "{}", s["max_abs_alpha_deg"]);
 }
+
+/// Sequential design (docs/design.md): design at the guess, fly the design (the truth,
+/// simulated with the report's noise), identify from the guess, redesign at the estimate. The
+/// estimate is closer to the truth than the guess for every coefficient the guess got wrong,
+/// and `glider fisher` at the estimate reproduces the redesign's cost.
+#[test]
+fn sequential_design_runs_end_to_end() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let (truth, guess) = (format!("{root}/params/report-glider.toml"), format!("{root}/examples/guess-glider.toml"));
+    let cfg = tmp("seq.toml");
+    std::fs::write(&cfg, "[grid]\nstages = 3\n[search]\nbeam_width = 4\nrefine_iterations = 4\npolish_sweeps = 4\n")
+        .unwrap();
+    let (opt1, meas, fit, opt2) = (tmp("seq-opt1.csv"), tmp("seq-meas.csv"), tmp("seq-fit.toml"), tmp("seq-opt2.csv"));
+    let p = |x: &PathBuf| x.to_str().unwrap().to_string();
+    let d1 = json(&glider(&["design", "--params", &guess, "--config", &p(&cfg), "--out-optimal", &p(&opt1), "--json"]));
+    let duration = d1["optimal"]["duration"].as_f64().unwrap().to_string();
+    let sim = glider(&[
+        "simulate",
+        "--params",
+        &truth,
+        "--schedule",
+        &p(&opt1),
+        "--duration",
+        &duration,
+        "--output-interval",
+        "1",
+        "--noise",
+        "1e-3,5e-3,5e-3",
+        "--seed",
+        "7",
+        "--out",
+        &p(&meas),
+    ]);
+    assert!(sim.status.success(), "{}", String::from_utf8_lossy(&sim.stderr));
+    let id = json(&glider(&[
+        "identify",
+        "--params",
+        &guess,
+        "--schedule",
+        &p(&opt1),
+        "--data",
+        &p(&meas),
+        "--method",
+        "output-error",
+        "--out-params",
+        &p(&fit),
+        "--json",
+    ]));
+    let list = |k: &str| -> Vec<f64> { id[k].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect() };
+    let (est, se) = (list("estimate"), list("std_error"));
+    let (t, g) = ([0.0, 132.5, 2.15, 25.0, 0.0, -100.0], [0.0, 110.0, 2.6, 35.0, 0.0, -80.0]);
+    for i in 0..6 {
+        // Within 4 standard errors of the truth (one seeded experiment), and closer than the guess.
+        assert!((est[i] - t[i]).abs() < 4.0 * se[i], "coefficient {i}: {} +- {} (truth {})", est[i], se[i], t[i]);
+        if g[i] != t[i] {
+            assert!((est[i] - t[i]).abs() < (g[i] - t[i]).abs(), "coefficient {i}: {} (guess {})", est[i], g[i]);
+        }
+    }
+    let d2 =
+        json(&glider(&["design", "--params", &p(&fit), "--config", &p(&cfg), "--out-optimal", &p(&opt2), "--json"]));
+    let duration = d2["optimal"]["duration"].as_f64().unwrap().to_string();
+    let f =
+        json(&glider(&["fisher", "--params", &p(&fit), "--schedule", &p(&opt2), "--duration", &duration, "--json"]));
+    let (a, b) = (f["criteria"]["a_optimal"].as_f64().unwrap(), d2["optimal"]["cost"].as_f64().unwrap());
+    assert!((a - b).abs() <= 1e-10 * b, "fisher {a} vs design {b}");
+    assert_ne!(d1["optimal"]["schedule"], d2["optimal"]["schedule"], "the redesign uses the estimate");
+}
