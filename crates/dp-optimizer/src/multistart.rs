@@ -126,7 +126,8 @@ impl<'a> Problem<'a> {
 
     /// The exact gradient of the objective at `x` and that of the largest |alpha| at the
     /// nominal coefficients (rad): one dual-seeded propagation per variable and setup, in
-    /// parallel, summed in a fixed order.
+    /// parallel, summed in a fixed order. It integrates at the search's tolerance (a descent
+    /// direction needs no more; every step is accepted on costs at the final tolerance).
     pub(crate) fn gradient(&self, x: &[f64]) -> Result<(Vec<f64>, Vec<f64>), DesignError> {
         // Setup 0 is the nominal one (its alpha is the constraint's); the objective's follow.
         let mut setups: Vec<&Setup> = vec![self.setup];
@@ -143,8 +144,8 @@ impl<'a> Problem<'a> {
                 let vars: Vec<(Dual64, Dual64, Dual64, Dual64)> =
                     (0..n).map(|k| (v(k), v(n + k), v(2 * n + k), v(3 * n + k))).collect();
                 let fills = DesignFills::with_commands(&vars, s.trim);
-                let d = information_directional(&s.exact, &s.y0(), &fills)?;
-                let fim = FisherInfo::new(s.exact.names(), s.exact.nominal(), d.info, d.samples);
+                let d = information_directional(&s.search, &s.y0(), &fills)?;
+                let fim = FisherInfo::new(s.search.names(), s.search.nominal(), d.info, d.samples);
                 Ok((s.criterion.derivative(&fim, &d.d_info)?, d.d_max_abs_alpha))
             })
             .collect();
@@ -441,7 +442,7 @@ mod tests {
         let file = glider_model::VehicleFile::report();
         let mut cfg = DesignConfig::default();
         cfg.grid.stages = 2;
-        cfg.search.final_rtol = 1e-11;
+        (cfg.search.final_rtol, cfg.search.search_rtol) = (1e-11, 1e-11);
         let setup = Setup::new(&file, &cfg).unwrap();
         let obj = Objective::Nominal;
         let p = Problem::new(&setup, &obj, &cfg, 2);
