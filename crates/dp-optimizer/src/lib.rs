@@ -1,18 +1,19 @@
 //! Optimal input design for identifying a glider's hydrodynamic coefficients: dynamic
 //! programming over the stages of a ballast schedule, then a gradient refinement of its
-//! continuous variables (the 2007 report, Fig. 6 and the surrounding text).
+//! continuous variables (the 2007 report, Fig. 6 and the surrounding text), and robust design
+//! over a prior of the coefficients.
 //!
 //! # The problem
 //!
-//! A design is a sequence of stages. In each stage both engines are commanded to the reference
-//! fills (those of the initial steady glide) plus or minus one amplitude, and pump at one
-//! maximum rate for one stage time. The grid of the report: rates {3, 4, 5, 6} g/s, amplitudes
-//! {0.1, ..., 0.5} kg, stage times {40, 50, 60} s, absorb or drain for each engine: 240
-//! decisions per stage, 4 stages. Commands are relative to the *initial* trim fills, not to the
-//! fills at the start of the stage, so that every design stays within a fixed band around the
-//! trim (a drift of the mean fill would only make the glider sink or rise out of its depth
-//! window) and so that a stage's commands do not depend on where the previous stage happened
-//! to leave the fills. A decision whose command leaves `0..capacity` is not legal.
+//! A design is a sequence of stages (4 by default). The default, physical, problem
+//! ([`Space::Physical`], bounds in [`Bounds`]): in each stage each engine is commanded anywhere
+//! within `a_max` = 0.5 kg of its trim fill (the fill of the initial steady glide) and within
+//! `0..=capacity` (a command at 0 or capacity is legal: the engine fills or empties
+//! completely), pumping at one rate in 3-6 g/s for one stage time in 40-60 s. Commands are
+//! relative to the *initial* trim fills, so every design stays within a fixed band around the
+//! trim and a stage's commands do not depend on where the previous stage left the fills. The
+//! report's narrower grid ([`Space::ReportGrid`], [`Grid`]: one amplitude for both engines,
+//! absorb or drain each, commands beyond `0..capacity` illegal) is kept for Table 1.
 //!
 //! Constraints: |alpha| below a limit (20 deg) over the whole run, an optional depth window and
 //! an optional maximum duration, checked at every sample and on a finer monitoring grid.
@@ -23,14 +24,14 @@
 //! the state and the sensitivities at its start, saved in a [`sensitivity::Checkpoint`]. The
 //! search therefore extends partial designs stage by stage from their checkpoints, never
 //! re-simulating a prefix. The criterion of the *sum* is not the sum of stage criteria, so
-//! Bellman's principle does not hold exactly: the best continuation of a partial design depends
-//! on its whole information, not on a scalar cost-to-go. The search keeps, at each stage, the
-//! `beam_width` best partial designs (ranked by the criterion of their information plus a weak
-//! prior that keeps early, still singular, matrices comparable) after removing dominated ones
-//! (equal end state and fills, higher cost). With a beam as wide as the number of partial
-//! designs this is exhaustive; a narrow beam can miss the optimum (tests measure the gap on a
-//! small grid). The best final design is then refined by projected gradient steps on its
-//! continuous variables with exact gradients, accepting only improvements.
+//! Bellman's principle does not hold exactly: the search keeps a beam of partial designs
+//! ranked by the criterion of their information plus a weak prior. In the physical space the
+//! beam keeps the best first stages and the best continuation of each (diversity over width),
+//! then the best finalists are refined in parallel in every variable with exact gradients
+//! (spectral projected gradient with the |alpha| constraint's gradient, the total duration as a
+//! discrete choice on the sample grid, a compass search to finish), accepting only feasible
+//! improvements; the report's grid keeps its own refinement at a fixed total duration. The
+//! search is a heuristic: a basin its grid misses is not found (docs/design.md).
 #![deny(missing_docs)]
 
 mod beam;

@@ -13,14 +13,16 @@
 //! in variables scaled to their ranges: the trial point is the projection of
 //! `x - lambda D grad J` onto the bounds (`D` the squared ranges), `lambda` the
 //! Barzilai-Borwein step of the last two iterates, halved until the Armijo condition holds and
-//! every constraint (|alpha|, depth) holds on the re-simulated run. The gradient is exact: one
-//! dual-number propagation of the sensitivities per variable.
+//! every constraint (|alpha|, depth) holds on the re-simulated run. The gradient is exact (of the
+//! integration at the search's tolerance): one dual-number propagation of the sensitivities per
+//! variable, which also gives the derivative of the largest |alpha|; near the |alpha| limit the
+//! step's component along that gradient is removed (Rosen's gradient projection).
 //!
 //! **Outer problem (`T`).** A change of the total duration adds or removes a sample, a jump of
 //! the cost, so `T` is searched on the sample grid: from the refined design, `T +- 8, 4, 2, 1`
 //! samples with the stage times moved proportionally (and projected); the first improvement is
-//! accepted and refined again. Every accepted point is feasible and lowers the cost, so the
-//! result is never worse than its start.
+//! accepted and refined again. The best refined start is finished by a compass search. Every
+//! accepted point is feasible and lowers the cost, so the result is never worse than its start.
 use crate::beam::{DesignResult, Setup, StageRecord};
 use crate::decision::{StageChoice, command_box, schedule_of_stages};
 use crate::refine::{DesignFills, project_durations};

@@ -89,7 +89,7 @@ def test_hull_equals_the_cli():
 
 
 SMALL = dict(grid={"stages": 2, "rates_g_per_s": [4.0], "amplitudes_kg": [0.2, 0.4], "durations_s": [50.0]},
-             search={"beam_width": 8})
+             search={"beam_width": 8, "space": "report-grid"})
 
 
 def test_design_schedules_reproduce_their_costs():

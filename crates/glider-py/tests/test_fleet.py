@@ -54,7 +54,7 @@ def test_split_days_of_a_one_day_log(dives):
 
 def test_design_sweep_on_the_cluster_equals_the_serial_run(client):
     small = dict(grid={"stages": 2, "rates_g_per_s": [4.0], "amplitudes_kg": [0.2, 0.4], "durations_s": [50.0]},
-                 search={"beam_width": 8})
+                 search={"beam_width": 8, "space": "report-grid"})
     items = [{"k_d0": 2.0}, {"k_d0": 2.3}, {"k_m": -90.0}]
     serial = fleet.design_sweep(items, **small)
     on_dask = fleet.design_sweep(items, client=client, **small)

@@ -165,9 +165,12 @@ pub fn design(t: &str) -> Result<String, String> {
         return Ok(STIFF.into());
     }
     let g = &cfg.grid;
-    let candidates = 4 * g.rates_g_per_s.len() * g.amplitudes_kg.len() * g.durations_s.len();
+    let candidates = cfg.decisions_per_stage() as usize;
     let small = candidates * (1 + (g.stages - 1) * cfg.search.beam_width) <= 200
         && cfg.search.refine_iterations <= 3
+        && cfg.search.polish_sweeps <= 3
+        && cfg.search.starts <= 2
+        && cfg.bounds.max_stage_s <= 100.0
         && cfg.experiment.sample_interval_s >= 0.5
         && cfg.constraints.monitor_interval_s >= 0.05
         && g.durations_s.iter().all(|d| *d <= 100.0);

@@ -19,11 +19,15 @@ use std::time::Instant;
 #[command(
     allow_negative_numbers = true,
     after_help = "Example:\n  glider design --params params/report-glider.toml --out-optimal opt.csv --out-conventional conv.csv --json\n\n\
-The configuration file (TOML; every key optional, defaults = the report's grid) has the sections\n\
-[grid] stages, rates_g_per_s, amplitudes_kg, durations_s; [constraints] max_abs_alpha_deg,\n\
-min_depth_m, max_depth_m, max_duration_s, monitor_interval_s; [search] beam_width, criterion,\n\
-search_rtol, final_rtol, refine, refine_iterations, threads; [experiment] sample_interval_s,\n\
-noise, glide_angle_deg, speed; [conventional] half_periods, rate_g_per_s.\n\
+The configuration file (TOML; every key optional; examples/design.toml lists them with their\n\
+defaults) has the sections [bounds] command_range_kg, min_rate_g_per_s, max_rate_g_per_s,\n\
+min_stage_s, max_stage_s (the default, physical problem); [grid] stages and the report's grid\n\
+rates_g_per_s, amplitudes_kg, durations_s (with [search] space = \"report-grid\");\n\
+[constraints] max_abs_alpha_deg, min_depth_m, max_depth_m, max_duration_s, monitor_interval_s;\n\
+[search] space, grid_commands, grid_rates, grid_stage_times, children, starts, polish_sweeps,\n\
+beam_width, criterion, search_rtol, final_rtol, refine, refine_iterations, threads;\n\
+[experiment] sample_interval_s, noise, glide_angle_deg, speed; [conventional] half_periods,\n\
+rate_g_per_s.\n\
 `glider fisher` on the written schedules reproduces the reported costs (give it the same\n\
 --outputs, --noise, --initial-state, --initial-depth and --estimate). For a real sensor set:\n  \
 glider design --outputs theta,depth,speed --noise 2e-3,0.02,0.01 --initial-state trim --out-optimal opt.csv"
@@ -31,7 +35,8 @@ glider design --outputs theta,depth,speed --noise 2e-3,0.02,0.01 --initial-state
 pub struct Args {
     #[command(flatten)]
     params: ParamsArg,
-    /// Design configuration (TOML). Default: the report's grid and constraints.
+    /// Design configuration (TOML). Default: the physical problem (per-engine commands within
+    /// trim +- 0.5 kg and [0, capacity], 3-6 g/s, 40-60 s stages, 4 stages, |alpha| < 20 deg).
     #[arg(long, value_name = "design.toml")]
     config: Option<PathBuf>,
     /// Where to write the optimal schedule (CSV).
