@@ -179,3 +179,46 @@ fn sequential_design_runs_end_to_end() {
     assert!((a - b).abs() <= 1e-10 * b, "fisher {a} vs design {b}");
     assert_ne!(d1["optimal"]["schedule"], d2["optimal"]["schedule"], "the redesign uses the estimate");
 }
+
+/// `--prior`: the JSON reports the mean, worst and nominal costs of the robust and of the
+/// nominal design; `--out-optimal` is the robust design, whose nominal cost `glider fisher`
+/// reproduces; a prior naming no coefficient is refused with the file's name.
+#[test]
+fn robust_design_reports_both_designs_over_the_prior() {
+    let cfg = tmp("robust.toml");
+    std::fs::write(&cfg, "[grid]\nstages = 2\n[search]\nrefine_iterations = 3\npolish_sweeps = 2\n").unwrap();
+    let prior = tmp("prior.toml");
+    std::fs::write(&prior, "relative_sd = 0.2\n").unwrap();
+    let opt = tmp("robust-opt.csv");
+    let p = |x: &PathBuf| x.to_str().unwrap().to_string();
+    let d = json(&glider(&[
+        "design",
+        "--config",
+        &p(&cfg),
+        "--prior",
+        &p(&prior),
+        "--prior-samples",
+        "10",
+        "--seed",
+        "3",
+        "--out-optimal",
+        &p(&opt),
+        "--json",
+    ]));
+    let r = &d["robust"];
+    assert_eq!((r["samples"].as_u64(), r["seed"].as_u64()), (Some(10), Some(3)));
+    for which in ["robust_design", "nominal_design"] {
+        let c = |k: &str| r[which][k].as_f64().unwrap();
+        assert!(c("worst") >= c("mean") && c("mean") > 0.0 && c("nominal") > 0.0, "{which}: {}", r[which]);
+    }
+    let duration = d["optimal"]["duration"].as_f64().unwrap().to_string();
+    let f = json(&glider(&["fisher", "--schedule", &p(&opt), "--duration", &duration, "--json"]));
+    let a = f["criteria"]["a_optimal"].as_f64().unwrap();
+    let b = r["robust_design"]["nominal"].as_f64().unwrap();
+    assert!((a - b).abs() <= 1e-10 * b, "fisher {a} vs robust design's nominal cost {b}");
+    std::fs::write(&prior, "").unwrap();
+    let o = glider(&["design", "--config", &p(&cfg), "--prior", &p(&prior)]);
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("prior.toml") && e.contains("names no coefficient"), "{e}");
+}
