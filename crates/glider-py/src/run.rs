@@ -170,8 +170,9 @@ impl Job<'_> {
 /// What `fisher` takes besides the vehicle, the schedule and the duration: the flags of
 /// `glider fisher`, by their Python names (one place to add the new ones). `outputs` is a
 /// comma-separated list with one `noise` standard deviation each (default: omega2, v1, v3 with
-/// 1e-3, 5e-3, 5e-3); `initial_state` is `known`, `trim` or `estimate`; `initial_depth` (m) the
-/// depth at t = 0 when known.
+/// 1e-3, 5e-3, 5e-3); `initial_state` is `known`, `trim` (the steady glide of
+/// `glide_angle_deg` and `speed`, its fills following the coefficients) or `estimate`;
+/// `initial_depth` (m) the depth at t = 0 when known.
 #[derive(Debug, Clone, FromPyObject)]
 #[pyo3(from_item_all)]
 pub(crate) struct FisherOptions {
@@ -217,6 +218,10 @@ pub(crate) fn fisher(
             .and_then(|e| e.with_parameters(&params))
             .and_then(|e| e.with_sensors(sensors))
             .and_then(|e| e.with_initial_state(initial))
+            // A trim start is known by its glide (as `glider fisher` without --initial-fills).
+            .and_then(|e| {
+                e.with_trim_glide((initial == InitialState::Trim).then(|| (o.glide_angle_deg.to_radians(), o.speed)))
+            })
             .map(|e| e.with_depth0_known(o.initial_depth.is_some()))
             .and_then(|e| e.with_sample_interval(o.sample_interval))
             .map_err(value)?
