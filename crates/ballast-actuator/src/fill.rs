@@ -207,6 +207,42 @@ mod tests {
         assert!(bp.iter().any(|&t| (t - 180.0).abs() < 1e-9), "{bp:?}");
     }
 
+    /// Both ramps of the first stage are cut short by the next stage: fore 0.5 -> 0.9 at
+    /// 4 g/s would arrive at t = 100 s, aft 0.5 -> 0.2 at t = 75 s, but the second stage starts
+    /// at t = 50 s with fore 0.7 and aft 0.3 reached. From there fore returns to 0.5 at 5 g/s
+    /// (arriving at 50 + 0.2 / 0.005 = 90 s) and aft rises to 0.6 (50 + 0.3 / 0.005 = 110 s).
+    /// The unreached arrivals (75 s, 100 s) are not kinks.
+    #[test]
+    fn a_ramp_cut_short_by_the_next_stage_continues_from_where_it_stopped() {
+        let s = schedule(&[(0.0, 0.9, 0.2, 0.004), (50.0, 0.5, 0.6, 0.005)]);
+        let f = FillTrajectory::new(&s, (0.5, 0.5), 200.0).unwrap();
+        let by_hand = [
+            (25.0, 0.6, 0.4),
+            (50.0, 0.7, 0.3),
+            (70.0, 0.6, 0.4),
+            (90.0, 0.5, 0.5),
+            (100.0, 0.5, 0.55),
+            (110.0, 0.5, 0.6),
+            (150.0, 0.5, 0.6),
+        ];
+        for (t, fore, aft) in by_hand {
+            let (a, b) = f.fills(t);
+            assert!(
+                (a - fore).abs() < 1e-12 && (b - aft).abs() < 1e-12,
+                "t = {t}: ({a}, {b}), by hand ({fore}, {aft})"
+            );
+        }
+        let rates = [(40.0, 0.004, -0.004), (60.0, -0.005, 0.005), (95.0, 0.0, 0.005), (120.0, 0.0, 0.0)];
+        for (t, fore, aft) in rates {
+            let (a, b) = f.rates(t);
+            assert!((a - fore).abs() < 1e-12 && (b - aft).abs() < 1e-12, "t = {t}: rates ({a}, {b})");
+        }
+        let bp = f.breakpoints();
+        let kinks = [0.0, 50.0, 90.0, 110.0, 200.0];
+        assert_eq!(bp.len(), kinks.len(), "{bp:?}");
+        assert!(bp.iter().zip(kinks).all(|(a, b)| (a - b).abs() < 1e-9), "{bp:?}");
+    }
+
     #[test]
     fn continuation_from_a_checkpoint_matches_the_whole() {
         let s = schedule(&[(0.0, 0.9, 0.1, 0.004), (70.0, 0.2, 0.6, 0.005), (130.0, 0.5, 0.5, 0.003)]);

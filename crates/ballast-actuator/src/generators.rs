@@ -176,6 +176,14 @@ mod tests {
         let (s, t) = square_wave(100.0, 2, 0.2, 0.05, 0.005, (0.5, 0.5), 1.0).unwrap();
         assert_eq!(t, 200.0);
         assert_eq!(s.stages().len(), 4);
-        assert!(s.stages()[0].fore_cmd > 0.5 && s.stages()[1].fore_cmd < 0.5);
+        // By hand: absorb puts fore at 0.5 + (0.2 + 0.05), aft at 0.5 + (0.2 - 0.05); drain
+        // the mirror image; a stage every half period, all at the given rate.
+        let expected = [(0.0, 0.75, 0.65), (50.0, 0.25, 0.35), (100.0, 0.75, 0.65), (150.0, 0.25, 0.35)];
+        for (st, (t, fore, aft)) in s.stages().iter().zip(expected) {
+            assert_eq!(st.t_start, t);
+            assert!((st.fore_cmd - fore).abs() < 1e-15, "{st:?}");
+            assert!((st.aft_cmd - aft).abs() < 1e-15, "{st:?}");
+            assert_eq!(st.max_rate, 0.005);
+        }
     }
 }

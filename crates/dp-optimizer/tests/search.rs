@@ -1,6 +1,5 @@
 //! The search against exhaustive enumeration on a small grid, thread independence, the
 //! refinement, and the constraints.
-use ballast_actuator::generators::Direction;
 use dp_optimizer::{Decision, DesignConfig, DesignError, design, evaluate_schedule, legal_decisions, schedule_of};
 use glider_model::VehicleFile;
 use glider_model::steady::{steady_glide, twin_fills};
@@ -105,5 +104,4 @@ fn grid_without_a_legal_decision_is_an_error() {
     cfg.grid.amplitudes_kg = vec![0.9];
     let e = design(&VehicleFile::report(), &cfg, &|_, _| {}).unwrap_err().to_string();
     assert!(e.contains("outside 0..=1"), "{e}");
-    let _ = Direction::Absorb;
 }
