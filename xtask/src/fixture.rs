@@ -35,13 +35,14 @@ pub fn flatten(v: &Value, path: &str, out: &mut Vec<(String, f64)>) {
     }
 }
 
-/// The entries of `new` that left the tolerance of `old` (or appeared or vanished).
+/// The entries of `new` that left the tolerance [`RELATIVE`], [`ABSOLUTE`] around `old` (or
+/// appeared or vanished). The tolerance is this code's: the `tolerance` the fixture records is
+/// there for a reader and is never read back, so editing the JSON cannot loosen the check.
 pub fn moved(old: &Value, new: &Value) -> Vec<String> {
     let (mut a, mut b) = (Vec::new(), Vec::new());
     flatten(old, "", &mut a);
     flatten(new, "", &mut b);
-    let rel = old["tolerance"]["relative"].as_f64().unwrap_or(RELATIVE);
-    let abs = old["tolerance"]["absolute"].as_f64().unwrap_or(ABSOLUTE);
+    let (rel, abs) = (RELATIVE, ABSOLUTE);
     let mut out = Vec::new();
     for (k, x) in &b {
         match a.iter().find(|(j, _)| j == k) {
@@ -76,5 +77,13 @@ mod tests {
         assert_eq!(m.len(), 2, "{m:?}");
         assert!(m.iter().any(|e| e.starts_with("cost.optimal: 1 -> 1.001")), "{m:?}");
         assert!(m.iter().any(|e| e.starts_with("cost.extra: new entry")), "{m:?}");
+    }
+
+    /// A fixture whose recorded tolerance was edited to be loose is still held to the code's.
+    #[test]
+    fn the_fixture_cannot_loosen_its_tolerance() {
+        let old = json!({"tolerance": {"relative": 1.0, "absolute": 1.0}, "cost": {"optimal": 1.0}});
+        let m = moved(&old, &json!({"cost": {"optimal": 1.001}}));
+        assert_eq!(m, ["cost.optimal: 1 -> 1.001"]);
     }
 }

@@ -78,6 +78,27 @@ fn run() -> Result<()> {
     }
 }
 
+/// Compares the fixture `fresh` of a study of `runs` experiments per input with the committed
+/// one at `fixture_path` ([`fixture::moved`]): an error naming every entry that moved.
+fn check_fixture(fixture_path: &Path, fresh: &serde_json::Value, runs: usize) -> Result<()> {
+    let text = std::fs::read_to_string(fixture_path).with_context(|| {
+        format!("{}: no committed fixture; run `cargo xtask reproduce-table1` and commit", fixture_path.display())
+    })?;
+    let old: serde_json::Value = serde_json::from_str(&text).with_context(|| fixture_path.display().to_string())?;
+    if old["runs"].as_u64() != Some(runs as u64) {
+        bail!("the fixture was made with {} runs, this check used {runs}", old["runs"]);
+    }
+    let moved = fixture::moved(&old, fresh);
+    if !moved.is_empty() {
+        bail!(
+            "{} entries left the fixture's tolerance:\n  {}\nreview the change, then run `cargo xtask reproduce-table1 --bless` and commit",
+            moved.len(),
+            moved.join("\n  ")
+        );
+    }
+    Ok(())
+}
+
 fn reproduce(check: bool, bless: bool, runs: usize) -> Result<()> {
     let root = root();
     let bar = ProgressBar::with_draw_target(Some(100), ProgressDrawTarget::stderr());
@@ -92,21 +113,7 @@ fn reproduce(check: bool, bless: bool, runs: usize) -> Result<()> {
     let fresh = study.fixture();
     if check {
         bar.finish_and_clear();
-        let text = std::fs::read_to_string(&fixture_path).with_context(|| {
-            format!("{}: no committed fixture; run `cargo xtask reproduce-table1` and commit", fixture_path.display())
-        })?;
-        let old: serde_json::Value = serde_json::from_str(&text).with_context(|| fixture_path.display().to_string())?;
-        if old["runs"].as_u64() != Some(runs as u64) {
-            bail!("the fixture was made with {} runs, this check used {runs}", old["runs"]);
-        }
-        let moved = fixture::moved(&old, &fresh);
-        if !moved.is_empty() {
-            bail!(
-                "{} entries left the fixture's tolerance:\n  {}\nreview the change, then run `cargo xtask reproduce-table1 --bless` and commit",
-                moved.len(),
-                moved.join("\n  ")
-            );
-        }
+        check_fixture(&fixture_path, &fresh, runs)?;
         println!("table 1 matches tests/fixtures/table1.json ({} s)", started.elapsed().as_secs());
         return Ok(());
     }
@@ -141,4 +148,19 @@ fn reproduce(check: bool, bless: bool, runs: usize) -> Result<()> {
         study.designs.optimal.cost / study.designs.conventional.cost
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    /// `cargo xtask reproduce-table1 --check` as a test, so that `cargo test --workspace` runs
+    /// it: the report's study with 10 experiments per input against the committed fixture, at
+    /// the tolerance of `fixture.rs` (about 10 s in the dev profile).
+    #[test]
+    fn table1_matches_the_committed_fixture() {
+        let study = crate::study::Study::run(10, &indicatif::ProgressBar::hidden(), std::time::Instant::now()).unwrap();
+        let path = crate::root().join("tests/fixtures/table1.json");
+        if let Err(e) = crate::check_fixture(&path, &study.fixture(), 10) {
+            panic!("{e:#}");
+        }
+    }
 }

@@ -46,8 +46,11 @@ fn schedule(f0: (f64, f64), stages: &[(f64, f64, f64, f64)]) -> (Schedule, f64) 
     (Schedule::new(rows, 1.0, "test").unwrap(), t)
 }
 
+/// Cases of the finite-difference property: each runs 18 simulations of up to 150 s.
+const CASES: u32 = 64;
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(12))]
+    #![proptest_config(ProptestConfig::with_cases(CASES))]
 
     /// Sensitivities of (Omega2, v1, v3) to the six K's and to J2 and m_f3 agree with central
     /// finite differences of the f64 simulation.
@@ -77,8 +80,14 @@ proptest! {
         };
         let v = Vehicle { pitch_inertia: v.pitch_inertia * scale[4], added_mass_normal: v.added_mass_normal * scale[5], ..v };
         let engines = TwinEngines::new(0.5, -0.5, 1.0).unwrap();
-        let Ok(s) = steady_glide(&v, &h, (-30f64).to_radians(), GlideSpec::Speed(0.4)) else { return Ok(()) };
-        let Ok(f0) = twin_fills(&v, &engines, &s) else { return Ok(()) };
+        // A draw without a steady glide at -30 deg and 0.4 m/s inside the engines is rejected
+        // (proptest draws another), not counted as a pass.
+        let s = steady_glide(&v, &h, (-30f64).to_radians(), GlideSpec::Speed(0.4));
+        prop_assume!(s.is_ok(), "no steady glide");
+        let s = s.unwrap();
+        let f0 = twin_fills(&v, &engines, &s);
+        prop_assume!(f0.is_ok(), "trim fills outside the engines");
+        let f0 = f0.unwrap();
         let y0 = s.twin_state();
         let (sched, t_end) = schedule(f0, &stages);
         let params = [Parameter::KL0, Parameter::KL, Parameter::KD0, Parameter::KD, Parameter::KM0, Parameter::KM,
