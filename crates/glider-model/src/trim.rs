@@ -218,8 +218,14 @@ mod tests {
         ) {
             let h = QuadraticHydro { k_l0: 0.0, k_l: k.0, k_d0: k.1, k_d: k.2, k_m0: 0.0, k_m: k.3, k_omega2: 0.0 };
             let g = glider(h);
-            let Ok(glide) = steady_glide(&g.vehicle, &h, xi_deg.to_radians(), GlideSpec::Speed(speed)) else { return Ok(()) };
-            let Ok(fills) = twin_fills(&g.vehicle, &g.engines, &glide) else { return Ok(()) };
+            // A draw without that steady glide inside the engines is rejected (proptest draws
+            // another), not counted as a pass.
+            let glide = steady_glide(&g.vehicle, &h, xi_deg.to_radians(), GlideSpec::Speed(speed));
+            prop_assume!(glide.is_ok(), "no steady glide");
+            let glide = glide.unwrap();
+            let fills = twin_fills(&g.vehicle, &g.engines, &glide);
+            prop_assume!(fills.is_ok(), "trim fills outside the engines");
+            let fills = fills.unwrap();
             let params = [Parameter::KL0, Parameter::KL, Parameter::KD0, Parameter::KD, Parameter::KM0, Parameter::KM,
                 Parameter::PitchInertia, Parameter::AddedMassNormal];
             let t = trim_at_fills(&g, fills, &params).unwrap();

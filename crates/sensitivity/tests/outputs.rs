@@ -31,7 +31,7 @@ fn outputs(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(8))]
+    #![proptest_config(ProptestConfig::with_cases(32))]
 
     /// Tolerance 5e-6 of each column's largest |S| over the run, as for the state
     /// sensitivities (crate test `exact`): relative FD step 1e-4 of max(|p|, 1) (1e-5 for the
@@ -51,8 +51,14 @@ proptest! {
         let h = QuadraticHydro { k_l: b.k_l * scale[0], k_d0: b.k_d0 * scale[1], k_d: b.k_d * scale[2], k_m: b.k_m * scale[3], ..b };
         let engines = TwinEngines::new(0.5, -0.5, 1.0).unwrap();
         let v = Vehicle::report();
-        let Ok(s) = steady_glide(&v, &h, (-30f64).to_radians(), GlideSpec::Speed(0.4)) else { return Ok(()) };
-        let Ok(f0) = twin_fills(&v, &engines, &s) else { return Ok(()) };
+        // A draw without that steady glide inside the engines is rejected (proptest draws
+        // another), not counted as a pass.
+        let s = steady_glide(&v, &h, (-30f64).to_radians(), GlideSpec::Speed(0.4));
+        prop_assume!(s.is_ok(), "no steady glide");
+        let s = s.unwrap();
+        let f0 = twin_fills(&v, &engines, &s);
+        prop_assume!(f0.is_ok(), "trim fills outside the engines");
+        let f0 = f0.unwrap();
         let mut t = 0.0;
         let rows: Vec<Stage> = stages.iter().map(|&(dur, df, da, rate)| {
             let st = Stage { t_start: t, fore_cmd: (f0.0 + df).clamp(0.0, 1.0), aft_cmd: (f0.1 + da).clamp(0.0, 1.0), max_rate: rate };
