@@ -80,14 +80,13 @@ proptest! {
         };
         let v = Vehicle { pitch_inertia: v.pitch_inertia * scale[4], added_mass_normal: v.added_mass_normal * scale[5], ..v };
         let engines = TwinEngines::new(0.5, -0.5, 1.0).unwrap();
-        // A draw without a steady glide at -30 deg and 0.4 m/s inside the engines is rejected
+        // A draw without a steady glide at -30 deg, 0.4 m/s inside the engines is rejected
         // (proptest draws another), not counted as a pass.
-        let s = steady_glide(&v, &h, (-30f64).to_radians(), GlideSpec::Speed(0.4));
-        prop_assume!(s.is_ok(), "no steady glide");
-        let s = s.unwrap();
-        let f0 = twin_fills(&v, &engines, &s);
-        prop_assume!(f0.is_ok(), "trim fills outside the engines");
-        let f0 = f0.unwrap();
+        let start = steady_glide(&v, &h, (-30f64).to_radians(), GlideSpec::Speed(0.4))
+            .ok()
+            .and_then(|s| twin_fills(&v, &engines, &s).ok().map(|f| (s, f)));
+        prop_assume!(start.is_some(), "no steady glide inside the engines");
+        let (s, f0) = start.unwrap();
         let y0 = s.twin_state();
         let (sched, t_end) = schedule(f0, &stages);
         let params = [Parameter::KL0, Parameter::KL, Parameter::KD0, Parameter::KD, Parameter::KM0, Parameter::KM,

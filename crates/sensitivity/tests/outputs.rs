@@ -51,14 +51,13 @@ proptest! {
         let h = QuadraticHydro { k_l: b.k_l * scale[0], k_d0: b.k_d0 * scale[1], k_d: b.k_d * scale[2], k_m: b.k_m * scale[3], ..b };
         let engines = TwinEngines::new(0.5, -0.5, 1.0).unwrap();
         let v = Vehicle::report();
-        // A draw without that steady glide inside the engines is rejected (proptest draws
-        // another), not counted as a pass.
-        let s = steady_glide(&v, &h, (-30f64).to_radians(), GlideSpec::Speed(0.4));
-        prop_assume!(s.is_ok(), "no steady glide");
-        let s = s.unwrap();
-        let f0 = twin_fills(&v, &engines, &s);
-        prop_assume!(f0.is_ok(), "trim fills outside the engines");
-        let f0 = f0.unwrap();
+        // A draw without a steady glide at -30 deg, 0.4 m/s inside the engines is rejected
+        // (proptest draws another), not counted as a pass.
+        let start = steady_glide(&v, &h, (-30f64).to_radians(), GlideSpec::Speed(0.4))
+            .ok()
+            .and_then(|s| twin_fills(&v, &engines, &s).ok().map(|f| (s, f)));
+        prop_assume!(start.is_some(), "no steady glide inside the engines");
+        let (s, f0) = start.unwrap();
         let mut t = 0.0;
         let rows: Vec<Stage> = stages.iter().map(|&(dur, df, da, rate)| {
             let st = Stage { t_start: t, fore_cmd: (f0.0 + df).clamp(0.0, 1.0), aft_cmd: (f0.1 + da).clamp(0.0, 1.0), max_rate: rate };
