@@ -207,6 +207,26 @@ mod tests {
         assert!(bp.iter().any(|&t| (t - 180.0).abs() < 1e-9), "{bp:?}");
     }
 
+    #[test]
+    fn continuation_from_a_checkpoint_matches_the_whole() {
+        let s = schedule(&[(0.0, 0.9, 0.1, 0.004), (70.0, 0.2, 0.6, 0.005), (130.0, 0.5, 0.5, 0.003)]);
+        let whole = FillTrajectory::new(&s, (0.5, 0.5), 200.0).unwrap();
+        let tail = FillTrajectory::from_stages(70.0, whole.fills(70.0), &s.stages()[1..], 1.0, 200.0).unwrap();
+        for k in 0..=130 {
+            let t = 70.0 + k as f64;
+            let (a, b) = (whole.fills(t), tail.fills(t));
+            assert!((a.0 - b.0).abs() < 1e-14 && (a.1 - b.1).abs() < 1e-14, "t = {t}");
+        }
+        assert_eq!(tail.start(), 70.0);
+    }
+
+    #[test]
+    fn initial_fill_outside_capacity_is_an_error() {
+        let s = schedule(&[(0.0, 0.5, 0.5, 0.004)]);
+        let e = FillTrajectory::new(&s, (1.5, 0.5), 10.0).unwrap_err();
+        assert!(e.to_string().contains("fore"), "{e}");
+    }
+
     /// Both ramps of the first stage are cut short by the next stage: fore 0.5 -> 0.9 at
     /// 4 g/s would arrive at t = 100 s, aft 0.5 -> 0.2 at t = 75 s, but the second stage starts
     /// at t = 50 s with fore 0.7 and aft 0.3 reached. From there fore returns to 0.5 at 5 g/s
@@ -241,26 +261,6 @@ mod tests {
         let kinks = [0.0, 50.0, 90.0, 110.0, 200.0];
         assert_eq!(bp.len(), kinks.len(), "{bp:?}");
         assert!(bp.iter().zip(kinks).all(|(a, b)| (a - b).abs() < 1e-9), "{bp:?}");
-    }
-
-    #[test]
-    fn continuation_from_a_checkpoint_matches_the_whole() {
-        let s = schedule(&[(0.0, 0.9, 0.1, 0.004), (70.0, 0.2, 0.6, 0.005), (130.0, 0.5, 0.5, 0.003)]);
-        let whole = FillTrajectory::new(&s, (0.5, 0.5), 200.0).unwrap();
-        let tail = FillTrajectory::from_stages(70.0, whole.fills(70.0), &s.stages()[1..], 1.0, 200.0).unwrap();
-        for k in 0..=130 {
-            let t = 70.0 + k as f64;
-            let (a, b) = (whole.fills(t), tail.fills(t));
-            assert!((a.0 - b.0).abs() < 1e-14 && (a.1 - b.1).abs() < 1e-14, "t = {t}");
-        }
-        assert_eq!(tail.start(), 70.0);
-    }
-
-    #[test]
-    fn initial_fill_outside_capacity_is_an_error() {
-        let s = schedule(&[(0.0, 0.5, 0.5, 0.004)]);
-        let e = FillTrajectory::new(&s, (1.5, 0.5), 10.0).unwrap_err();
-        assert!(e.to_string().contains("fore"), "{e}");
     }
 
     proptest! {

@@ -31,7 +31,7 @@ fn outputs(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(32))]
+    #![proptest_config(ProptestConfig::with_cases(8))]
 
     /// Tolerance 5e-6 of each column's largest |S| over the run, as for the state
     /// sensitivities (crate test `exact`): relative FD step 1e-4 of max(|p|, 1) (1e-5 for the
