@@ -128,3 +128,40 @@ fn a_unit_sensitivity_counts_every_sample_in_the_open_closed_interval() {
         }
     }
 }
+
+/// Fills without a design derivative, for [`information_directional`].
+struct Plain(ballast_actuator::FillTrajectory);
+
+impl sensitivity::BaseFills<num_dual::Dual64> for Plain {
+    fn fills_at(&self, t: f64) -> (num_dual::Dual64, num_dual::Dual64) {
+        let (a, b) = self.0.fills(t);
+        (a.into(), b.into())
+    }
+    fn kinks(&self) -> Vec<f64> {
+        self.0.breakpoints()
+    }
+    fn end(&self) -> f64 {
+        self.0.end()
+    }
+}
+
+/// From starts whose sensitivity S(0) is not zero (the four initial-state unknowns of an
+/// estimated start, unit columns; the trim of the fills), the information the design search's
+/// directional propagation carries equals the experiment's information to 2e-6 of
+/// `sqrt(F_aa F_bb)` (observed 3e-7: both at rtol 1e-8, the directional run's error norm also
+/// counting its zero design parts, so the steps differ; the default accuracy of F is 1e-6). A
+/// wrong S(0) is off by order one.
+#[test]
+fn directional_information_starts_from_the_initial_sensitivity() {
+    use sensitivity::{InitialState, information_directional};
+    let (exp, sched, y0, f0) = report_experiment();
+    let fills = ballast_actuator::FillTrajectory::new(&sched, f0, 250.0).unwrap();
+    for mode in [InitialState::Estimate, InitialState::Trim] {
+        let e = exp.clone().with_initial_state(mode).unwrap();
+        let f = e.information(&sched, &y0, f0, 250.0).unwrap().matrix;
+        let d = information_directional(&e, &y0, &Plain(fills.clone())).unwrap();
+        let err = worst_error(&d.info, &f);
+        assert!(err <= 2e-6, "{mode:?}: directional information off by {err:e} of sqrt(F_aa F_bb)");
+        assert!(d.d_info.amax() == 0.0, "no design derivative without one in the fills");
+    }
+}
