@@ -170,6 +170,41 @@ fn sequential_design_runs_end_to_end() {
             assert!((est[i] - t[i]).abs() < (g[i] - t[i]).abs(), "coefficient {i}: {} (guess {})", est[i], g[i]);
         }
     }
+    // The fitted file carries the colored-residual standard errors beside the estimates, and
+    // serves as the prior of a robust redesign (its values as means, its errors as sds).
+    let se_c = list("std_error_corrected");
+    let written = std::fs::read_to_string(&fit).unwrap();
+    let section: Vec<(String, f64)> = written
+        .lines()
+        .skip_while(|l| l.trim() != "[std_error]")
+        .skip(1)
+        .take_while(|l| !l.trim_start().starts_with('['))
+        .filter_map(|l| l.split_once('=').map(|(k, v)| (k.trim().to_string(), v.trim().parse().unwrap())))
+        .collect();
+    let names = ["k_l0", "k_l", "k_d0", "k_d", "k_m0", "k_m"];
+    let of = |n: &str| section.iter().find(|(k, _)| k == n).map(|e| e.1);
+    for (i, n) in names.iter().enumerate() {
+        assert_eq!(of(n), Some(se_c[i]), "{n}: {written}");
+    }
+    let robust = json(&glider(&[
+        "design",
+        "--params",
+        &p(&fit),
+        "--config",
+        &p(&cfg),
+        "--prior",
+        &p(&fit),
+        "--prior-samples",
+        "3",
+        "--json",
+    ]));
+    let prior = robust["robust"]["prior"].as_array().unwrap();
+    assert_eq!(prior.len(), 6);
+    for (i, n) in names.iter().enumerate() {
+        let e = prior.iter().find(|e| e["parameter"] == *n).unwrap();
+        assert_eq!(e["mean"].as_f64(), Some(est[i]), "{e}");
+        assert_eq!(e["sd"].as_f64(), Some(se_c[i]), "{e}");
+    }
     let d2 =
         json(&glider(&["design", "--params", &p(&fit), "--config", &p(&cfg), "--out-optimal", &p(&opt2), "--json"]));
     let duration = d2["optimal"]["duration"].as_f64().unwrap().to_string();

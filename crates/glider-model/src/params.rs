@@ -161,6 +161,12 @@ pub struct VehicleFile {
     /// see [`crate::six_dof::SixDofSection`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub six_dof: Option<crate::six_dof::SixDofSection>,
+    /// `[std_error]`, optional: the standard errors of the coefficients as estimated by the
+    /// identification that wrote the file (`glider identify --out-params`), by parameter name
+    /// (`k_l = 0.77`). The model does not use them; `glider design --prior` reads them as the
+    /// prior's standard deviations around the file's values.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub std_error: Option<std::collections::BTreeMap<String, f64>>,
     /// Where it was read from (for messages).
     #[serde(skip)]
     pub source: String,
@@ -177,6 +183,20 @@ impl VehicleFile {
         file.engines()?;
         if let Some(s) = &file.six_dof {
             s.validate(source)?;
+        }
+        for (name, &sd) in file.std_error.iter().flatten() {
+            let bad = |reason: &str| ModelError::Parse {
+                file: source.to_string(),
+                message: format!("std_error.{name} = {sd}: {reason}"),
+            };
+            if name.parse::<crate::Parameter>().is_err() {
+                return Err(bad(
+                    "not a parameter name (k_l0, k_l, k_d0, k_d, k_m0, k_m, k_omega2, pitch_inertia, ...)",
+                ));
+            }
+            if !(sd.is_finite() && sd >= 0.0) {
+                return Err(bad("a standard error must be finite and >= 0"));
+            }
         }
         Ok(file)
     }
@@ -196,6 +216,7 @@ impl VehicleFile {
             hydrodynamics: QuadraticHydro::report(),
             ballast: Some(BallastSection { fore_position: 0.5, aft_position: -0.5, capacity: 1.0 }),
             six_dof: None,
+            std_error: None,
             source: "<report glider>".into(),
         }
     }
@@ -265,6 +286,24 @@ mod tests {
     use super::*;
 
     const REPORT: &str = include_str!("../../../params/report-glider.toml");
+
+    /// `[std_error]`: read back as written, and a wrong name or a negative value is refused
+    /// with the key.
+    #[test]
+    fn std_error_section_round_trips_and_is_checked() {
+        let mut f = VehicleFile::report();
+        f.std_error = Some([("k_l".to_string(), 0.77), ("k_d".to_string(), 0.74)].into_iter().collect());
+        let text = f.to_toml_string();
+        let back = VehicleFile::from_toml_str(&text, "fit.toml").unwrap();
+        assert_eq!(back.std_error, f.std_error);
+        for (bad, want) in
+            [("k_q = 1.0", "std_error.k_q = 1: not a parameter name"), ("k_l = -1.0", "must be finite and >= 0")]
+        {
+            let t = text.replace("k_l = 0.77", bad);
+            let e = VehicleFile::from_toml_str(&t, "fit.toml").unwrap_err().to_string();
+            assert!(e.contains("fit.toml") && e.contains(want), "{e}");
+        }
+    }
 
     #[test]
     fn shipped_file_is_the_report_glider() {

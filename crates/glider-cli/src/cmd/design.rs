@@ -61,8 +61,9 @@ pub struct Args {
     estimate: String,
     /// Robust design: a prior of the coefficients, either a TOML file (`relative_sd = 0.2`
     /// for every estimated coefficient, and/or tables `[k_l]` with `mean` (default: the
-    /// --params value) and `sd`) or the JSON of `glider identify --json` (its estimates as
-    /// means, its standard errors as standard deviations). The criterion becomes the mean over
+    /// --params value) and `sd`), the fit.toml of `glider identify --out-params` (its values
+    /// as means, its [std_error] as standard deviations) or the JSON of `glider identify
+    /// --json` (its estimates as means, its standard errors as standard deviations). The criterion becomes the mean over
     /// coefficient samples (expected A-optimality); the output reports mean, worst sample and
     /// nominal cost of the robust and of the nominal design.
     #[arg(long, value_name = "prior.toml")]
@@ -103,6 +104,19 @@ fn read_prior(
         let number = |x: &Value| x.as_f64().unwrap_or(f64::NAN);
         let mean: Vec<f64> = list("estimate")?.iter().map(number).collect();
         let sd: Vec<f64> = list("std_error")?.iter().map(number).collect();
+        return Ok(Prior::from_estimates(&names, &mean, &sd, &source)?);
+    }
+    // A vehicle file with a [std_error] section (`glider identify --out-params`): its values
+    // as means, its standard errors as standard deviations.
+    if let Ok(fit) = glider_model::VehicleFile::from_toml_str(&text, &source)
+        && let Some(se) = &fit.std_error
+    {
+        let names: Vec<String> = se.keys().cloned().collect();
+        let mean: Vec<f64> = names
+            .iter()
+            .map(|n| n.parse::<glider_model::Parameter>().map(|p| p.get(&fit.vehicle, &fit.hydrodynamics)))
+            .collect::<Result<_, _>>()?;
+        let sd: Vec<f64> = se.values().copied().collect();
         return Ok(Prior::from_estimates(&names, &mean, &sd, &source)?);
     }
     Ok(Prior::from_toml_str(&text, &source, vehicle, estimated)?)
@@ -163,12 +177,12 @@ pub fn run(a: Args) -> Result<()> {
             let estimated = obs.parameters.clone().unwrap_or_default();
             let prior = read_prior(path, &file, &estimated)?;
             let opts = RobustOptions { samples: a.prior_samples, search_samples: a.prior_search_samples, seed: a.seed };
-            Some(design_robust(&file, &cfg, &obs, &prior, &opts, &progress)?)
+            Some((design_robust(&file, &cfg, &obs, &prior, &opts, &progress)?, prior))
         }
         None => None,
     };
     let (opt, conv) = match &robust {
-        Some(r) => (r.robust.clone(), r.conventional.clone()),
+        Some((r, _)) => (r.robust.clone(), r.conventional.clone()),
         None => design_observed(&file, &cfg, &obs, &progress)?,
     };
     bar.finish_and_clear();
@@ -199,8 +213,14 @@ pub fn run(a: Args) -> Result<()> {
     out["elapsed_s"] = json!(started.elapsed().as_secs_f64());
     out["search_s"] = json!(opt.timings.0);
     out["refine_s"] = json!(opt.timings.1);
-    if let Some(r) = &robust {
+    if let Some((r, prior)) = &robust {
+        let entries: Vec<Value> = prior
+            .entries
+            .iter()
+            .map(|e| json!({"parameter": e.parameter.to_string(), "mean": e.mean, "sd": e.sd}))
+            .collect();
         out["robust"] = json!({
+            "prior": entries,
             "samples": a.prior_samples, "search_samples": a.prior_search_samples, "seed": a.seed,
             "robust_design": prior_json(&r.robust, &r.robust_costs),
             "nominal_design": prior_json(&r.nominal, &r.nominal_costs),
@@ -209,7 +229,7 @@ pub fn run(a: Args) -> Result<()> {
     if a.json {
         return print_json(&out);
     }
-    if let Some(r) = &robust {
+    if let Some((r, _)) = &robust {
         outln!("over {} prior samples (seed {}):      mean          worst         nominal", a.prior_samples, a.seed)?;
         for (name, c) in [("robust design ", &r.robust_costs), ("nominal design", &r.nominal_costs)] {
             outln!("  {name}              {:.6e}  {:.6e}  {:.6e}", c.mean, c.worst, c.nominal)?;

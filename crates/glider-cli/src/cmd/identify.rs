@@ -220,6 +220,11 @@ fn run_with<S: LeastSquares>(a: &Args, solver: &S) -> Result<()> {
                 *p.slot(&mut fitted.vehicle, &mut fitted.hydrodynamics) = *x;
             }
         }
+        // The standard errors go with the estimates (the colored-residual ones, which hold for
+        // correlated residuals), so that `glider design --prior fit.toml` can use them.
+        let se =
+            id.names.iter().zip(&id.std_error_corrected).filter(|(n, _)| n.parse::<glider_model::Parameter>().is_ok());
+        fitted.std_error = Some(se.map(|(n, s)| (n.clone(), *s)).collect());
         outputs.put("--out-params", fitted.to_toml_string().into_bytes());
     }
     outputs.commit()?;
