@@ -62,7 +62,7 @@ pub struct Args {
     /// Robust design: a prior of the coefficients, either a TOML file (`relative_sd = 0.2`
     /// for every estimated coefficient, and/or tables `[k_l]` with `mean` (default: the
     /// --params value) and `sd`), the fit.toml of `glider identify --out-params` (its values
-    /// as means, its [std_error] as standard deviations) or the JSON of `glider identify
+    /// as means, its `[std_error]` as standard deviations) or the JSON of `glider identify
     /// --json` (its estimates as means, its standard errors as standard deviations). The criterion becomes the mean over
     /// coefficient samples (expected A-optimality); the output reports mean, worst sample and
     /// nominal cost of the robust and of the nominal design.
