@@ -232,4 +232,52 @@ mod tests {
         let e = SensitivityError::Singular { ratio: 3.25e-15, threshold: SINGULAR_RATIO, involved: vec!["p0".into()] };
         assert!(e.to_string().contains("eigenvalue ratio 3.250e-15 below"), "{e}");
     }
+
+    /// The names are the `[search] criterion` values of design.toml.
+    #[test]
+    fn criteria_are_named_as_the_configuration_names_them() {
+        assert_eq!((AOptimal.name(), DOptimal.name(), EOptimal.name()), ("a_optimal", "d_optimal", "e_optimal"));
+    }
+
+    /// The identifiability test is made on the normalised matrix: a diagonal information of
+    /// entries 1e12 and 1 is perfectly conditioned there and passes; a diagonal entry at or
+    /// below 1e-300 of the largest is no information and is named; a 2 x 2 normalised matrix
+    /// [[1, r], [r, 1]] with 1 - r = 1.5e-12 has the eigenvalue ratio (1 - r) / (1 + r) =
+    /// 7.5e-13 below 1e-12 (while the product (1 - r)(1 + r) = 3e-12 is above it) and names both.
+    #[test]
+    fn identifiability_is_judged_on_the_normalised_matrix() {
+        let names: Vec<String> = vec!["p0".into(), "p1".into()];
+        let check = |m: [f64; 4]| check_identifiable(&DMatrix::from_row_slice(2, 2, &m), &names);
+        assert!(check([1e12, 0.0, 0.0, 1.0]).is_ok());
+        for tiny in [1e-300, 1e-310] {
+            match check([1.0, 0.0, 0.0, tiny]) {
+                Err(SensitivityError::Singular { involved, ratio, .. }) => {
+                    assert_eq!((involved, ratio), (vec!["p1".to_string()], 0.0), "{tiny}")
+                }
+                other => panic!("{tiny}: {other:?}"),
+            }
+        }
+        let r = 1.0 - 1.5e-12;
+        match check([1.0, r, r, 1.0]) {
+            Err(SensitivityError::Singular { involved, ratio, .. }) => {
+                assert_eq!(involved, names);
+                assert!((ratio - 7.5e-13).abs() < 1e-15, "{ratio:e}");
+            }
+            other => panic!("{other:?}"),
+        }
+        // Named are the parameters of the directions below the ratio, not those of the largest
+        // eigenvalue: a well-determined but strongly correlated triple (p2, p3, p4; correlation
+        // 0.999, largest eigenvalue 2.998) beside the near-singular pair.
+        let names: Vec<String> = (0..5).map(|i| format!("p{i}")).collect();
+        let f = DMatrix::from_fn(5, 5, |i, j| match (i, j) {
+            _ if i == j => 1.0,
+            (0, 1) | (1, 0) => r,
+            (2..=4, 2..=4) => 0.999,
+            _ => 0.0,
+        });
+        match check_identifiable(&f, &names) {
+            Err(SensitivityError::Singular { involved, .. }) => assert_eq!(involved, vec!["p0", "p1"]),
+            other => panic!("{other:?}"),
+        }
+    }
 }
