@@ -252,6 +252,52 @@ mod tests {
         assert_eq!(at.initial_memory(), [0.0, 0.0]);
     }
 
+    /// Lookups in any order (the segment hint is only a cache) and outside the trajectory:
+    /// the fills and rates against their hand values. Fore: 0.5 + 0.002 t to 0.7 at t = 100,
+    /// then 0.7 - 0.005 (t - 100) to 0.3 at t = 180; aft: 0.4 - 0.002 t to 0.3 at t = 50, then
+    /// 0.3 + 0.005 (t - 100) to 0.4 at t = 120; held before 0 and after the end, with rate 0.
+    #[test]
+    fn lookups_in_any_order_and_outside_give_the_hand_values() {
+        let s = schedule(&[(0.0, 0.9, 0.3, 0.002), (100.0, 0.3, 0.4, 0.005)]);
+        let f = FillTrajectory::new(&s, (0.5, 0.4), 250.0).unwrap();
+        let hand = |t: f64| {
+            let t = t.clamp(0.0, 250.0);
+            let fore = if t <= 100.0 { 0.5 + 0.002 * t } else { (0.7 - 0.005 * (t - 100.0)).max(0.3) };
+            let aft = if t <= 100.0 { (0.4 - 0.002 * t).max(0.3) } else { (0.3 + 0.005 * (t - 100.0)).min(0.4) };
+            (fore, aft)
+        };
+        let hand_rate = |t: f64| {
+            if !(0.0..250.0).contains(&t) {
+                return (0.0, 0.0);
+            }
+            let fore = if t < 100.0 {
+                0.002
+            } else if t < 180.0 {
+                -0.005
+            } else {
+                0.0
+            };
+            let aft = if t < 50.0 {
+                -0.002
+            } else if (100.0..120.0).contains(&t) {
+                0.005
+            } else {
+                0.0
+            };
+            (fore, aft)
+        };
+        // After a lookup in [50, 100), the stage start t = 100 (an exact knot) belongs to the
+        // next segment (rates are right derivatives); after one in [120, 180), t = 240 lies two
+        // segments further on.
+        let order = [240.0, 10.0, 150.0, 60.0, 110.0, 0.0, 250.0, 179.0, 30.0, 101.0, -5.0, 300.0, 49.0, 119.0, 181.0];
+        for t in order.into_iter().chain([60.0, 100.0, 150.0, 240.0]) {
+            let (a, b) = (f.fills(t), hand(t));
+            assert!((a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-12, "fills at {t}: {a:?} vs {b:?}");
+            let (a, b) = (f.rates(t), hand_rate(t));
+            assert!((a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-12, "rates at {t}: {a:?} vs {b:?}");
+        }
+    }
+
     #[test]
     fn continuation_from_a_checkpoint_matches_the_whole() {
         let s = schedule(&[(0.0, 0.9, 0.1, 0.004), (70.0, 0.2, 0.6, 0.005), (130.0, 0.5, 0.5, 0.003)]);
