@@ -89,16 +89,11 @@ fn finish(
     iterations: usize,
 ) -> Result<Trim, ModelError> {
     let lu = jacobian_u(glider, &u, fills).lu();
-    let y = SVector::<f64, NS>::from([0.0, 0.0, u[0], 0.0, u[1], u[2]]).map(D1::from);
+    let y = SVector::<f64, NS>::from([0.0, 0.0, u[0], 0.0, u[1], u[2]]);
     let d_state = params
         .iter()
-        .map(|p| {
-            let (mut v, mut h) = (glider.vehicle.cast::<D1>(), glider.hydro.cast::<D1>());
-            let slot = p.slot(&mut v, &mut h);
-            *slot = D1::new(slot.re, Derivative::some([1.0].into()));
-            let g = TwinEngineGlider { vehicle: v, engines: glider.engines, hydro: h };
-            let f = g.rhs(&y, (D1::from(fills.0), D1::from(fills.1)));
-            let dfdp = Vector3::from_fn(|i, _| part(f[3 + i]));
+        .map(|&p| {
+            let dfdp = steady_partial(glider, &y, fills, p);
             let du = lu.solve(&-dfdp).ok_or_else(|| not_converged(fills, f64::NAN))?;
             Ok([0.0, 0.0, du[0], 0.0, du[1], du[2]])
         })
@@ -163,17 +158,13 @@ pub fn trim_at_glide(
         return Err(glide_not_converged(xi, speed, r.amax()));
     }
     let lu = glide_jacobian(glider, &u).lu();
-    let y = SVector::<f64, NS>::from([0.0, 0.0, u[0], 0.0, u[1], u[2]]).map(D1::from);
+    let y = SVector::<f64, NS>::from([0.0, 0.0, u[0], 0.0, u[1], u[2]]);
     let mut d_state = Vec::with_capacity(params.len());
     let mut d_fills = Vec::with_capacity(params.len());
-    for p in params {
-        let (mut v, mut h) = (glider.vehicle.cast::<D1>(), glider.hydro.cast::<D1>());
-        let slot = p.slot(&mut v, &mut h);
-        *slot = D1::new(slot.re, Derivative::some([1.0].into()));
-        let g = TwinEngineGlider { vehicle: v, engines: glider.engines, hydro: h };
-        let f = g.rhs(&y, (D1::from(u[3]), D1::from(u[4])));
+    for &p in params {
+        let f = steady_partial(glider, &y, (u[3], u[4]), p);
         // The two kinematic equations do not depend on the parameters.
-        let dgdp = Vector5::new(part(f[3]), part(f[4]), part(f[5]), 0.0, 0.0);
+        let dgdp = Vector5::new(f[0], f[1], f[2], 0.0, 0.0);
         let du = lu.solve(&-dgdp).ok_or_else(|| glide_not_converged(xi, speed, f64::NAN))?;
         d_state.push([0.0, 0.0, du[0], 0.0, du[1], du[2]]);
         d_fills.push([du[3], du[4]]);
@@ -228,29 +219,28 @@ fn glide_not_converged(xi: f64, speed: f64, residual: f64) -> ModelError {
     }
 }
 
+/// `d (Omega2', v1', v3') / d p` at the state `y` and `fills`, by a dual number on `p`.
+fn steady_partial(
+    glider: &TwinEngineGlider<f64, QuadraticHydro>,
+    y: &SVector<f64, NS>,
+    fills: (f64, f64),
+    p: Parameter,
+) -> Vector3<f64> {
+    let (mut v, mut h) = (glider.vehicle.cast::<D1>(), glider.hydro.cast::<D1>());
+    let slot = p.slot(&mut v, &mut h);
+    *slot = D1::new(slot.re, Derivative::some([1.0].into()));
+    let g = TwinEngineGlider { vehicle: v, engines: glider.engines, hydro: h };
+    let f = g.rhs(&y.map(D1::from), (D1::from(fills.0), D1::from(fills.1)));
+    Vector3::from_fn(|i, _| part(f[3 + i]))
+}
+
 fn part(x: D1) -> f64 {
     x.eps.0.map_or(0.0, |e| e[0])
 }
 
-/// `dF/du` at `u = (theta, v1, v3)` by dual numbers, one column per direction.
+/// `dF/du` at `u = (theta, v1, v3)`: the dynamics' block of the glide equations' Jacobian.
 fn jacobian_u(glider: &TwinEngineGlider<f64, QuadraticHydro>, u: &Vector3<f64>, fills: (f64, f64)) -> Matrix3<f64> {
-    let g = TwinEngineGlider {
-        vehicle: glider.vehicle.cast::<D1>(),
-        engines: glider.engines,
-        hydro: glider.hydro.cast::<D1>(),
-    };
-    let y = [0.0, 0.0, u[0], 0.0, u[1], u[2]];
-    let mut j = Matrix3::zeros();
-    for (c, slot) in [2, 4, 5].into_iter().enumerate() {
-        let yd = SVector::<D1, NS>::from_fn(|i, _| {
-            if i == slot { D1::new(y[i], Derivative::some([1.0].into())) } else { D1::from(y[i]) }
-        });
-        let f = g.rhs(&yd, (D1::from(fills.0), D1::from(fills.1)));
-        for r in 0..3 {
-            j[(r, c)] = part(f[3 + r]);
-        }
-    }
-    j
+    glide_jacobian(glider, &Vector5::new(u[0], u[1], u[2], fills.0, fills.1)).fixed_view::<3, 3>(0, 0).into_owned()
 }
 
 /// The closed-form glide (docs/model.md, "Steady glides") with the fills' excess mass whose
@@ -324,6 +314,18 @@ mod tests {
         assert!(e.contains("neutrally buoyant"), "{e}");
     }
 
+    /// The coefficients and two mass parameters whose derivatives the property tests check.
+    const PARAMS: [Parameter; 8] = [
+        Parameter::KL0,
+        Parameter::KL,
+        Parameter::KD0,
+        Parameter::KD,
+        Parameter::KM0,
+        Parameter::KM,
+        Parameter::PitchInertia,
+        Parameter::AddedMassNormal,
+    ];
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(32))]
 
@@ -347,8 +349,7 @@ mod tests {
             let fills = twin_fills(&g.vehicle, &g.engines, &glide);
             prop_assume!(fills.is_ok(), "trim fills outside the engines");
             let fills = fills.unwrap();
-            let params = [Parameter::KL0, Parameter::KL, Parameter::KD0, Parameter::KD, Parameter::KM0, Parameter::KM,
-                Parameter::PitchInertia, Parameter::AddedMassNormal];
+            let params = PARAMS;
             let t = trim_at_fills(&g, fills, &params).unwrap();
             for (j, p) in params.iter().enumerate() {
                 let step = 1e-6 * p.get(&g.vehicle, &g.hydro).abs().max(1.0);
@@ -376,8 +377,7 @@ mod tests {
             let h = QuadraticHydro { k_l0: 0.0, k_l: k.0, k_d0: k.1, k_d: k.2, k_m0: 0.0, k_m: k.3, k_omega2: 0.0 };
             let g = glider(h);
             let xi = xi_deg.to_radians();
-            let params = [Parameter::KL0, Parameter::KL, Parameter::KD0, Parameter::KD, Parameter::KM0, Parameter::KM,
-                Parameter::PitchInertia, Parameter::AddedMassNormal];
+            let params = PARAMS;
             let t = trim_at_glide(&g, xi, speed, &params);
             prop_assume!(t.is_ok());
             let t = t.unwrap();
