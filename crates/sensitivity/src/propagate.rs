@@ -74,15 +74,9 @@ where
         };
         (DualVec::new(a, part(0)), DualVec::new(b, part(1)))
     }
+    /// The fills' kinks (an engine's arrival, where its derivative drops to zero, is one).
     fn kinks(&self) -> Vec<f64> {
-        let mut k = self.fills.kinks();
-        // The derivative of a fill drops to zero at its engine's arrival.
-        if !self.d_start.is_empty() {
-            k.extend(self.memory.iter().filter(|m| m.is_finite()));
-            k.sort_by(f64::total_cmp);
-            k.dedup();
-        }
-        k
+        self.fills.kinks()
     }
 }
 
