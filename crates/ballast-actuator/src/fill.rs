@@ -111,8 +111,14 @@ impl FillTrajectory {
             events.sort_by(f64::total_cmp);
             for t in events {
                 let f = [at(0, t), at(1, t)];
+                // A stage's end (the end of the trajectory included) keeps its exact time when
+                // an arrival within rounding of it is merged into it; the start never moves.
+                let movable = knots.len() > 1 && t == t_e;
                 let last = knots.last_mut().expect("knots start non-empty");
                 if t - last.t <= 1e-12 * t.abs().max(1.0) {
+                    if movable {
+                        last.t = t;
+                    }
                     last.fill = f;
                 } else {
                     knots.push(Knot { t, fill: f });
@@ -316,6 +322,117 @@ mod tests {
         let s = schedule(&[(0.0, 0.5, 0.5, 0.004)]);
         let e = FillTrajectory::new(&s, (1.5, 0.5), 10.0).unwrap_err();
         assert!(e.to_string().contains("fore"), "{e}");
+    }
+
+    /// Every input check of `from_stages` names its input and value, and accepts its limit:
+    /// fills at 0 and at capacity, an end just after the start, a first stage within
+    /// `1e-9 max(|t0|, 1)` of `t0` (its limit included), a zero rate refused, two stages
+    /// starting together (the first lasts no time), but not stages out of order.
+    #[test]
+    fn from_stages_checks_each_input_and_accepts_its_limits() {
+        let st =
+            |t_start: f64, fore_cmd: f64, aft_cmd: f64, max_rate: f64| Stage { t_start, fore_cmd, aft_cmd, max_rate };
+        let one = [st(0.0, 0.5, 0.5, 0.004)];
+        let build = |t0: f64, init: (f64, f64), stages: &[Stage], end: f64| {
+            FillTrajectory::from_stages(t0, init, stages, 1.0, end)
+        };
+        for (init, engine) in [
+            ((-1e-9, 0.5), "fore"),
+            ((0.5, 1.0 + 1e-9), "aft"),
+            ((f64::NAN, 0.5), "fore"),
+            ((0.5, f64::INFINITY), "aft"),
+        ] {
+            match build(0.0, init, &one, 10.0) {
+                Err(ActuatorError::InitialFill { engine: e, capacity, .. }) => {
+                    assert_eq!((e, capacity), (engine, 1.0), "{init:?}")
+                }
+                other => panic!("{init:?}: {other:?}"),
+            }
+        }
+        assert!(build(0.0, (0.0, 1.0), &one, 10.0).is_ok());
+        for (t0, end) in [(0.0, 0.0), (5.0, 3.0), (0.0, f64::NAN), (0.0, f64::INFINITY)] {
+            let stages = [st(t0, 0.5, 0.5, 0.004)];
+            match build(t0, (0.5, 0.5), &stages, end) {
+                Err(ActuatorError::Generator { field: "duration", value, .. }) => {
+                    assert!(value == end - t0 || (value.is_nan() && end.is_nan()), "{t0}, {end}: {value}")
+                }
+                other => panic!("t0 {t0}, end {end}: {other:?}"),
+            }
+        }
+        assert!(build(5.0, (0.5, 0.5), &[st(5.0, 0.5, 0.5, 0.004)], 5.0 + 1e-6).is_ok());
+        // The first stage's start: 1e-9 s of slack at t0 = 0 (the limit itself accepted),
+        // 1e-6 s at t0 = 1000 s.
+        assert!(build(0.0, (0.5, 0.5), &[st(1e-9, 0.5, 0.5, 0.004)], 10.0).is_ok());
+        assert!(build(1000.0, (0.5, 0.5), &[st(1000.0 + 5e-7, 0.5, 0.5, 0.004)], 1010.0).is_ok());
+        for (t0, first) in [(0.0, 2e-9), (1000.0, 1000.0 + 2e-6), (1000.0, 999.0), (1000.0, 0.0)] {
+            match build(t0, (0.5, 0.5), &[st(first, 0.5, 0.5, 0.004)], t0 + 10.0) {
+                Err(ActuatorError::Generator { field: "t_start_s", value, .. }) => assert_eq!(value, first),
+                other => panic!("t0 {t0}, first {first}: {other:?}"),
+            }
+        }
+        match build(0.0, (0.5, 0.5), &[], 10.0) {
+            Err(ActuatorError::Generator { field: "t_start_s", value, .. }) => assert!(value.is_nan()),
+            other => panic!("no stages: {other:?}"),
+        }
+        // Each bad stage is named by its index.
+        let bad = [
+            st(5.0, 0.5, 0.5, 0.0),
+            st(5.0, 0.5, 0.5, -0.004),
+            st(5.0, 0.5, 0.5, f64::NAN),
+            st(5.0, 0.5, 0.5, f64::INFINITY),
+            st(5.0, 1.0 + 1e-9, 0.5, 0.004),
+            st(5.0, 0.5, -1e-9, 0.004),
+            st(5.0, f64::NAN, 0.5, 0.004),
+        ];
+        for b in bad {
+            match build(0.0, (0.5, 0.5), &[one[0], b], 10.0) {
+                Err(ActuatorError::Generator { field: "stage", value, .. }) => assert_eq!(value, 1.0, "{b:?}"),
+                other => panic!("{b:?}: {other:?}"),
+            }
+        }
+        let out_of_order = [one[0], st(6.0, 0.2, 0.2, 0.004), st(4.0, 0.2, 0.2, 0.004)];
+        match build(0.0, (0.5, 0.5), &out_of_order, 10.0) {
+            Err(ActuatorError::Generator { field: "stage", value, .. }) => assert_eq!(value, 1.0),
+            other => panic!("out of order: {other:?}"),
+        }
+        // Limits that are legal: commands at 0 and at capacity, two stages starting together
+        // (the second one rules), a stage at the end (it lasts no time).
+        let f = build(
+            0.0,
+            (0.5, 0.5),
+            &[st(0.0, 0.9, 0.9, 0.004), st(0.0, 0.0, 1.0, 0.005), st(10.0, 0.2, 0.2, 0.004)],
+            10.0,
+        )
+        .unwrap();
+        assert!((f.fills(4.0).0 - 0.48).abs() < 1e-12 && (f.fills(4.0).1 - 0.52).abs() < 1e-12, "{:?}", f.fills(4.0));
+        assert_eq!(f.breakpoints(), vec![0.0, 10.0]);
+    }
+
+    /// Arrivals exactly at a stage's end, exactly at its start (an engine already at its
+    /// command) and within rounding of a stage's end (knots closer than 1e-12 of their time
+    /// are merged, at the stage's exact end) give one knot each: 0.5 -> 0.9 at 4 g/s arrives
+    /// at t = 100 s, where the next stage begins.
+    #[test]
+    fn arrivals_at_a_stage_boundary_are_one_knot() {
+        let s = schedule(&[(0.0, 0.9, 0.5, 0.004), (100.0, 0.9, 0.3, 0.004)]);
+        let f = FillTrajectory::new(&s, (0.5, 0.5), 200.0).unwrap();
+        assert_eq!(f.breakpoints(), vec![0.0, 100.0, 150.0, 200.0]);
+        assert_eq!(f.initial_memory(), [100.0, 0.0]);
+        assert_eq!(f.fills(100.0), (0.9, 0.5));
+        assert!((f.fills(125.0).1 - 0.4).abs() < 1e-12);
+        // An arrival 1e-13 s before the stage's end: one knot, at the end.
+        let t_a = 100.0 - 1e-13;
+        let s = schedule(&[(0.0, 0.5 + 0.004 * t_a, 0.5, 0.004), (100.0, 0.5, 0.5, 0.004)]);
+        let f = FillTrajectory::new(&s, (0.5, 0.5), 200.0).unwrap();
+        assert_eq!(f.breakpoints(), vec![0.0, 100.0, 200.0]);
+        assert_eq!(f.end(), 200.0);
+        // Knots 0.5 s apart are not merged: the ramp to 0.502 ends at 0.5 s.
+        let s = schedule(&[(0.0, 0.502, 0.5, 0.004), (0.7, 0.5, 0.5, 0.004)]);
+        let f = FillTrajectory::new(&s, (0.5, 0.5), 2.0).unwrap();
+        let bp = f.breakpoints();
+        assert_eq!(bp.len(), 5, "{bp:?}");
+        assert!(bp.iter().zip([0.0, 0.5, 0.7, 1.2, 2.0]).all(|(a, b)| (a - b).abs() < 1e-12), "{bp:?}");
+        assert!((f.fills(0.25).0 - 0.501).abs() < 1e-12);
     }
 
     /// Both ramps of the first stage are cut short by the next stage: fore 0.5 -> 0.9 at
