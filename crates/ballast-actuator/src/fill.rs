@@ -426,6 +426,17 @@ mod tests {
         let f = FillTrajectory::new(&s, (0.5, 0.5), 200.0).unwrap();
         assert_eq!(f.breakpoints(), vec![0.0, 100.0, 200.0]);
         assert_eq!(f.end(), 200.0);
+        // An arrival within rounding after a stage's start merges into the start, which keeps
+        // its time (fore: 0.9 -> 0.9 - 2e-16 at 4 g/s arrives 5e-14 s after t = 100 s), and a
+        // first stage lasting 1e-13 s leaves the trajectory's start at t0.
+        let s = schedule(&[(0.0, 0.9, 0.5, 0.004), (100.0, 0.9 - 2e-16, 0.5, 0.004)]);
+        let f = FillTrajectory::new(&s, (0.5, 0.5), 200.0).unwrap();
+        assert_eq!(f.breakpoints(), vec![0.0, 100.0, 200.0]);
+        let st = |t_start: f64| Stage { t_start, fore_cmd: 0.75, aft_cmd: 0.5, max_rate: 0.0078125 };
+        let f = FillTrajectory::from_stages(0.0, (0.5, 0.5), &[st(0.0), st(1e-13)], 1.0, 50.0).unwrap();
+        let bp = f.breakpoints();
+        assert_eq!((bp.len(), bp[0], bp[2]), (3, 0.0, 50.0), "{bp:?}");
+        assert!((bp[1] - 32.0).abs() < 1e-12, "{bp:?}");
         // Knots 0.5 s apart are not merged: the ramp to 0.502 ends at 0.5 s.
         let s = schedule(&[(0.0, 0.502, 0.5, 0.004), (0.7, 0.5, 0.5, 0.004)]);
         let f = FillTrajectory::new(&s, (0.5, 0.5), 2.0).unwrap();
