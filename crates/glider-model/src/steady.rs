@@ -191,6 +191,142 @@ impl SteadyGlide {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::TwinEngineGlider;
+    use std::f64::consts::FRAC_PI_2;
+
+    /// Coefficients with every term present (the report's K_L0 and K_M0 are zero).
+    fn full() -> QuadraticHydro {
+        QuadraticHydro { k_l0: 0.4, k_l: 132.5, k_d0: 2.15, k_d: 25.0, k_m0: 0.3, k_m: -100.0, k_omega2: -50.0 }
+    }
+
+    /// Without K_L0 the shallowest glide is the classic `tan(xi) = 2 sqrt(K_D0 K_D) / K_L`
+    /// (Leonard & Graver 2001), the same both ways; with K_L0 the angle-of-attack quadratic's
+    /// discriminant `(K_L t)^2 - 4 K_D (K_D0 + K_L0 t)` vanishes there, glides 1e-6 rad steeper
+    /// exist and 1e-6 rad shallower do not (the error quoting that angle); a lift slope that
+    /// underflows leaves only the vertical.
+    #[test]
+    fn the_shallowest_glide_is_where_the_angle_of_attack_ceases_to_exist() {
+        let r = QuadraticHydro::report();
+        let classic = (2.0 * (r.k_d0 * r.k_d).sqrt() / r.k_l).atan();
+        assert!((min_glide_angle(&r, -1.0) + classic).abs() < 1e-15, "{}", min_glide_angle(&r, -1.0));
+        assert!((min_glide_angle(&r, 1.0) - classic).abs() < 1e-15);
+        let h = full();
+        let (down, up) = (min_glide_angle(&h, -1.0), min_glide_angle(&h, 1.0));
+        assert!(down < 0.0 && up > 0.0 && (down + up).abs() > 1e-3, "{down} {up}");
+        for xi in [down, up] {
+            let t = xi.tan();
+            let disc = (h.k_l * t).powi(2) - 4.0 * h.k_d * (h.k_d0 + h.k_l0 * t);
+            assert!(disc.abs() < 1e-12 * (h.k_l * t).powi(2), "{xi}: {disc}");
+            assert!(angle_of_attack(&h, xi * (1.0 + 1e-6)).is_ok(), "{xi}");
+            match angle_of_attack(&h, xi * (1.0 - 1e-6)) {
+                Err(ModelError::GlideTooShallow { min_deg, direction, .. }) => {
+                    assert!((min_deg - xi.to_degrees().abs()).abs() < 1e-12, "{min_deg}");
+                    assert_eq!(direction, if xi < 0.0 { "descending" } else { "ascending" });
+                }
+                other => panic!("{xi}: {other:?}"),
+            }
+        }
+        let no_lift = QuadraticHydro { k_l: 1e-300, ..r };
+        assert_eq!((min_glide_angle(&no_lift, -1.0), min_glide_angle(&no_lift, 1.0)), (-FRAC_PI_2, FRAC_PI_2));
+    }
+
+    /// The angle of attack is the small root of its quadratic (residual at rounding, the other
+    /// root larger), the root of the linear equation without induced drag, and an error for
+    /// level, vertical and non-finite glide angles and for a glider without lift or drag slope.
+    #[test]
+    fn the_angle_of_attack_is_the_small_root() {
+        let h = full();
+        for xi_deg in [-80.0, -45.0, -25.0, -15.0, 15.0, 25.0, 45.0, 80.0] {
+            let xi = f64::to_radians(xi_deg);
+            let t = xi.tan();
+            let a = angle_of_attack(&h, xi).unwrap();
+            let (qa, qb, qc) = (h.k_d, h.k_l * t, h.k_d0 + h.k_l0 * t);
+            let scale = qb.abs() * a.abs() + qc.abs();
+            assert!((qa * a * a + qb * a + qc).abs() < 1e-13 * scale, "{xi_deg}: alpha {a}");
+            let other = -qb / qa - a;
+            assert!(a.abs() < other.abs(), "{xi_deg}: {a} vs {other}");
+            // Without K_L0 the lift that holds a descent needs alpha > 0, a climb alpha < 0.
+            let a0 = angle_of_attack(&QuadraticHydro::report(), xi).unwrap();
+            assert_eq!(a0 > 0.0, xi < 0.0, "{xi_deg}: {a0}");
+        }
+        let linear = QuadraticHydro { k_d: 0.0, ..h };
+        for xi_deg in [-30.0, 30.0] {
+            let xi = f64::to_radians(xi_deg);
+            let t = xi.tan();
+            let a = angle_of_attack(&linear, xi).unwrap();
+            assert!((h.k_l * t * a + h.k_d0 + h.k_l0 * t).abs() < 1e-13, "{xi_deg}: {a}");
+        }
+        let flat = QuadraticHydro { k_l: 0.0, k_d: 0.0, ..h };
+        assert!(matches!(angle_of_attack(&flat, -0.5), Err(ModelError::GlideTooShallow { .. })));
+        for xi in [0.0, FRAC_PI_2, -FRAC_PI_2, f64::NAN, f64::INFINITY] {
+            match angle_of_attack(&h, xi) {
+                Err(ModelError::Infeasible { field: "glide_angle_deg", .. }) => {}
+                other => panic!("{xi}: {other:?}"),
+            }
+        }
+        assert!(angle_of_attack(&h, -(FRAC_PI_2 - 1e-9)).is_ok());
+    }
+
+    /// A steady glide is an equilibrium of the twin-engine dynamics (the right-hand side,
+    /// written separately): with every coefficient present, descending and ascending, given by
+    /// speed or by excess mass, the rates of theta, Omega2, v1 and v3 vanish at its state and
+    /// fills, and the vehicle moves along xi at V.
+    #[test]
+    fn steady_glides_are_equilibria_of_the_dynamics() {
+        let g = TwinEngineGlider {
+            vehicle: Vehicle::report(),
+            engines: TwinEngines::new(0.5, -0.5, 1.0).unwrap(),
+            hydro: full(),
+        };
+        let (v, h) = (&g.vehicle, &g.hydro);
+        for (xi_deg, speed) in [(-30.0, 0.4), (-45.0, 0.3), (-20.0, 0.35), (30.0, 0.4), (45.0, 0.3), (20.0, 0.35)] {
+            let xi = f64::to_radians(xi_deg);
+            let by_speed = steady_glide(v, h, xi, GlideSpec::Speed(speed)).unwrap();
+            let by_mass = steady_glide(v, h, xi, GlideSpec::ExcessMass(by_speed.excess_mass)).unwrap();
+            assert!((by_mass.speed - speed).abs() < 1e-14, "{xi_deg}: {}", by_mass.speed);
+            assert_eq!(by_speed.excess_mass > 0.0, xi < 0.0, "{xi_deg}: heavy descends");
+            for glide in [by_speed, by_mass] {
+                assert!((glide.ballast_mass - v.neutral_ballast() - glide.excess_mass).abs() < 1e-15);
+                assert!((glide.pp1 - v.movable_mass * glide.v1).abs() < 1e-15);
+                assert!((glide.pp3 - v.movable_mass * glide.v3).abs() < 1e-15);
+                let fills = twin_fills(v, &g.engines, &glide).unwrap();
+                let rate = g.rhs(&glide.twin_state(), fills);
+                for i in 2..crate::twin::NS {
+                    assert!(rate[i].abs() < 1e-12, "{xi_deg}: rate {i} = {}", rate[i]);
+                }
+                assert!(
+                    (rate[0] - speed * xi.cos()).abs() < 1e-14 && (rate[1] + speed * xi.sin()).abs() < 1e-14,
+                    "{rate:?}"
+                );
+            }
+        }
+    }
+
+    /// Speeds and excess masses that admit no glide are errors naming what was given.
+    #[test]
+    fn impossible_speeds_and_excess_masses_are_named() {
+        let (v, h) = (Vehicle::report(), full());
+        let xi = (-30f64).to_radians();
+        for speed in [0.0, -0.4, f64::NAN, f64::INFINITY] {
+            match steady_glide(&v, &h, xi, GlideSpec::Speed(speed)) {
+                Err(ModelError::Infeasible { field: "speed", .. }) => {}
+                other => panic!("{speed}: {other:?}"),
+            }
+        }
+        for (xi_deg, m0, need) in
+            [(-30.0, -0.1, "positive (heavy)"), (30.0, 0.1, "negative (light)"), (-30.0, 0.0, "positive (heavy)")]
+        {
+            match steady_glide(&v, &h, f64::to_radians(xi_deg), GlideSpec::ExcessMass(m0)) {
+                Err(ModelError::Infeasible { field: "excess_mass", reason, .. }) => {
+                    assert!(reason.contains(need), "{xi_deg} {m0}: {reason}")
+                }
+                other => panic!("{xi_deg} {m0}: {other:?}"),
+            }
+        }
+        for m0 in [f64::NAN, f64::INFINITY] {
+            assert!(matches!(steady_glide(&v, &h, xi, GlideSpec::ExcessMass(m0)), Err(ModelError::Infeasible { .. })));
+        }
+    }
 
     /// Fills outside the engines name the engine and advise changing what the glide was given
     /// by: its speed, or its excess mass.
