@@ -144,68 +144,11 @@ impl<T: Scalar> HydroPartials<T> for QuadraticHydro<T> {
 mod tests {
     use super::*;
 
-    fn forces(h: &QuadraticHydro, x: [f64; 3]) -> [f64; 3] {
-        let f = h.forces(x[0], x[1], x[2]);
-        [f.lift, f.drag, f.moment]
-    }
-
-    fn coefficients() -> QuadraticHydro {
-        QuadraticHydro { k_l0: 0.4, k_l: 132.5, k_d0: 2.15, k_d: 25.0, k_m0: 0.3, k_m: -100.0, k_omega2: -50.0 }
-    }
-
-    /// The forces and their partials in alpha, V^2 and Omega2 against central differences
-    /// (the forces are quadratic in alpha and linear in the rest, so the differences are exact
-    /// up to rounding), at several states.
-    #[test]
-    fn partials_match_central_differences() {
-        let h = coefficients();
-        for x in [[0.05, 0.16, 0.01], [-0.2, 0.49, -0.3], [0.0, 1.0, 0.0], [0.3, 0.04, 0.2]] {
-            let p = h.partials(x[0], x[1], x[2]);
-            let want = forces(&h, x);
-            let got = [p[0].lift, p[0].drag, p[0].moment];
-            assert_eq!(got, want, "{x:?}");
-            for (j, d) in p[1..].iter().enumerate() {
-                let step = 1e-4;
-                let (mut a, mut b) = (x, x);
-                a[j] += step;
-                b[j] -= step;
-                let (fa, fb) = (forces(&h, a), forces(&h, b));
-                let fd: Vec<f64> = (0..3).map(|i| (fa[i] - fb[i]) / (2.0 * step)).collect();
-                for (i, got) in [d.lift, d.drag, d.moment].into_iter().enumerate() {
-                    assert!(
-                        (got - fd[i]).abs() < 1e-8 * fd[i].abs().max(1.0),
-                        "{x:?} d/dx{j} force {i}: {got} vs {}",
-                        fd[i]
-                    );
-                }
-            }
-        }
-    }
-
-    /// The partial in each coefficient against the change of the forces when that coefficient
-    /// alone moves (linear: one difference is exact up to rounding); other parameters are not
-    /// coefficients of this model.
-    #[test]
-    fn coefficient_partials_match_differences() {
-        let h = coefficients();
-        let x = [0.07, 0.25, -0.02];
-        let mut vehicle = crate::Vehicle::report();
-        for p in Parameter::SIX.into_iter().chain([Parameter::KOmega2]) {
-            let mut moved = h;
-            *p.slot(&mut vehicle, &mut moved) += 1.0;
-            let (a, b) = (forces(&moved, x), forces(&h, x));
-            let d = h.coefficient_partial(p, x[0], x[1], x[2]).unwrap();
-            for (k, got) in [d.lift, d.drag, d.moment].into_iter().enumerate() {
-                assert!((got - (a[k] - b[k])).abs() < 1e-12, "{p} force {k}: {got} vs {}", a[k] - b[k]);
-            }
-        }
-        assert!(h.coefficient_partial(Parameter::PitchInertia, x[0], x[1], x[2]).is_none());
-    }
-
-    /// `six` lists the coefficients in the report's order and `from_six` reads them back.
+    /// `six` lists the coefficients in the report's order and `from_six` reads them back (the
+    /// forces and their partials are checked against dual numbers in `tangent.rs`).
     #[test]
     fn six_is_in_the_reports_order() {
-        let h = QuadraticHydro { k_omega2: 0.0, ..coefficients() };
+        let h = QuadraticHydro { k_l0: 0.4, k_l: 132.5, k_d0: 2.15, k_d: 25.0, k_m0: 0.3, k_m: -100.0, k_omega2: 0.0 };
         assert_eq!(h.six(), [0.4, 132.5, 2.15, 25.0, 0.3, -100.0]);
         assert_eq!(QuadraticHydro::from_six(h.six()), h);
         assert_eq!(h.cast::<f64>(), h);

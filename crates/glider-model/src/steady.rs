@@ -302,6 +302,29 @@ mod tests {
         }
     }
 
+    /// Fills within 1e-12 kg outside the engines (rounding) are accepted and clamped; 5e-11 kg
+    /// outside is an error naming the engine.
+    #[test]
+    fn fills_within_rounding_of_the_limits_are_clamped() {
+        let v = Vehicle::report();
+        let engines = TwinEngines::new(0.5, -0.5, 1.0).unwrap();
+        let base = steady_glide(&v, &QuadraticHydro::report(), (-30f64).to_radians(), GlideSpec::Speed(0.4)).unwrap();
+        // The glide whose fills are (fore, aft): m_b = fore + aft, mbar rP1 = 0.5 fore - 0.5 aft.
+        let holding = |fore: f64, aft: f64| SteadyGlide {
+            ballast_mass: fore + aft,
+            rp1: (0.5 * fore - 0.5 * aft) / v.movable_mass,
+            ..base
+        };
+        assert_eq!(twin_fills(&v, &engines, &holding(1.0 + 5e-13, 0.5)).unwrap().0, 1.0);
+        assert_eq!(twin_fills(&v, &engines, &holding(0.6, -5e-13)).unwrap().1, 0.0);
+        for (fore, aft, engine) in [(1.0 + 5e-11, 0.5, "fore"), (0.6, -5e-11, "aft")] {
+            match twin_fills(&v, &engines, &holding(fore, aft)) {
+                Err(ModelError::FillOutOfRange { engine: e, .. }) => assert_eq!(e, engine),
+                other => panic!("({fore}, {aft}): {other:?}"),
+            }
+        }
+    }
+
     /// Speeds and excess masses that admit no glide are errors naming what was given.
     #[test]
     fn impossible_speeds_and_excess_masses_are_named() {

@@ -158,8 +158,86 @@ mod tests {
         DualSVec64::new(x, Derivative::some(SVector::from([1.0])))
     }
 
+    /// A model whose lift and drag also depend on the pitch rate (the quadratic model's do
+    /// not): `L += l_q Omega2 V`, `D += d_qq Omega2^2`, `M += m_q Omega2 V`, so that every
+    /// entry of the forces' dependence on the state reaches the linearisation.
+    #[derive(Debug, Clone, Copy)]
+    struct PitchRateHydro<T> {
+        quad: QuadraticHydro<T>,
+        l_q: T,
+        d_qq: T,
+        m_q: T,
+    }
+
+    impl<T: Scalar> HydrodynamicModel<T> for PitchRateHydro<T> {
+        fn forces(&self, alpha: T, speed_sq: T, omega2: T) -> HydroForces<T> {
+            let f = self.quad.forces(alpha, speed_sq, omega2);
+            let v = speed_sq.sqrt();
+            HydroForces {
+                lift: f.lift + self.l_q * omega2 * v,
+                drag: f.drag + self.d_qq * omega2 * omega2,
+                moment: f.moment + self.m_q * omega2 * v,
+            }
+        }
+    }
+
+    impl<T: Scalar> HydroPartials<T> for PitchRateHydro<T> {
+        fn partials(&self, alpha: T, speed_sq: T, omega2: T) -> [HydroForces<T>; 4] {
+            let [_, f_alpha, f_vsq, f_om] = self.quad.partials(alpha, speed_sq, omega2);
+            let v = speed_sq.sqrt();
+            let half_over_v = T::from(0.5) / v;
+            [
+                self.forces(alpha, speed_sq, omega2),
+                f_alpha,
+                HydroForces {
+                    lift: f_vsq.lift + self.l_q * omega2 * half_over_v,
+                    drag: f_vsq.drag,
+                    moment: f_vsq.moment + self.m_q * omega2 * half_over_v,
+                },
+                HydroForces {
+                    lift: f_om.lift + self.l_q * v,
+                    drag: f_om.drag + self.d_qq * omega2 * T::from(2.0),
+                    moment: f_om.moment + self.m_q * v,
+                },
+            ]
+        }
+
+        fn coefficient_partial(&self, _: Parameter, _: T, _: T, _: T) -> Option<HydroForces<T>> {
+            None
+        }
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(256))]
+
+        /// The state columns of the linearisation equal dual numbers through the right-hand
+        /// side also for forces that depend on the pitch rate in every component (the
+        /// linearisation is generic over the model; the quadratic one leaves the lift's and
+        /// drag's Omega2 terms at zero).
+        #[test]
+        fn linearization_holds_for_pitch_rate_dependent_forces(
+            (glider, y, fills) in crate::twin::strategies::glider_state(),
+            extra in (-20.0f64..20.0, 0.0f64..50.0, -20.0f64..20.0),
+        ) {
+            let model = |quad: QuadraticHydro<D1>| PitchRateHydro { quad, l_q: D1::from(extra.0), d_qq: D1::from(extra.1), m_q: D1::from(extra.2) };
+            let plain = PitchRateHydro { quad: glider.hydro, l_q: extra.0, d_qq: extra.1, m_q: extra.2 };
+            let g = TwinEngineGlider { vehicle: glider.vehicle, engines: glider.engines, hydro: plain };
+            let lin = g.linearize(&y, fills);
+            let dual = TwinEngineGlider { vehicle: Vehicle::report().cast::<D1>(), engines: glider.engines, hydro: model(glider.hydro.cast::<D1>()) };
+            let fills_d = (D1::from(fills.0), D1::from(fills.1));
+            let no_force = HydroForces { lift: 0.0, drag: 0.0, moment: 0.0 };
+            for i in 0..NS {
+                let yd = SVector::<D1, NS>::from_fn(|r, _| if r == i { seeded(y[r]) } else { D1::from(y[r]) });
+                let mut dy = [0.0; NS];
+                dy[i] = 1.0;
+                let ours = lin.tangent(&dy, &no_force);
+                let exact: Vec<f64> = dual.rhs(&yd, fills_d).iter().map(|d| d.eps.0.map_or(0.0, |e| e[0])).collect();
+                let scale = exact.iter().fold(1e-300f64, |a, b| a.max(b.abs()));
+                for r in 0..NS {
+                    prop_assert!((ours[r] - exact[r]).abs() <= 1e-11 * scale, "direction {i}, row {r}: {} vs {}", ours[r], exact[r]);
+                }
+            }
+        }
 
         /// Every column of the linearisation (the six state directions and the seven
         /// coefficient directions) equals the derivative of the right-hand side by dual
