@@ -261,6 +261,30 @@ mod tests {
         assert!(secs < 20.0, "{secs} s");
     }
 
+    /// More lags than the record holds are clipped to N - 1 (the Bartlett weights then those
+    /// of L = N - 1), for either output count.
+    #[test]
+    fn lags_beyond_the_record_are_clipped() {
+        let n = 40;
+        let z = standard_normals(3, 4 * n);
+        let x = DMatrix::from_fn(n, 2, |i, j| if j == 0 { 1.0 } else { z[i] });
+        let v: Vec<f64> = z[n..2 * n].to_vec();
+        let inv = (x.transpose() * &x).try_inverse().unwrap();
+        let clipped = colored_covariance_equation_error(&x, &v, &inv, n - 1);
+        assert_ne!(clipped, colored_covariance_equation_error(&x, &v, &inv, n - 2));
+        for lags in [n, n + 1, 10 * n] {
+            assert_eq!(colored_covariance_equation_error(&x, &v, &inv, lags), clipped, "{lags} lags");
+        }
+        let a: Vec<DMatrix<f64>> =
+            (0..n).map(|i| DMatrix::from_fn(3, 2, |r, c| z[i] * (r + 1) as f64 + c as f64)).collect();
+        let r: Vec<[f64; 3]> = (0..n).map(|i| [z[n + i], z[2 * n + i], z[3 * n + i]]).collect();
+        let m_inv = DMatrix::identity(2, 2);
+        assert_eq!(
+            colored_covariance_output_error(&a, &r, &m_inv, 5 * n),
+            colored_covariance_output_error(&a, &r, &m_inv, n - 1)
+        );
+    }
+
     #[test]
     fn lag_zero_with_white_residuals_is_the_conventional_covariance() {
         // With R_vv(0) = s^2 exactly (residual of constant magnitude), lag 0 gives s^2 (X^T X)^-1.
