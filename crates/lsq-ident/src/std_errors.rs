@@ -285,6 +285,22 @@ mod tests {
         );
     }
 
+    /// The output-error covariance is the sandwich `M^-1 middle M^-1` of the definition's
+    /// middle, for a full (not identity) `M^-1`.
+    #[test]
+    fn output_error_covariance_is_the_sandwich() {
+        let (n, p, lags) = (60, 3, 6);
+        let z = standard_normals(11, n * 12 + 9);
+        let a: Vec<DMatrix<f64>> = (0..n).map(|i| DMatrix::from_fn(3, p, |r, c| z[i * 9 + r * 3 + c] + 0.3)).collect();
+        let r: Vec<[f64; 3]> = (0..n).map(|i| [z[9 * n + 3 * i], z[9 * n + 3 * i + 1], z[9 * n + 3 * i + 2]]).collect();
+        let b = DMatrix::from_fn(p, p, |i, j| z[12 * n + i * 3 + j]);
+        let m_inv = &b * b.transpose() + DMatrix::identity(p, p);
+        let resid: Vec<DVector<f64>> = r.iter().map(|v| DVector::from_row_slice(v)).collect();
+        let want = &m_inv * middle_by_definition(&a, &resid, lags) * &m_inv;
+        let got = colored_covariance_output_error(&a, &r, &m_inv, lags);
+        assert!((&got - &want).abs().max() < 1e-12 * want.abs().max(), "{got} vs {want}");
+    }
+
     #[test]
     fn lag_zero_with_white_residuals_is_the_conventional_covariance() {
         // With R_vv(0) = s^2 exactly (residual of constant magnitude), lag 0 gives s^2 (X^T X)^-1.
