@@ -20,6 +20,34 @@ fn output_error_recovers_the_truth_from_a_distant_start() {
     }
 }
 
+/// The iterations are counted and capped, and none raises the cost: from a start 40-50 % off
+/// (where a plain Gauss-Newton step raises it, so the damping must act), the cost after k
+/// iterations (known noise, so the costs compare) never exceeds that after k - 1, and
+/// `max_iterations = 0` returns the start's cost.
+#[test]
+fn iterations_are_capped_and_none_raises_the_cost() {
+    let p = problem();
+    let (data, _) = clean(&p, &times(1.0));
+    let k = truth();
+    let start = QuadraticHydro::from_six([1.0, k[1] * 0.5, k[2] * 1.5, k[3] * 0.6, -1.0, k[5] * 0.5]);
+    let fit = |iterations: usize| {
+        let method = OutputError {
+            max_iterations: iterations,
+            noise: lsq_ident::NoiseWeighting::Fixed(sensitivity::NoiseModel::default()),
+            ..OutputError::default()
+        };
+        method.identify(&p.with_hydro(start), &data, &NalgebraSvd::new()).unwrap()
+    };
+    let mut last = f64::INFINITY;
+    for n in 0..=4 {
+        let id = fit(n);
+        assert_eq!((id.iterations, id.converged), (n, false), "{n}: {id:?}");
+        assert!(id.cost <= last, "iteration {n} raised the cost: {} after {last}", id.cost);
+        last = id.cost;
+    }
+    assert_eq!(fit(0).estimate[..6], start.six());
+}
+
 #[test]
 fn both_backends_give_the_same_output_error_estimates() {
     let p = problem();
