@@ -48,6 +48,29 @@ fn iterations_are_capped_and_none_raises_the_cost() {
     assert_eq!(fit(0).estimate[..6], start.six());
 }
 
+/// A converged fit of noisy data is a fixed point: fitting again from its estimate moves it by
+/// less than 1e-7 of max(|K|, 1). Convergence needs a last step below the step tolerance 1e-6,
+/// and Gauss-Newton contracts by about 1e-2 per iteration on noisy data, so about 1e-8 is left
+/// (1.5e-8 observed); declaring convergence one step early leaves 7e-7.
+#[test]
+fn a_converged_fit_is_a_fixed_point() {
+    let p = problem();
+    let (clean, _) = clean(&p, &times(1.0));
+    let noisy = clean.with_outputs(lsq_ident::add_noise(&clean.y, &sensitivity::NoiseModel::default(), 5));
+    let k = truth();
+    let start = QuadraticHydro::from_six([0.5, k[1] * 1.2, k[2] * 0.8, k[3] * 1.2, -0.5, k[5] * 0.8]);
+    let first = OutputError::default().identify(&p.with_hydro(start), &noisy, &NalgebraSvd::new()).unwrap();
+    assert!(first.converged, "{first:?}");
+    let six: [f64; 6] = first.estimate[..6].try_into().unwrap();
+    let again = OutputError::default()
+        .identify(&p.with_hydro(QuadraticHydro::from_six(six)), &noisy, &NalgebraSvd::new())
+        .unwrap();
+    for j in 0..6 {
+        let moved = scaled_error(again.estimate[j], first.estimate[j]);
+        assert!(moved < 1e-7, "{j}: {} then {} ({moved:e})", first.estimate[j], again.estimate[j]);
+    }
+}
+
 #[test]
 fn both_backends_give_the_same_output_error_estimates() {
     let p = problem();
