@@ -46,6 +46,12 @@ fn iterations_are_capped_and_none_raises_the_cost() {
         last = id.cost;
     }
     assert_eq!(fit(0).estimate[..6], start.six());
+    // Once the damping has acted it is relaxed again: the fit converges to the truth.
+    let id = fit(50);
+    assert!(id.converged, "{id:?}");
+    for (x, k) in id.estimate.iter().zip(truth()) {
+        assert!(scaled_error(*x, k) < 1e-8, "{x} vs {k}: {:e}", scaled_error(*x, k));
+    }
 }
 
 /// A converged fit of noisy data is a fixed point: fitting again from its estimate moves it by
