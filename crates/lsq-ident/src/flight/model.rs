@@ -334,6 +334,40 @@ mod tests {
         (p, x)
     }
 
+    /// Each parameter's range is checked at its limit: zero refused where it must be positive
+    /// and accepted where it may be zero, the sweep in [0, 90) deg, non-finite values refused;
+    /// an accepted value is stored (C_d1 then fixed).
+    #[test]
+    fn each_range_is_checked_at_its_limit() {
+        use FlightParam::*;
+        for (param, zero_ok) in [
+            (Cd0, false),
+            (Cd1, true),
+            (Ah, true),
+            (Epsilon, true),
+            (Mg, false),
+            (Vg, false),
+            (S, false),
+            (Ar, false),
+            (Sweep, true),
+        ] {
+            let mut p = FlightParams::default();
+            assert_eq!(p.set(param, 0.0).is_ok(), zero_ok, "{param} = 0");
+            for bad in [-1e-9, f64::NAN, f64::INFINITY] {
+                match p.set(param, bad) {
+                    Err(FlightError::InvalidValue { name, .. }) => assert_eq!(name, param.name()),
+                    other => panic!("{param} = {bad}: {other:?}"),
+                }
+            }
+            p.set(param, 0.5).unwrap();
+            assert_eq!(p.get(param), 0.5, "{param}");
+        }
+        let mut p = FlightParams::default();
+        assert!(p.set(Sweep, 90.0).is_err() && p.set(Sweep, 89.9).is_ok());
+        p.set(Cd1, 12.0).unwrap();
+        assert_eq!((p.cd1, p.cd1_value()), (Some(12.0), 12.0));
+    }
+
     #[test]
     fn wing_parameterisation_matches_gliderflight() {
         // gliderflight 1.2.1 prints aw = 3.7342698372847303 for AR = 7, Omega = 43 deg.
