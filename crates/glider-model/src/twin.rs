@@ -244,6 +244,25 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    /// A fill trajectory as a source of fills: its values, and its kinks (where the
+    /// propagation of the sensitivities stops and restarts) are its breakpoints.
+    #[test]
+    fn a_fill_trajectory_is_a_fill_source() {
+        let stages = [(0.0, 0.9, 0.3), (100.0, 0.3, 0.4)].map(|(t_start, fore_cmd, aft_cmd)| ballast_actuator::Stage {
+            t_start,
+            fore_cmd,
+            aft_cmd,
+            max_rate: 0.002,
+        });
+        let schedule = ballast_actuator::Schedule::new(stages.to_vec(), 1.0, "test").unwrap();
+        let f = FillTrajectory::new(&schedule, (0.5, 0.4), 250.0).unwrap();
+        let kinks = FillSource::<f64>::kinks(&f);
+        assert_eq!(kinks, f.breakpoints());
+        let by_hand = [0.0, 50.0, 100.0, 150.0, 250.0];
+        assert!(kinks.len() == 5 && kinks.iter().zip(by_hand).all(|(a, b)| (a - b).abs() < 1e-12), "{kinks:?}");
+        assert_eq!(FillSource::<f64>::fills_at(&f, 25.0), f.fills(25.0));
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(256))]
 
