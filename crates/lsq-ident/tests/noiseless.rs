@@ -46,6 +46,18 @@ fn iterations_are_capped_and_none_raises_the_cost() {
         last = id.cost;
     }
     assert_eq!(fit(0).estimate[..6], start.six());
+    // The cost reported without an iteration is the start's, at the full tolerance: by hand,
+    // 0.5 sum (z - y)^2 / sigma^2 with y simulated at rtol 1e-13.
+    let (y, _) = p.simulate(&start, &data.t, 1e-13, 1e-15).unwrap();
+    let sigma = sensitivity::NoiseModel::default().sigma();
+    let by_hand: f64 = 0.5
+        * data
+            .y
+            .iter()
+            .zip(&y)
+            .map(|(z, y)| (0..3).map(|j| ((z[j] - y[j]) / sigma[j]).powi(2)).sum::<f64>())
+            .sum::<f64>();
+    assert!((fit(0).cost / by_hand - 1.0).abs() < 1e-8, "{} vs {by_hand}", fit(0).cost);
     // Once the damping has acted it is relaxed again: the fit converges to the truth.
     let id = fit(50);
     assert!(id.converged, "{id:?}");

@@ -118,5 +118,27 @@ fn output_error_is_efficient_and_unbiased_over_200_experiments() {
         let tol = 4.0 * se_sem / b + 0.02;
         eprintln!("  {:<6} mean se/CRB - 1 = {:+.4} (tolerance {tol:.4})", c.name, c.mean_std_error / b - 1.0);
         assert!((c.mean_std_error / b - 1.0).abs() < tol, "{}: mean se {:e} vs CRB {:e}", c.name, c.mean_std_error, b);
+        // White residuals: the colored-residual correction must leave the standard errors
+        // near the conventional ones. It is biased low by the fitted residuals' projection,
+        // about (L + 1) P / (q N) = 17 * 6 / 750 = 0.136 in variance (L = 16 lags, P = 6
+        // coefficients, q = 3 outputs, N = 250 samples), 0.93 in se (observed 0.94-0.96);
+        // the band allows twice that bias, down to sqrt(1 - 0.272) = 0.853, and 2 % above.
+        let ratio = c.mean_std_error_corrected / c.mean_std_error;
+        eprintln!("  {:<6} mean corrected se / mean se = {ratio:.4}", c.name);
+        assert!(
+            (0.853..1.02).contains(&ratio),
+            "{}: corrected se {:e} vs se {:e}",
+            c.name,
+            c.mean_std_error_corrected,
+            c.mean_std_error
+        );
+    }
+    // The residuals' rms is the noise: E[rms^2] = sigma^2 (1 - P / (q N)), 0.996 sigma; one run's
+    // rms of 250 samples scatters by 1 / sqrt(2 * 250) = 4.5 %, the mean of 200 by 0.32 %:
+    // within 4 of those and 0.5 % for the approximation.
+    for (j, s) in noise.sigma().iter().enumerate() {
+        let mean = r.results.iter().map(|id| id.residual_rms[j]).sum::<f64>() / RUNS as f64 / s;
+        eprintln!("  output {j}: mean rms / sigma = {mean:.4}");
+        assert!((mean - 0.996).abs() < 4.0 * 0.045 / (RUNS as f64).sqrt() + 0.005, "output {j}: rms / sigma {mean}");
     }
 }
