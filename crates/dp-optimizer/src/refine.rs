@@ -311,6 +311,30 @@ mod tests {
             assert!((a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-12, "t = {t}: {a:?} vs {b:?}");
         }
         assert_eq!(f.end(), total);
+        // The same kinks, and the same memory of the initial fills (both engines' first ramps
+        // are cut short; each arrives in the second stage, at 40 + 0.31 / 0.006 s).
+        // (Two arrivals at the same time within rounding are one kink of the actuator's.)
+        let (mut kinks, breaks) = (f.kinks(), exact.breakpoints());
+        kinks.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+        assert!(
+            kinks.len() == breaks.len() && kinks.iter().zip(&breaks).all(|(a, b)| (a - b).abs() < 1e-9),
+            "{kinks:?} vs {breaks:?}"
+        );
+        let (m, want) = (f.initial_memory(), exact.initial_memory());
+        assert!((m[0] - want[0]).abs() < 1e-9 && (m[1] - want[1]).abs() < 1e-9, "{m:?} vs {want:?}");
+        assert!((want[0] - (40.0 + 0.31 / 0.006)).abs() < 1e-9, "{want:?}");
+        // Both engines reaching their first commands within the first stage (0.1 kg at 4 g/s).
+        let vars = [(40.0, 0.1, 0.004), (55.0, 0.15, 0.006), (47.0, 0.1, 0.003)];
+        let dec: Vec<Decision> = vars
+            .iter()
+            .zip(dirs())
+            .map(|(&(duration, amplitude, rate), (fore, aft))| Decision { rate, amplitude, duration, fore, aft })
+            .collect();
+        let (sched, total) = schedule_of(&dec, trim, 1.0).unwrap();
+        let exact = FillTrajectory::new(&sched, trim, total).unwrap();
+        let f = DesignFills::<f64>::new(&vars, &dirs(), trim);
+        let (m, want) = (f.initial_memory(), exact.initial_memory());
+        assert!(m.iter().chain(&want).all(|t| (t - 25.0).abs() < 1e-9), "{m:?} vs {want:?}");
     }
 
     /// The exact gradient agrees with central differences of the cost.
