@@ -3,7 +3,7 @@
 mod common;
 use common::*;
 use glider_model::QuadraticHydro;
-use lsq_ident::{EquationError, FaerSvd, NalgebraSvd, OutputError, SavitzkyGolay, ThetaSource};
+use lsq_ident::{EquationError, FaerSvd, NalgebraSvd, ObservedData, OutputError, SavitzkyGolay, ThetaSource};
 
 #[test]
 fn output_error_recovers_the_truth_from_a_distant_start() {
@@ -87,6 +87,45 @@ fn a_converged_fit_is_a_fixed_point() {
         let moved = scaled_error(again.estimate[j], first.estimate[j]);
         assert!(moved < 1e-7, "{j}: {} then {} ({moved:e})", first.estimate[j], again.estimate[j]);
     }
+}
+
+/// The initial state estimated with the coefficients, alone and in a joint fit of two
+/// experiments (each with its own initial unknowns, named by experiment): from a wrong state
+/// and coefficients, noiseless data give back the truth.
+#[test]
+fn output_error_estimates_the_initial_state_alone_and_jointly() {
+    let p = problem();
+    let (data, _) = clean(&p, &times(1.0));
+    let k = truth();
+    let mut guess = p.with_hydro(QuadraticHydro::from_six([0.2, k[1] * 1.1, k[2] * 0.9, k[3] * 1.1, -0.2, k[5] * 0.9]));
+    let y0 = p.y0;
+    guess.y0[2] += 0.05;
+    guess.y0[3] = 0.002;
+    guess.y0[4] *= 1.05;
+    guess.y0[5] *= 0.9;
+    let method = OutputError { initial: sensitivity::InitialState::Estimate, ..OutputError::default() };
+    let state = [y0[3], y0[4], y0[5], y0[2]];
+    let one = method.identify(&guess, &data, &NalgebraSvd::new()).unwrap();
+    let joint = method
+        .identify_observed(
+            &[(guess.clone(), ObservedData::from(&data)), (guess.clone(), ObservedData::from(&data))],
+            &NalgebraSvd::new(),
+        )
+        .unwrap();
+    for (id, experiments) in [(&one, 1), (&joint, 2)] {
+        assert!(id.converged, "{id:?}");
+        assert_eq!(id.names.len(), 6 + 4 * experiments, "{:?}", id.names);
+        let mut want: Vec<f64> = k.to_vec();
+        for _ in 0..experiments {
+            want.extend(state);
+        }
+        for (j, (x, w)) in id.estimate.iter().zip(&want).enumerate() {
+            assert!(scaled_error(*x, *w) < 1e-7, "{}: {x} vs {w}", id.names[j]);
+        }
+    }
+    assert_eq!(one.names[6..], ["omega2_0", "v1_0", "v3_0", "theta_0"]);
+    assert_eq!(joint.names[6], "omega2_0[1]");
+    assert_eq!(joint.names[13], "theta_0[2]");
 }
 
 #[test]
