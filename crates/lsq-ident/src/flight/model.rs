@@ -390,6 +390,39 @@ mod tests {
         }
     }
 
+    /// The safeguarded Newton iteration finds the bracketed root for coefficients far from
+    /// comet's too (drag 1e-3 to 1, induced drag 0 to 100, lift slope 0.05 to 50, pitch 0 to
+    /// 89.9 deg), where plain Newton steps from the first guess leave the bracket: the root
+    /// lies inside `(0, pi/2 - t)`, within 10 tolerances of the stop (`|G / G'|`), and the
+    /// returned `dG/da` is the central difference of G.
+    #[test]
+    fn the_root_is_found_for_extreme_coefficients() {
+        let mut worst = 0.0f64;
+        for cd0 in [1e-3, 0.03, 0.15, 1.0] {
+            for cd1 in [0.0, 1.0, 10.5, 100.0] {
+                for a_total in [0.05, 0.5, 5.0, 50.0] {
+                    for k in 0..=60 {
+                        let t = k as f64 / 60.0 * 1.569;
+                        let (a, d) = steady_alpha_abs(t, cd0, cd1, a_total);
+                        assert!(a > 0.0 && a < FRAC_PI_2 - t, "t {t} cd0 {cd0} cd1 {cd1} A {a_total}: a {a}");
+                        let gd = |a: f64| (cd0 + cd1 * a * a) * (t + a).cos() - a_total * a * (t + a).sin();
+                        let h = 1e-7 * a;
+                        let fd = (gd(a + h) - gd(a - h)) / (2.0 * h);
+                        // The distance to the root, G / G', within 10 tolerances of the stop.
+                        let off = (gd(a) / fd).abs() / (1.0 + a);
+                        worst = worst.max(off);
+                        assert!(
+                            off <= 10.0 * ALPHA_TOL,
+                            "t {t} cd0 {cd0} cd1 {cd1} A {a_total}: {off:e} from the root"
+                        );
+                        assert!((d - fd).abs() <= 1e-5 * fd.abs().max(1e-3), "dG/da {d} vs {fd}");
+                    }
+                }
+            }
+        }
+        assert!(worst <= 10.0 * ALPHA_TOL, "{worst:e}");
+    }
+
     #[test]
     fn dives_and_climbs_are_mirror_images() {
         let (p, mut x) = comet_like();
