@@ -256,6 +256,9 @@ mod tests {
             let a = angle_of_attack(&linear, xi).unwrap();
             assert!((h.k_l * t * a + h.k_d0 + h.k_l0 * t).abs() < 1e-13, "{xi_deg}: {a}");
         }
+        // No lift slope and no lift or drag at zero angle: the double root alpha = 0.
+        let double = QuadraticHydro { k_l0: 0.0, k_l: 0.0, k_d0: 0.0, ..h };
+        assert_eq!(angle_of_attack(&double, -0.5).unwrap(), 0.0);
         let flat = QuadraticHydro { k_l: 0.0, k_d: 0.0, ..h };
         assert!(matches!(angle_of_attack(&flat, -0.5), Err(ModelError::GlideTooShallow { .. })));
         for xi in [0.0, FRAC_PI_2, -FRAC_PI_2, f64::NAN, f64::INFINITY] {
