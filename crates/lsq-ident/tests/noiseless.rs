@@ -128,6 +128,29 @@ fn output_error_estimates_the_initial_state_alone_and_jointly() {
     assert_eq!(joint.names[13], "theta_0[2]");
 }
 
+/// A mass property estimated with coefficients: the pitch inertia from 20 % off, with K_D0
+/// and K_M, comes back from noiseless data (the model must use the iterate's vehicle).
+#[test]
+fn output_error_estimates_a_mass_property() {
+    use glider_model::Parameter;
+    let p = problem();
+    let (data, _) = clean(&p, &times(1.0));
+    let mut guess = p.clone();
+    let inertia = guess.vehicle.pitch_inertia;
+    guess.vehicle.pitch_inertia *= 1.2;
+    guess.hydro.k_d0 *= 0.9;
+    guess.hydro.k_m *= 1.1;
+    let method = OutputError {
+        parameters: vec![Parameter::KD0, Parameter::KM, Parameter::PitchInertia],
+        ..OutputError::default()
+    };
+    let id = method.identify(&guess, &data, &NalgebraSvd::new()).unwrap();
+    assert!(id.converged, "{id:?}");
+    for (x, w) in id.estimate.iter().zip([p.hydro.k_d0, p.hydro.k_m, inertia]) {
+        assert!(scaled_error(*x, w) < 1e-8, "{x} vs {w}");
+    }
+}
+
 #[test]
 fn both_backends_give_the_same_output_error_estimates() {
     let p = problem();
