@@ -151,6 +151,40 @@ fn output_error_estimates_a_mass_property() {
     }
 }
 
+/// A joint fit of two experiments does not depend on their order: the estimates, the
+/// standard errors and the colored-residual correction (computed within each experiment,
+/// never across the two) agree when the experiments are swapped.
+#[test]
+fn a_joint_fit_does_not_depend_on_the_order_of_its_experiments() {
+    let p = problem();
+    let (clean, _) = clean(&p, &times(1.0));
+    let noisy = |seed| {
+        ObservedData::from(&clean.with_outputs(lsq_ident::add_noise(
+            &clean.y,
+            &sensitivity::NoiseModel::default(),
+            seed,
+        )))
+    };
+    let (a, b) = (noisy(5), noisy(6));
+    let fit = |first: &ObservedData, second: &ObservedData| {
+        OutputError::default()
+            .identify_observed(&[(p.clone(), first.clone()), (p.clone(), second.clone())], &NalgebraSvd::new())
+            .unwrap()
+    };
+    let (ab, ba) = (fit(&a, &b), fit(&b, &a));
+    for j in 0..6 {
+        let rel = |x: f64, y: f64| (x - y).abs() / y.abs().max(1e-300);
+        assert!(scaled_error(ab.estimate[j], ba.estimate[j]) < 1e-8, "{j}: {} vs {}", ab.estimate[j], ba.estimate[j]);
+        assert!(rel(ab.std_error[j], ba.std_error[j]) < 1e-6, "{j}");
+        assert!(
+            rel(ab.std_error_corrected[j], ba.std_error_corrected[j]) < 1e-6,
+            "{j}: {} vs {}",
+            ab.std_error_corrected[j],
+            ba.std_error_corrected[j]
+        );
+    }
+}
+
 #[test]
 fn both_backends_give_the_same_output_error_estimates() {
     let p = problem();
