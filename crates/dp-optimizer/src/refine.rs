@@ -148,13 +148,13 @@ pub(crate) fn project_durations(x: &mut [f64], b: &[(f64, f64)], total: f64) {
     for (v, b) in x.iter_mut().zip(b) {
         *v = (*v - s).clamp(b.0, b.1);
     }
-    // Close the sum exactly with the last stage (within its bounds), so the schedule ends on the
-    // sample grid without rounding.
-    if let Some((last, rest)) = x.split_last_mut() {
-        let r = total - rest.iter().sum::<f64>();
-        let lb = b[b.len() - 1];
-        if r >= lb.0 && r <= lb.1 {
-            *last = r;
+    // Close the sum exactly with the last stage that can take the rounding within its bounds,
+    // so the schedule ends on the sample grid without rounding.
+    for k in (0..x.len()).rev() {
+        let r = total - x.iter().enumerate().filter(|&(j, _)| j != k).map(|(_, v)| v).sum::<f64>();
+        if r >= b[k].0 && r <= b[k].1 {
+            x[k] = r;
+            break;
         }
     }
 }
@@ -335,6 +335,65 @@ mod tests {
         let f = DesignFills::<f64>::new(&vars, &dirs(), trim);
         let (m, want) = (f.initial_memory(), exact.initial_memory());
         assert!(m.iter().chain(&want).all(|t| (t - 25.0).abs() < 1e-9), "{m:?} vs {want:?}");
+    }
+
+    /// The variables' box from the grid, by hand: durations and rates span the grid (rates in
+    /// kg/s), amplitudes too but capped by the room each engine has in its direction (an
+    /// absorbing engine up to capacity, a draining one down to empty), the lower end never
+    /// above the cap.
+    #[test]
+    fn bounds_are_the_grid_within_the_engines_room() {
+        let mut cfg = DesignConfig::default();
+        cfg.grid.durations_s = vec![50.0, 40.0, 60.0];
+        cfg.grid.amplitudes_kg = vec![0.2, 0.1, 0.3];
+        cfg.grid.rates_g_per_s = vec![6.0, 3.0];
+        let d = |fore, aft| Decision { rate: 0.0, amplitude: 0.0, duration: 0.0, fore, aft };
+        let b = bounds(&cfg, &d(Direction::Absorb, Direction::Drain), (0.76, 0.31), 1.0);
+        assert_eq!((b.dur, b.rate), ((40.0, 60.0), (3e-3, 6e-3)));
+        assert!((b.amp.0 - 0.1).abs() < 1e-15 && (b.amp.1 - 0.24).abs() < 1e-15, "{:?}", b.amp);
+        let b = bounds(&cfg, &d(Direction::Drain, Direction::Absorb), (0.76, 0.31), 1.0);
+        assert_eq!(b.amp, (0.1, 0.3));
+        let b = bounds(&cfg, &d(Direction::Drain, Direction::Drain), (0.76, 0.05), 1.0);
+        assert_eq!(b.amp, (0.05, 0.05));
+    }
+
+    /// The projection of the stage times onto their box and the total: a common shift of the
+    /// times clamped to the box (the Euclidean projection's form), the total met exactly (also
+    /// when the last stage sits at a bound: another stage takes the rounding), and times
+    /// already feasible left as they are.
+    #[test]
+    fn durations_are_projected_onto_their_box_and_total() {
+        let b = [(40.0, 60.0), (40.0, 60.0), (30.0, 45.0), (40.0, 60.0)];
+        for (x0, total) in
+            [([70.0, 41.0, 44.0, 50.0], 190.0), ([40.0, 40.0, 30.0, 40.0], 200.0), ([59.0, 41.0, 31.0, 49.0], 160.0)]
+        {
+            let mut x = x0;
+            project_durations(&mut x, &b, total);
+            assert_eq!(x.iter().sum::<f64>(), total, "{x:?}");
+            assert!(x.iter().zip(&b).all(|(v, b)| (b.0..=b.1).contains(v)), "{x:?}");
+            let inside: Vec<f64> = x0
+                .iter()
+                .zip(&x)
+                .zip(&b)
+                .filter(|((_, v), b)| **v > b.0 && **v < b.1)
+                .map(|((x0, v), _)| x0 - v)
+                .collect();
+            assert!(
+                !inside.is_empty() && inside.iter().all(|s| (s - inside[0]).abs() < 1e-9),
+                "{x0:?} -> {x:?}: {inside:?}"
+            );
+            for ((x0, v), b) in x0.iter().zip(&x).zip(&b) {
+                // A clamped time sits at the bound the shift pushed it to.
+                if *v == b.0 {
+                    assert!(x0 - inside[0] <= b.0 + 1e-9, "{x0} -> {v}");
+                } else if *v == b.1 {
+                    assert!(x0 - inside[0] >= b.1 - 1e-9, "{x0} -> {v}");
+                }
+            }
+        }
+        let mut x = [50.0, 45.0, 40.0, 55.0];
+        project_durations(&mut x, &b, 190.0);
+        assert_eq!(x, [50.0, 45.0, 40.0, 55.0]);
     }
 
     /// The exact gradient agrees with central differences of the cost.
