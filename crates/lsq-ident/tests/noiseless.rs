@@ -185,6 +185,22 @@ fn a_joint_fit_does_not_depend_on_the_order_of_its_experiments() {
     }
 }
 
+/// Known noise given per output (`Sigma`) weighs as the report's fixed noise model with the
+/// same standard deviations: the same estimates and standard errors.
+#[test]
+fn sigma_per_output_weighs_as_the_fixed_noise_model() {
+    let p = problem();
+    let (clean, _) = clean(&p, &times(1.0));
+    let noise = sensitivity::NoiseModel::default();
+    let noisy = clean.with_outputs(lsq_ident::add_noise(&clean.y, &noise, 7));
+    let fit = |w| OutputError { noise: w, ..OutputError::default() }.identify(&p, &noisy, &NalgebraSvd::new()).unwrap();
+    let (fixed, sigma) =
+        (fit(lsq_ident::NoiseWeighting::Fixed(noise)), fit(lsq_ident::NoiseWeighting::Sigma(noise.sigma().to_vec())));
+    assert_eq!(fixed.noise_sd, noise.sigma().to_vec());
+    assert_eq!((&fixed.estimate, &fixed.std_error), (&sigma.estimate, &sigma.std_error));
+    assert_eq!(sigma.noise_sd, noise.sigma().to_vec());
+}
+
 #[test]
 fn both_backends_give_the_same_output_error_estimates() {
     let p = problem();
