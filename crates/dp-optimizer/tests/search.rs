@@ -106,3 +106,57 @@ fn grid_without_a_legal_decision_is_an_error() {
     let e = design(&VehicleFile::report(), &cfg, &|_, _| {}).unwrap_err().to_string();
     assert!(e.contains("outside 0..=1"), "{e}");
 }
+
+/// The refinement ends at a stationary point of its box (a two-stage report grid with
+/// several durations, amplitudes and rates, so that the box is wide): a feasible step along
+/// any variable, either way (the durations in pairs, keeping the total), does not lower the
+/// cost by more than 1e-6 of it. At a stationary point the change is second order; a
+/// first-order descent of the gradient would show as more.
+#[test]
+fn refinement_ends_at_a_stationary_point_of_its_box() {
+    let mut cfg = small();
+    cfg.grid.rates_g_per_s = vec![3.0, 6.0];
+    cfg.grid.amplitudes_kg = vec![0.1, 0.3];
+    cfg.grid.durations_s = vec![40.0, 60.0];
+    cfg.search.refine = true;
+    cfg.search.refine_iterations = 60;
+    let (opt, _) = design(&VehicleFile::report(), &cfg, &|_, _| {}).unwrap();
+    // The refinement does something here (2.2 % below the search; the first stage's rate ends
+    // inside its range).
+    assert!(opt.cost < opt.search_cost * (1.0 - 1e-3), "refined {} vs search {}", opt.cost, opt.search_cost);
+    let dec: Vec<Decision> = opt.stages.iter().map(|s| s.decision.unwrap()).collect();
+    let cost = |d: &[Decision]| {
+        let (s, t) = schedule_of(d, trim(), 1.0).ok()?;
+        let e = evaluate_schedule(&VehicleFile::report(), &cfg, &s, t).ok()?;
+        e.constraints_ok.then_some(e.cost)
+    };
+    let c0 = cost(&dec).unwrap();
+    assert!((c0 - opt.cost).abs() <= 1e-12 * c0);
+    let mut checked = 0;
+    for var in 0..5 {
+        for sign in [1.0, -1.0] {
+            let mut d = dec.clone();
+            let ok = match var {
+                0 | 1 => {
+                    d[var].amplitude += sign * 1e-3;
+                    (0.1..=0.3).contains(&d[var].amplitude)
+                }
+                2 | 3 => {
+                    d[var - 2].rate += sign * 1e-5;
+                    (3e-3..=6e-3).contains(&d[var - 2].rate)
+                }
+                _ => {
+                    d[0].duration += sign * 0.1;
+                    d[1].duration -= sign * 0.1;
+                    d.iter().all(|x| (40.0..=60.0).contains(&x.duration))
+                }
+            };
+            if let Some(c) = cost(&d).filter(|_| ok) {
+                checked += 1;
+                eprintln!("variable {var}, {sign:+}: {:+e}", c / c0 - 1.0);
+                assert!(c >= c0 * (1.0 - 1e-6), "variable {var}, {sign:+}: {c} below {c0}");
+            }
+        }
+    }
+    assert!(checked >= 5, "{checked} feasible directions");
+}
