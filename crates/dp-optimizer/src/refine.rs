@@ -296,15 +296,17 @@ mod tests {
     #[test]
     fn design_fills_match_the_actuator() {
         let trim = (0.76, 0.31);
-        let vars = [(40.0, 0.2, 0.004), (55.0, 0.15, 0.006), (47.0, 0.1, 0.003)];
-        let dec: Vec<Decision> = vars
-            .iter()
-            .zip(dirs())
-            .map(|(&(duration, amplitude, rate), (fore, aft))| Decision { rate, amplitude, duration, fore, aft })
-            .collect();
-        let (sched, total) = schedule_of(&dec, trim, 1.0).unwrap();
-        let exact = FillTrajectory::new(&sched, trim, total).unwrap();
-        let f = DesignFills::<f64>::new(&vars, &dirs(), trim);
+        // The actuator's fills of the stages (duration, amplitude, rate), the design's, the end.
+        let both = |vars: &[(f64, f64, f64)]| {
+            let dec: Vec<Decision> = vars
+                .iter()
+                .zip(dirs())
+                .map(|(&(duration, amplitude, rate), (fore, aft))| Decision { rate, amplitude, duration, fore, aft })
+                .collect();
+            let (sched, total) = schedule_of(&dec, trim, 1.0).unwrap();
+            (FillTrajectory::new(&sched, trim, total).unwrap(), DesignFills::<f64>::new(vars, &dirs(), trim), total)
+        };
+        let (exact, f, total) = both(&[(40.0, 0.2, 0.004), (55.0, 0.15, 0.006), (47.0, 0.1, 0.003)]);
         for k in 0..=1420 {
             let t = k as f64 * 0.1;
             let (a, b) = (exact.fills(t), f.fills_at(t));
@@ -324,15 +326,7 @@ mod tests {
         assert!((m[0] - want[0]).abs() < 1e-9 && (m[1] - want[1]).abs() < 1e-9, "{m:?} vs {want:?}");
         assert!((want[0] - (40.0 + 0.31 / 0.006)).abs() < 1e-9, "{want:?}");
         // Both engines reaching their first commands within the first stage (0.1 kg at 4 g/s).
-        let vars = [(40.0, 0.1, 0.004), (55.0, 0.15, 0.006), (47.0, 0.1, 0.003)];
-        let dec: Vec<Decision> = vars
-            .iter()
-            .zip(dirs())
-            .map(|(&(duration, amplitude, rate), (fore, aft))| Decision { rate, amplitude, duration, fore, aft })
-            .collect();
-        let (sched, total) = schedule_of(&dec, trim, 1.0).unwrap();
-        let exact = FillTrajectory::new(&sched, trim, total).unwrap();
-        let f = DesignFills::<f64>::new(&vars, &dirs(), trim);
+        let (exact, f, _) = both(&[(40.0, 0.1, 0.004), (55.0, 0.15, 0.006), (47.0, 0.1, 0.003)]);
         let (m, want) = (f.initial_memory(), exact.initial_memory());
         assert!(m.iter().chain(&want).all(|t| (t - 25.0).abs() < 1e-9), "{m:?} vs {want:?}");
     }

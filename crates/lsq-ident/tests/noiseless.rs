@@ -13,9 +13,15 @@ fn output_error_recovers_the_truth_from_a_distant_start() {
     let k = truth();
     let start = QuadraticHydro::from_six([0.5, k[1] * 1.2, k[2] * 0.8, k[3] * 1.2, -0.5, k[5] * 0.8]);
     let id = OutputError::default().identify(&p.with_hydro(start), &data, &NalgebraSvd::new()).unwrap();
-    assert!(id.converged && id.iterations < 20, "{id:?}");
+    assert!(id.iterations < 20, "{id:?}");
+    assert_converged_to_the_truth(&id);
+}
+
+/// Converged, every coefficient within 1e-8 of max(|K|, 1) of the truth: the acceptance bound
+/// (the data are simulated at rtol 1e-13 and the model at 1e-10).
+fn assert_converged_to_the_truth(id: &lsq_ident::Identification) {
+    assert!(id.converged, "{id:?}");
     for (x, k) in id.estimate.iter().zip(truth()) {
-        // 1e-8: the acceptance bound; the data are simulated at rtol 1e-13 and the model at 1e-10.
         assert!(scaled_error(*x, k) < 1e-8, "{x} vs {k}: {:e}", scaled_error(*x, k));
     }
 }
@@ -59,11 +65,7 @@ fn iterations_are_capped_and_none_raises_the_cost() {
             .sum::<f64>();
     assert!((fit(0).cost / by_hand - 1.0).abs() < 1e-8, "{} vs {by_hand}", fit(0).cost);
     // Once the damping has acted it is relaxed again: the fit converges to the truth.
-    let id = fit(50);
-    assert!(id.converged, "{id:?}");
-    for (x, k) in id.estimate.iter().zip(truth()) {
-        assert!(scaled_error(*x, k) < 1e-8, "{x} vs {k}: {:e}", scaled_error(*x, k));
-    }
+    assert_converged_to_the_truth(&fit(50));
 }
 
 /// A converged fit of noisy data is a fixed point: fitting again from its estimate moves it by
