@@ -436,6 +436,8 @@ mod tests {
         x.pitch = -x.pitch;
         let stalled = steady_flight(&p, &x);
         assert!(!stalled.flies && stalled.speed == 0.0 && stalled.w == 0.0);
+        // Its angle of attack is still the steady one of its pitch (the dive's here).
+        assert_eq!(stalled.alpha, dive.alpha);
     }
 
     #[test]
