@@ -13,7 +13,6 @@
 //! cancel between the data and the fit, as it can when both come from the same code.
 mod common;
 use common::*;
-use glider_model::QuadraticHydro;
 use lsq_ident::{Measurements, NalgebraSvd, OutputError};
 use nalgebra::{Matrix3, Vector3};
 
@@ -142,7 +141,7 @@ fn output_error_recovers_the_truth_from_independent_measurements() {
     let data = independent_measurements(0.01);
     let k = truth();
     assert_eq!(k, K, "the typed-in coefficients are the report's");
-    let start = QuadraticHydro::from_six([0.5, k[1] * 1.2, k[2] * 0.8, k[3] * 1.2, -0.5, k[5] * 0.8]);
+    let start = twenty_percent_off();
     let id = OutputError::default().identify(&p.with_hydro(start), &data, &NalgebraSvd::new()).unwrap();
     assert!(id.converged, "{id:?}");
     for (x, k) in id.estimate.iter().zip(k) {

@@ -9,9 +9,7 @@ use lsq_ident::{EquationError, FaerSvd, NalgebraSvd, ObservedData, OutputError, 
 fn output_error_recovers_the_truth_from_a_distant_start() {
     let p = problem();
     let (data, _) = clean(&p, &times(1.0));
-    // Start 20 % off every coefficient (and K_L0, K_M0 = 0 moved by 0.5).
-    let k = truth();
-    let start = QuadraticHydro::from_six([0.5, k[1] * 1.2, k[2] * 0.8, k[3] * 1.2, -0.5, k[5] * 0.8]);
+    let start = twenty_percent_off();
     let id = OutputError::default().identify(&p.with_hydro(start), &data, &NalgebraSvd::new()).unwrap();
     assert!(id.iterations < 20, "{id:?}");
     assert_converged_to_the_truth(&id);
@@ -44,6 +42,7 @@ fn iterations_are_capped_and_none_raises_the_cost() {
         };
         method.identify(&p.with_hydro(start), &data, &NalgebraSvd::new()).unwrap()
     };
+    let none = fit(0);
     let mut last = f64::INFINITY;
     for n in 0..=4 {
         let id = fit(n);
@@ -51,7 +50,7 @@ fn iterations_are_capped_and_none_raises_the_cost() {
         assert!(id.cost <= last, "iteration {n} raised the cost: {} after {last}", id.cost);
         last = id.cost;
     }
-    assert_eq!(fit(0).estimate[..6], start.six());
+    assert_eq!(none.estimate[..6], start.six());
     // The cost reported without an iteration is the start's, at the full tolerance: by hand,
     // 0.5 sum (z - y)^2 / sigma^2 with y simulated at rtol 1e-13.
     let (y, _) = p.simulate(&start, &data.t, 1e-13, 1e-15).unwrap();
@@ -63,7 +62,7 @@ fn iterations_are_capped_and_none_raises_the_cost() {
             .zip(&y)
             .map(|(z, y)| (0..3).map(|j| ((z[j] - y[j]) / sigma[j]).powi(2)).sum::<f64>())
             .sum::<f64>();
-    assert!((fit(0).cost / by_hand - 1.0).abs() < 1e-8, "{} vs {by_hand}", fit(0).cost);
+    assert!((none.cost / by_hand - 1.0).abs() < 1e-8, "{} vs {by_hand}", none.cost);
     // Once the damping has acted it is relaxed again: the fit converges to the truth.
     assert_converged_to_the_truth(&fit(50));
 }
@@ -77,8 +76,7 @@ fn a_converged_fit_is_a_fixed_point() {
     let p = problem();
     let (clean, _) = clean(&p, &times(1.0));
     let noisy = clean.with_outputs(lsq_ident::add_noise(&clean.y, &sensitivity::NoiseModel::default(), 5));
-    let k = truth();
-    let start = QuadraticHydro::from_six([0.5, k[1] * 1.2, k[2] * 0.8, k[3] * 1.2, -0.5, k[5] * 0.8]);
+    let start = twenty_percent_off();
     let first = OutputError::default().identify(&p.with_hydro(start), &noisy, &NalgebraSvd::new()).unwrap();
     assert!(first.converged, "{first:?}");
     let six: [f64; 6] = first.estimate[..6].try_into().unwrap();

@@ -37,6 +37,12 @@ pub fn truth() -> [f64; 6] {
     QuadraticHydro::report().six()
 }
 
+/// The usual distant start: 20 % off every coefficient (and K_L0, K_M0 = 0 moved by 0.5).
+pub fn twenty_percent_off() -> QuadraticHydro {
+    let k = truth();
+    QuadraticHydro::from_six([0.5, k[1] * 1.2, k[2] * 0.8, k[3] * 1.2, -0.5, k[5] * 0.8])
+}
+
 /// Error scaled like the A-optimal criterion: |x - K| / max(|K|, 1).
 pub fn scaled_error(x: f64, k: f64) -> f64 {
     (x - k).abs() / k.abs().max(1.0)
