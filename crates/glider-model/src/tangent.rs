@@ -158,6 +158,33 @@ mod tests {
         DualSVec64::new(x, Derivative::some(SVector::from([1.0])))
     }
 
+    /// Whether a column of the linearisation equals the derivative parts of `exact`, to 1e-11
+    /// of the column's largest entry (both are exact; the difference is rounding in sums of
+    /// O(100) terms).
+    fn column_matches(ours: [f64; NS], exact: SVector<D1, NS>) -> bool {
+        let col: Vec<f64> = exact.iter().map(|d| d.eps.0.map_or(0.0, |e| e[0])).collect();
+        let scale = col.iter().fold(1e-300f64, |a, b| a.max(b.abs()));
+        col.iter().zip(ours).all(|(e, o)| (e - o).abs() <= 1e-11 * scale)
+    }
+
+    /// The first state direction whose column of `lin` differs from dual numbers through the
+    /// right-hand side of `dual` at `y` and `fills`, if any.
+    fn state_column_mismatch<H: HydrodynamicModel<D1>>(
+        lin: &Linearization<f64>,
+        dual: &TwinEngineGlider<D1, H>,
+        y: &SVector<f64, NS>,
+        fills: (f64, f64),
+    ) -> Option<usize> {
+        let fills = (D1::from(fills.0), D1::from(fills.1));
+        let no_force = HydroForces { lift: 0.0, drag: 0.0, moment: 0.0 };
+        (0..NS).find(|&i| {
+            let yd = SVector::<D1, NS>::from_fn(|r, _| if r == i { seeded(y[r]) } else { D1::from(y[r]) });
+            let mut dy = [0.0; NS];
+            dy[i] = 1.0;
+            !column_matches(lin.tangent(&dy, &no_force), dual.rhs(&yd, fills))
+        })
+    }
+
     /// A model whose lift and drag also depend on the pitch rate (the quadratic model's do
     /// not): `L += l_q Omega2 V`, `D += d_qq Omega2^2`, `M += m_q Omega2 V`, so that every
     /// entry of the forces' dependence on the state reaches the linearisation.
@@ -224,25 +251,13 @@ mod tests {
             let g = TwinEngineGlider { vehicle: glider.vehicle, engines: glider.engines, hydro: plain };
             let lin = g.linearize(&y, fills);
             let dual = TwinEngineGlider { vehicle: Vehicle::report().cast::<D1>(), engines: glider.engines, hydro: model(glider.hydro.cast::<D1>()) };
-            let fills_d = (D1::from(fills.0), D1::from(fills.1));
-            let no_force = HydroForces { lift: 0.0, drag: 0.0, moment: 0.0 };
-            for i in 0..NS {
-                let yd = SVector::<D1, NS>::from_fn(|r, _| if r == i { seeded(y[r]) } else { D1::from(y[r]) });
-                let mut dy = [0.0; NS];
-                dy[i] = 1.0;
-                let ours = lin.tangent(&dy, &no_force);
-                let exact: Vec<f64> = dual.rhs(&yd, fills_d).iter().map(|d| d.eps.0.map_or(0.0, |e| e[0])).collect();
-                let scale = exact.iter().fold(1e-300f64, |a, b| a.max(b.abs()));
-                for r in 0..NS {
-                    prop_assert!((ours[r] - exact[r]).abs() <= 1e-11 * scale, "direction {i}, row {r}: {} vs {}", ours[r], exact[r]);
-                }
-            }
+            let bad = state_column_mismatch(&lin, &dual, &y, fills);
+            prop_assert!(bad.is_none(), "state direction {bad:?}");
         }
 
         /// Every column of the linearisation (the six state directions and the seven
         /// coefficient directions) equals the derivative of the right-hand side by dual
-        /// numbers, to 1e-11 of the column's largest entry (both are exact; the difference is
-        /// rounding in sums of O(100) terms).
+        /// numbers (`column_matches`).
         #[test]
         fn linearization_matches_dual_numbers((glider, y, (fore, aft)) in crate::twin::strategies::glider_state()) {
             let (hydro, engines) = (glider.hydro, glider.engines);
@@ -252,19 +267,9 @@ mod tests {
                 prop_assert!((lin.rhs[i] - f[i]).abs() <= 1e-14 * f.amax().max(1.0));
             }
             let dual = TwinEngineGlider { vehicle: Vehicle::report().cast::<D1>(), engines, hydro: hydro.cast::<D1>() };
+            let bad = state_column_mismatch(&lin, &dual, &y, (fore, aft));
+            prop_assert!(bad.is_none(), "state direction {bad:?}");
             let fills = (D1::from(fore), D1::from(aft));
-            let no_force = HydroForces { lift: 0.0, drag: 0.0, moment: 0.0 };
-            let check = |ours: [f64; NS], exact: SVector<D1, NS>| {
-                let col: Vec<f64> = exact.iter().map(|d| d.eps.0.map_or(0.0, |e| e[0])).collect();
-                let scale = col.iter().fold(1e-300f64, |a, b| a.max(b.abs()));
-                col.iter().zip(ours).all(|(e, o)| (e - o).abs() <= 1e-11 * scale)
-            };
-            for i in 0..NS {
-                let yd = SVector::<D1, NS>::from_fn(|r, _| if r == i { seeded(y[r]) } else { D1::from(y[r]) });
-                let mut dy = [0.0; NS];
-                dy[i] = 1.0;
-                prop_assert!(check(lin.tangent(&dy, &no_force), dual.rhs(&yd, fills)), "state direction {i}");
-            }
             let yd = y.map(D1::from);
             for p in Parameter::ALL.into_iter().filter(|p| p.is_hydrodynamic()) {
                 let mut h = hydro.cast::<D1>();
@@ -273,7 +278,7 @@ mod tests {
                 *slot = seeded(slot.re);
                 let g = TwinEngineGlider { vehicle: v, engines, hydro: h };
                 let dk = hydro.coefficient_partial(p, lin.alpha, lin.speed_sq, lin.omega2).unwrap();
-                prop_assert!(check(lin.tangent(&[0.0; NS], &dk), g.rhs(&yd, fills)), "coefficient {p}");
+                prop_assert!(column_matches(lin.tangent(&[0.0; NS], &dk), g.rhs(&yd, fills)), "coefficient {p}");
             }
         }
 
