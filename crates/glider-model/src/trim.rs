@@ -314,6 +314,11 @@ mod tests {
         assert!(e.contains("neutrally buoyant"), "{e}");
     }
 
+    /// The quadratic model of a property test's draw `(K_L, K_D0, K_D, K_M)`.
+    fn drawn(k: (f64, f64, f64, f64)) -> QuadraticHydro {
+        QuadraticHydro { k_l0: 0.0, k_l: k.0, k_d0: k.1, k_d: k.2, k_m0: 0.0, k_m: k.3, k_omega2: 0.0 }
+    }
+
     /// The coefficients and two mass parameters whose derivatives the property tests check.
     const PARAMS: [Parameter; 8] = [
         Parameter::KL0,
@@ -339,7 +344,7 @@ mod tests {
             xi_deg in -60.0f64..-15.0, speed in 0.25f64..0.6,
             k in (110.0f64..150.0, 1.8f64..2.6, 20.0f64..35.0, -120.0f64..-80.0),
         ) {
-            let h = QuadraticHydro { k_l0: 0.0, k_l: k.0, k_d0: k.1, k_d: k.2, k_m0: 0.0, k_m: k.3, k_omega2: 0.0 };
+            let h = drawn(k);
             let g = glider(h);
             // A draw without that steady glide inside the engines is rejected (proptest draws
             // another), not counted as a pass.
@@ -374,7 +379,7 @@ mod tests {
             xi_deg in -60.0f64..-15.0, speed in 0.25f64..0.6,
             k in (110.0f64..150.0, 1.8f64..2.6, 20.0f64..35.0, -120.0f64..-80.0),
         ) {
-            let h = QuadraticHydro { k_l0: 0.0, k_l: k.0, k_d0: k.1, k_d: k.2, k_m0: 0.0, k_m: k.3, k_omega2: 0.0 };
+            let h = drawn(k);
             let g = glider(h);
             let xi = xi_deg.to_radians();
             let params = PARAMS;
