@@ -390,6 +390,148 @@ mod tests {
         assert_eq!(x, [50.0, 45.0, 40.0, 55.0]);
     }
 
+    /// A report-grid design problem of `stages` stages with rates of 3 to 6 g/s.
+    fn report_grid(stages: usize, durations_s: &[f64], amplitudes_kg: &[f64]) -> DesignConfig {
+        let mut cfg = DesignConfig::default();
+        cfg.search.space = "report-grid".into();
+        cfg.grid.stages = stages;
+        cfg.grid.durations_s = durations_s.to_vec();
+        cfg.grid.amplitudes_kg = amplitudes_kg.to_vec();
+        cfg.grid.rates_g_per_s = vec![3.0, 6.0];
+        cfg
+    }
+
+    /// A report-grid start as the search returns it: evaluated at the final tolerance, its
+    /// stages' partial costs marked 1, 2, ... (the refinement cannot compute them, so a
+    /// returned design that kept them is the start itself).
+    fn start_of(setup: &Setup, cfg: &DesignConfig, dec: &[Decision]) -> DesignResult {
+        let (schedule, total) = schedule_of(dec, setup.trim, setup.capacity).unwrap();
+        let e = setup.evaluate(cfg, &schedule, total).unwrap();
+        assert!(e.constraints_ok);
+        let stages = dec
+            .iter()
+            .enumerate()
+            .map(|(k, &d)| StageRecord {
+                stage: StageChoice::of(&d, setup.trim),
+                decision: Some(d),
+                partial_cost: (k + 1) as f64,
+            })
+            .collect();
+        DesignResult::new(stages, schedule, total, e, 0)
+    }
+
+    /// The variables `(durations, amplitudes, rates)` of a design.
+    fn variables_of(r: &DesignResult) -> Vec<f64> {
+        let dec: Vec<Decision> = r.stages.iter().map(|s| s.decision.unwrap()).collect();
+        let pick = |f: fn(&Decision) -> f64| dec.iter().map(f).collect::<Vec<f64>>();
+        [pick(|d| d.duration), pick(|d| d.amplitude), pick(|d| d.rate)].concat()
+    }
+
+    /// The refinement's iterates are those of the rule its documentation states, restated
+    /// here in variables normalised to their boxes: from the design's variables x with box
+    /// [lo, hi] (width w = hi - lo), the gradient of the cost in the normalised variables is
+    /// w g; a trial moves x by -s w (w g) / |w g|, is clamped to the box and its stage times
+    /// projected onto their total; the first step tried is s = 1/4, a trial that does not
+    /// lower the cost by 1e-9 of it (or breaks a constraint) halves s (at most 8 trials), and
+    /// after an accepted trial the next iteration starts from 1.5 s (at most 1/2). Three
+    /// stages from the middle of a wide box, with unequal stage times that stay inside it.
+    #[test]
+    fn refinement_steps_are_normalised_steepest_descent_with_backtracking() {
+        let file = glider_model::VehicleFile::report();
+        let cfg = report_grid(3, &[40.0, 60.0], &[0.03, 0.1]);
+        let setup = Setup::new(&file, &cfg).unwrap();
+        let dec: Vec<Decision> = dirs()
+            .into_iter()
+            .zip([(45.0, 0.05, 0.004), (55.0, 0.08, 0.005), (50.0, 0.05, 0.0045)])
+            .map(|((fore, aft), (duration, amplitude, rate))| Decision { rate, amplitude, duration, fore, aft })
+            .collect();
+        let start = start_of(&setup, &cfg, &dec);
+        let boxes: Vec<(f64, f64)> = (0..9)
+            .map(|i| {
+                let b = bounds(&cfg, &dec[i % 3], setup.trim, setup.capacity);
+                [b.dur, b.amp, b.rate][i / 3]
+            })
+            .collect();
+        assert!(boxes.iter().all(|(lo, hi)| hi > lo), "{boxes:?}");
+        let evaluate = |x: &[f64]| {
+            let (s, t) = schedule_of(&decisions_of(x, &dec), setup.trim, setup.capacity).unwrap();
+            setup.evaluate(&cfg, &s, t).unwrap()
+        };
+        let (mut x, mut s, mut now) = (variables_of(&start), 0.25, evaluate(&variables_of(&start)));
+        let mut first_trials_taken = 0;
+        for iterations in 1..=3 {
+            // The rule's next iterate.
+            let g = gradient(&setup, &x, &dirs(), &now.fim).unwrap();
+            let wg: Vec<f64> = g.iter().zip(&boxes).map(|(g, (lo, hi))| (hi - lo) * g).collect();
+            let length = wg.iter().map(|v| v * v).sum::<f64>().sqrt();
+            let mut accepted = None;
+            for trial in 0..8 {
+                let mut xt: Vec<f64> = (0..9)
+                    .map(|i| {
+                        let (lo, hi) = boxes[i];
+                        (x[i] - s * (hi - lo) * wg[i] / length).clamp(lo, hi)
+                    })
+                    .collect();
+                project_durations(&mut xt[..3], &boxes[..3], start.duration);
+                let e = evaluate(&xt);
+                if e.constraints_ok && e.cost < now.cost * (1.0 - 1e-9) {
+                    first_trials_taken += usize::from(trial == 0);
+                    accepted = Some((xt, e));
+                    break;
+                }
+                s *= 0.5;
+            }
+            let (xt, e) = accepted.expect("a descent step lowers the cost");
+            (x, now, s) = (xt, e, (1.5 * s).min(0.5));
+            // The refinement's.
+            let limited = DesignConfig {
+                search: crate::config::SearchConfig { refine_iterations: iterations, ..cfg.search.clone() },
+                ..cfg.clone()
+            };
+            let r = refine(&setup, &limited, start.clone()).unwrap();
+            let got = variables_of(&r);
+            for (i, (a, b)) in got.iter().zip(&x).enumerate() {
+                let w = boxes[i].1 - boxes[i].0;
+                assert!((a - b).abs() <= 1e-9 * w, "iteration {iterations}, variable {i}: {a} vs the rule's {b}");
+            }
+            assert!((r.cost - now.cost).abs() <= 1e-9 * now.cost, "{} vs {}", r.cost, now.cost);
+            assert!(r.stages.iter().all(|s| s.partial_cost.is_nan()), "a refined design has no partial costs");
+        }
+        // The test exercises the rule: the cost fell, some iteration took its first trial
+        // (then the next starts from a longer step), and the stage times moved apart inside
+        // their box.
+        assert!(now.cost < start.cost * (1.0 - 1e-3), "{} vs {}", now.cost, start.cost);
+        assert!(first_trials_taken >= 1, "no iteration accepted its first trial");
+        let d = &x[..3];
+        assert!(d.iter().all(|t| *t > 40.0 && *t < 60.0) && (d[0] - d[1]).abs() > 1.0, "stage times {d:?}");
+    }
+
+    /// A design that no feasible step improves comes back as it came: here one stage whose
+    /// only free variable, the rate, sits at the end of its range the gradient pushes it
+    /// beyond, so every trial is the design itself (clamped), of exactly its cost.
+    #[test]
+    fn a_design_no_step_improves_is_returned_as_it_came() {
+        let file = glider_model::VehicleFile::report();
+        let mut cfg = report_grid(1, &[60.0], &[0.2]);
+        cfg.search.refine_iterations = 5;
+        let setup = Setup::new(&file, &cfg).unwrap();
+        let dir = [(Direction::Absorb, Direction::Absorb)];
+        let mut pushed_out = 0;
+        for rate in [3e-3, 6e-3] {
+            let dec = [Decision { rate, amplitude: 0.2, duration: 60.0, fore: dir[0].0, aft: dir[0].1 }];
+            let start = start_of(&setup, &cfg, &dec);
+            let g = gradient(&setup, &variables_of(&start), &dir, &start.fim).unwrap();
+            // Descent moves the rate by -g: out of its range at 3 g/s if g > 0, at 6 g/s if g < 0.
+            if (rate == 3e-3) != (g[2] < 0.0) {
+                pushed_out += 1;
+                let r = refine(&setup, &cfg, start.clone()).unwrap();
+                assert_eq!(r.cost, start.cost);
+                assert_eq!(r.stages, start.stages, "rate {rate}");
+            }
+        }
+        assert!(pushed_out >= 1, "the gradient points into the range at both ends");
+    }
+
     /// The exact gradient agrees with central differences of the cost.
     #[test]
     fn gradient_matches_finite_differences() {
