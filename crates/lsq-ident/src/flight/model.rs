@@ -440,22 +440,59 @@ mod tests {
         assert_eq!(stalled.alpha, dive.alpha);
     }
 
-    #[test]
-    fn analytic_gradient_matches_central_differences() {
-        let (p, x) = comet_like();
-        let (_, dw, du) = flight_with_gradient(&p, &x, &FlightParam::FITTABLE);
+    /// The gradients of w and U of the model (with or without the continuation) agree with
+    /// central differences of it.
+    fn assert_gradient_matches_central_differences(p: &FlightParams, x: &FlightInput, continuation: bool) {
+        let (_, dw, du) = flight_with_gradient_ext(p, x, &FlightParam::FITTABLE, continuation);
         for (k, &q) in FlightParam::FITTABLE.iter().enumerate() {
             let h = 1e-6 * p.get(q).abs().max(1e-12);
             let at = |v: f64| {
-                let mut pp = p;
+                let mut pp = *p;
                 pp.set(q, v).unwrap();
-                steady_flight(&pp, &x)
+                flight_with_gradient_ext(&pp, x, &[], continuation).0
             };
             let (fp, fm) = (at(p.get(q) + h), at(p.get(q) - h));
             let (fdw, fdu) = ((fp.w - fm.w) / (2.0 * h), (fp.speed - fm.speed) / (2.0 * h));
             // Central differences are O(h^2) accurate: 1e-6 relative is ample.
             assert!((fdw - dw[k]).abs() <= 1e-6 * dw[k].abs().max(1e-9), "{q}: {fdw:e} vs {:e}", dw[k]);
             assert!((fdu - du[k]).abs() <= 1e-6 * du[k].abs().max(1e-9), "{q}: {fdu:e} vs {:e}", du[k]);
+        }
+    }
+
+    #[test]
+    fn analytic_gradient_matches_central_differences() {
+        let (p, x) = comet_like();
+        assert_gradient_matches_central_differences(&p, &x, false);
+    }
+
+    /// With the continuation, a sample whose buoyancy has the wrong sign for its pitch flies
+    /// backwards: its U and w are those of the same pitch with the buoyancy reversed, negated
+    /// (U = -sqrt(-U^2), the squared speed being odd in the buoyancy), and their gradients are
+    /// the continued model's central differences; without it the sample stalls. Exactly
+    /// neutral buoyancy (U^2 = 0) is at rest, with zero (never NaN) gradients, either way.
+    #[test]
+    fn the_continuation_flies_stalled_samples_backwards() {
+        let (p, mut x) = comet_like();
+        let dive = steady_flight(&p, &x);
+        assert!(dive.flies && dive.speed > 0.0);
+        x.dv_m3 = -x.dv_m3 + 2.0 * (p.mg / x.rho - p.vg * (1.0 - p.epsilon * x.pressure_pa));
+        assert!((net_buoyancy(&p, &x) + net_buoyancy(&comet_like().0, &comet_like().1)).abs() < 1e-12);
+        let (stalled, ..) = flight_with_gradient_ext(&p, &x, &[], false);
+        assert!(!stalled.flies && stalled.speed == 0.0 && stalled.w == 0.0);
+        let (backwards, ..) = flight_with_gradient_ext(&p, &x, &[], true);
+        assert!(!backwards.flies && backwards.alpha == dive.alpha);
+        assert!((backwards.speed + dive.speed).abs() < 1e-12 * dive.speed, "{backwards:?} vs {dive:?}");
+        assert!((backwards.w + dive.w).abs() < 1e-12 * dive.w.abs(), "{backwards:?} vs {dive:?}");
+        assert_gradient_matches_central_differences(&p, &x, true);
+        // Neutral buoyancy: no excess volume, at the surface, the mass of the displaced water.
+        let (mut p, mut x) = comet_like();
+        (x.dv_m3, x.pressure_pa) = (0.0, 0.0);
+        p.set(FlightParam::Mg, x.rho * p.vg).unwrap();
+        assert_eq!(net_buoyancy(&p, &x), 0.0);
+        for continuation in [false, true] {
+            let (f, dw, du) = flight_with_gradient_ext(&p, &x, &FlightParam::FITTABLE, continuation);
+            assert!(f.speed == 0.0 && f.w == 0.0, "{f:?}");
+            assert!(dw.iter().chain(&du).all(|d| *d == 0.0), "continuation {continuation}: {dw:?} {du:?}");
         }
     }
 }
