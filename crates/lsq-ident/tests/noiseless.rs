@@ -67,6 +67,43 @@ fn iterations_are_capped_and_none_raises_the_cost() {
     assert_converged_to_the_truth(&fit(50));
 }
 
+/// The cost test ends a fit at the first Gauss-Newton step that lowers the cost by less than
+/// `cost_tol` of it: the costs after 0, 1, 2, ... iterations (noisy data, known noise, so
+/// the costs compare; integration at rtol 1e-7, where the method has no looser phase; the
+/// step test off) give for each tolerance the iteration the fit must stop at. From a start 5 %
+/// off every step is a Gauss-Newton step (the costs fall by 0.35, 0.012, 1.7e-6, 7e-10 of
+/// themselves: the fits stop after 2, 3, 3, 4 and 4 iterations). The cost is about 370 here,
+/// so a test on the absolute change, or one scaled by the cost twice, stops elsewhere. (From
+/// the usual 20 % start one step raises the cost, and the damped steps after it are exempt.)
+#[test]
+fn the_cost_test_stops_at_the_first_small_gauss_newton_step() {
+    let p = problem();
+    let (clean, _) = clean(&p, &times(1.0));
+    let noisy = clean.with_outputs(lsq_ident::add_noise(&clean.y, &sensitivity::NoiseModel::default(), 11));
+    let fit = |max_iterations: usize, cost_tol: f64| {
+        let method = OutputError {
+            rtol: 1e-7,
+            atol: 1e-9,
+            max_iterations,
+            step_tol: 0.0,
+            cost_tol,
+            noise: lsq_ident::NoiseWeighting::Fixed(sensitivity::NoiseModel::default()),
+            ..OutputError::default()
+        };
+        let k = truth();
+        let start = QuadraticHydro::from_six([0.05, k[1] * 1.05, k[2] * 0.95, k[3] * 1.05, -0.05, k[5] * 0.95]);
+        method.identify(&p.with_hydro(start), &noisy, &NalgebraSvd::new()).unwrap()
+    };
+    let costs: Vec<f64> = (0..=8).map(|k| fit(k, 0.0).cost).collect();
+    let falls: Vec<f64> = costs.windows(2).map(|c| (c[0] - c[1]) / c[0]).collect();
+    for tol in [1e-1, 1e-2, 1e-3, 1e-6, 1e-9] {
+        let stop = 1 + falls.iter().position(|f| *f < tol).expect("the costs settle within 8 iterations");
+        let id = fit(50, tol);
+        assert!(id.converged && id.iterations == stop, "cost_tol {tol}: {} iterations, expected {stop}", id.iterations);
+        assert_eq!(id.cost, costs[stop], "cost_tol {tol}");
+    }
+}
+
 /// A converged fit of noisy data is a fixed point: fitting again from its estimate moves it by
 /// less than 1e-7 of max(|K|, 1). Convergence needs a last step below the step tolerance 1e-6,
 /// and Gauss-Newton contracts by about 1e-2 per iteration on noisy data, so about 1e-8 is left
