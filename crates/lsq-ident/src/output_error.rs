@@ -206,12 +206,13 @@ impl OutputError {
         let mut r = self.covariance(&ev.resid, &floor);
         crate::finite::check_residuals(experiments, &ev.resid, &r)?;
         let mut cost = cost_of(&ev.resid, &r);
-        let (mut lambda, mut iterations, mut converged) = (0.0_f64, 0usize, false);
+        let (mut damping, mut iterations, mut converged) = (crate::solver::Damping::default(), 0usize, false);
         'outer: while iterations < self.max_iterations {
             iterations += 1;
             let (a, b) = weighted_system(&ev, &r);
             let d: Vec<f64> = a.column_iter().map(|c| c.norm()).collect();
             loop {
+                let lambda = damping.lambda();
                 let step = crate::solver::marquardt_step(solver, &a, &b, &d, lambda, &name_refs)?;
                 let trial: Vec<f64> = k.iter().zip(step.iter()).map(|(x, s)| x + s).collect();
                 let next = self.evaluate(experiments, &layout, &trial, &integrator).ok();
@@ -226,7 +227,7 @@ impl OutputError {
                     let gauss_newton = lambda == 0.0;
                     k = trial;
                     ev = next.expect("a finite cost comes from an evaluation");
-                    lambda = if lambda > 1e-6 { lambda / 10.0 } else { 0.0 };
+                    damping.relax();
                     r = self.covariance(&ev.resid, &floor);
                     cost = cost_of(&ev.resid, &r);
                     if !fine_mode {
@@ -245,8 +246,7 @@ impl OutputError {
                     }
                     break;
                 }
-                lambda = if lambda == 0.0 { 1e-3 } else { lambda * 10.0 };
-                if lambda > 1e12 {
+                if !damping.raise() {
                     break 'outer;
                 }
             }

@@ -110,12 +110,12 @@ pub(super) fn levenberg_marquardt<S: LeastSquares>(
     let mut p = problem.params_at(&x)?;
     let (mut r, mut j) = problem.residuals(&p, true, continuation);
     let mut cost = r.norm_squared();
-    let mut lambda = 0.0_f64;
+    let mut damping = crate::solver::Damping::default();
     let mut iterations = 0;
     while iterations < config.max_iterations {
         iterations += 1;
         let d: Vec<f64> = j.column_iter().map(|c| c.norm().max(1e-300)).collect();
-        let step = crate::solver::marquardt_step(solver, &j, &(-&r), &d, lambda, names)
+        let step = crate::solver::marquardt_step(solver, &j, &(-&r), &d, damping.lambda(), names)
             .map_err(|e| identifiability(e, names.len()))?;
         let small = step.iter().zip(&x).all(|(d, v)| d.abs() <= 1e-10 * (v.abs() + 1e-12));
         let trial: Vec<f64> = x.iter().zip(step.iter()).map(|(v, d)| v + d).collect();
@@ -132,16 +132,17 @@ pub(super) fn levenberg_marquardt<S: LeastSquares>(
                 let reduction = cost - ct;
                 (x, p, cost) = (trial, pt, ct);
                 (r, j) = problem.residuals(&p, true, continuation);
-                lambda = if lambda < 1e-6 { 0.0 } else { lambda / 10.0 };
+                damping.relax();
                 if small || reduction <= 1e-15 * cost {
                     return Ok((x, iterations));
                 }
             }
             None if small => return Ok((x, iterations)),
-            None => lambda = if lambda == 0.0 { 1e-3 } else { lambda * 10.0 },
-        }
-        if lambda > 1e12 {
-            break;
+            None => {
+                if !damping.raise() {
+                    break;
+                }
+            }
         }
     }
     Err(FlightError::NoConvergence { iterations, cost })
