@@ -13,7 +13,8 @@
 //!
 //! by the [`LeastSquares`] trait (the Gauss-Newton step for lambda = 0, Marquardt's scaled
 //! damping otherwise). A step that does not lower the cost is retried with lambda raised
-//! tenfold (from 1e-3); accepted steps lower it tenfold, back to the pure Gauss-Newton step.
+//! tenfold (from 1e-3; beyond 1e12 the fit gives up, not converged); accepted steps lower it
+//! tenfold, down to 1e-6 and then back to the pure Gauss-Newton step.
 //! With [`NoiseWeighting::Estimated`] the noise covariance is re-estimated from the residuals
 //! after every accepted step, `R = diag(1/N sum_i v_i v_i^T)` (the relaxation algorithm).
 //! Converged: the largest relative step `|dK_j| / max(|K_j|, 1)` is below `step_tol`, or a

@@ -6,7 +6,9 @@
 //! respect to the shared constants in the first n columns and the one with respect to its own
 //! segment's constant in column n + s(i). Marquardt's method (Nocedal & Wright, *Numerical
 //! Optimization*, 2nd ed., section 10.3): the step solves [J; sqrt(lambda) D] d = [-r; 0],
-//! D = diag of the column norms of J.
+//! D = diag of the column norms of J, with the damping schedule of output error (lambda from
+//! 1e-3 tenfold up to 1e12 on rejected steps, then no convergence; tenfold down to 1e-6 and
+//! then none on accepted ones).
 use super::FlightError;
 use super::fit::FitConfig;
 use super::model::{FlightInput, FlightParam, FlightParams, flight_with_gradient_ext};
