@@ -457,11 +457,11 @@ mod tests {
             let (s, t) = schedule_of(&decisions_of(x, &dec), setup.trim, setup.capacity).unwrap();
             setup.evaluate(&cfg, &s, t).unwrap()
         };
-        let (mut x, mut s, mut now) = (variables_of(&start), 0.25, evaluate(&variables_of(&start)));
+        let (mut x, mut s, mut cost, mut fim) = (variables_of(&start), 0.25, start.cost, start.fim.clone());
         let mut first_trials_taken = 0;
         for iterations in 1..=3 {
             // The rule's next iterate.
-            let g = gradient(&setup, &x, &dirs(), &now.fim).unwrap();
+            let g = gradient(&setup, &x, &dirs(), &fim).unwrap();
             let wg: Vec<f64> = g.iter().zip(&boxes).map(|(g, (lo, hi))| (hi - lo) * g).collect();
             let length = wg.iter().map(|v| v * v).sum::<f64>().sqrt();
             let mut accepted = None;
@@ -474,7 +474,7 @@ mod tests {
                     .collect();
                 project_durations(&mut xt[..3], &boxes[..3], start.duration);
                 let e = evaluate(&xt);
-                if e.constraints_ok && e.cost < now.cost * (1.0 - 1e-9) {
+                if e.constraints_ok && e.cost < cost * (1.0 - 1e-9) {
                     first_trials_taken += usize::from(trial == 0);
                     accepted = Some((xt, e));
                     break;
@@ -482,7 +482,7 @@ mod tests {
                 s *= 0.5;
             }
             let (xt, e) = accepted.expect("a descent step lowers the cost");
-            (x, now, s) = (xt, e, (1.5 * s).min(0.5));
+            (x, cost, fim, s) = (xt, e.cost, e.fim, (1.5 * s).min(0.5));
             // The refinement's.
             let limited = DesignConfig {
                 search: crate::config::SearchConfig { refine_iterations: iterations, ..cfg.search.clone() },
@@ -494,13 +494,13 @@ mod tests {
                 let w = boxes[i].1 - boxes[i].0;
                 assert!((a - b).abs() <= 1e-9 * w, "iteration {iterations}, variable {i}: {a} vs the rule's {b}");
             }
-            assert!((r.cost - now.cost).abs() <= 1e-9 * now.cost, "{} vs {}", r.cost, now.cost);
+            assert!((r.cost - cost).abs() <= 1e-9 * cost, "{} vs {cost}", r.cost);
             assert!(r.stages.iter().all(|s| s.partial_cost.is_nan()), "a refined design has no partial costs");
         }
         // The test exercises the rule: the cost fell, some iteration took its first trial
         // (then the next starts from a longer step), and the stage times moved apart inside
         // their box.
-        assert!(now.cost < start.cost * (1.0 - 1e-3), "{} vs {}", now.cost, start.cost);
+        assert!(cost < start.cost * (1.0 - 1e-3), "{cost} vs {}", start.cost);
         assert!(first_trials_taken >= 1, "no iteration accepted its first trial");
         let d = &x[..3];
         assert!(d.iter().all(|t| *t > 40.0 && *t < 60.0) && (d[0] - d[1]).abs() > 1.0, "stage times {d:?}");

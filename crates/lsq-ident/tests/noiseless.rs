@@ -80,6 +80,7 @@ fn the_cost_test_stops_at_the_first_small_gauss_newton_step() {
     let p = problem();
     let (clean, _) = clean(&p, &times(1.0));
     let noisy = clean.with_outputs(lsq_ident::add_noise(&clean.y, &sensitivity::NoiseModel::default(), 11));
+    let start = p.with_hydro(off_by(0.05, 0.05));
     let fit = |max_iterations: usize, cost_tol: f64| {
         let method = OutputError {
             rtol: 1e-7,
@@ -90,9 +91,7 @@ fn the_cost_test_stops_at_the_first_small_gauss_newton_step() {
             noise: lsq_ident::NoiseWeighting::Fixed(sensitivity::NoiseModel::default()),
             ..OutputError::default()
         };
-        let k = truth();
-        let start = QuadraticHydro::from_six([0.05, k[1] * 1.05, k[2] * 0.95, k[3] * 1.05, -0.05, k[5] * 0.95]);
-        method.identify(&p.with_hydro(start), &noisy, &NalgebraSvd::new()).unwrap()
+        method.identify(&start, &noisy, &NalgebraSvd::new()).unwrap()
     };
     let costs: Vec<f64> = (0..=8).map(|k| fit(k, 0.0).cost).collect();
     let falls: Vec<f64> = costs.windows(2).map(|c| (c[0] - c[1]) / c[0]).collect();
@@ -134,7 +133,7 @@ fn output_error_estimates_the_initial_state_alone_and_jointly() {
     let p = problem();
     let (data, _) = clean(&p, &times(1.0));
     let k = truth();
-    let mut guess = p.with_hydro(QuadraticHydro::from_six([0.2, k[1] * 1.1, k[2] * 0.9, k[3] * 1.1, -0.2, k[5] * 0.9]));
+    let mut guess = p.with_hydro(off_by(0.1, 0.2));
     let y0 = p.y0;
     guess.y0[2] += 0.05;
     guess.y0[3] = 0.002;

@@ -328,6 +328,12 @@ pub(crate) fn flight_with_gradient_ext(
 mod tests {
     use super::*;
 
+    /// The sample `x` with its net buoyancy reversed (through the excess volume).
+    fn buoyancy_reversed(p: &FlightParams, x: &FlightInput) -> FlightInput {
+        let dv_m3 = -x.dv_m3 + 2.0 * (p.mg / x.rho - p.vg * (1.0 - p.epsilon * x.pressure_pa));
+        FlightInput { dv_m3, ..*x }
+    }
+
     fn comet_like() -> (FlightParams, FlightInput) {
         let p = FlightParams { cd1: Some(10.5), ..FlightParams::default() };
         let x = FlightInput { pitch: -0.45, rho: 1006.0, pressure_pa: 2.5e5, dv_m3: -231e-6 };
@@ -428,8 +434,7 @@ mod tests {
         let (p, mut x) = comet_like();
         let dive = steady_flight(&p, &x);
         assert!(dive.flies && dive.w < 0.0 && dive.alpha < 0.0);
-        x.pitch = -x.pitch;
-        x.dv_m3 = -x.dv_m3 + 2.0 * (p.mg / x.rho - p.vg * (1.0 - p.epsilon * x.pressure_pa));
+        x = buoyancy_reversed(&p, &FlightInput { pitch: -x.pitch, ..x });
         let climb = steady_flight(&p, &x);
         assert!((climb.w + dive.w).abs() < 1e-12 && (climb.alpha + dive.alpha).abs() < 1e-15);
         // Wrong-signed buoyancy for the pitch: no steady flight, U = w = 0 (gliderflight).
@@ -472,11 +477,11 @@ mod tests {
     /// neutral buoyancy (U^2 = 0) is at rest, with zero (never NaN) gradients, either way.
     #[test]
     fn the_continuation_flies_stalled_samples_backwards() {
-        let (p, mut x) = comet_like();
-        let dive = steady_flight(&p, &x);
+        let (p, x0) = comet_like();
+        let dive = steady_flight(&p, &x0);
         assert!(dive.flies && dive.speed > 0.0);
-        x.dv_m3 = -x.dv_m3 + 2.0 * (p.mg / x.rho - p.vg * (1.0 - p.epsilon * x.pressure_pa));
-        assert!((net_buoyancy(&p, &x) + net_buoyancy(&comet_like().0, &comet_like().1)).abs() < 1e-12);
+        let x = buoyancy_reversed(&p, &x0);
+        assert!((net_buoyancy(&p, &x) + net_buoyancy(&p, &x0)).abs() < 1e-12);
         let (stalled, ..) = flight_with_gradient_ext(&p, &x, &[], false);
         assert!(!stalled.flies && stalled.speed == 0.0 && stalled.w == 0.0);
         let (backwards, ..) = flight_with_gradient_ext(&p, &x, &[], true);

@@ -37,10 +37,16 @@ pub fn truth() -> [f64; 6] {
     QuadraticHydro::report().six()
 }
 
-/// The usual distant start: 20 % off every coefficient (and K_L0, K_M0 = 0 moved by 0.5).
+/// A start `fraction` off every coefficient (K_L and K_D up, K_D0 and K_M down) and K_L0,
+/// K_M0 (zero) moved by `offset` and `-offset`.
+pub fn off_by(fraction: f64, offset: f64) -> QuadraticHydro {
+    let (k, up, down) = (truth(), 1.0 + fraction, 1.0 - fraction);
+    QuadraticHydro::from_six([offset, k[1] * up, k[2] * down, k[3] * up, -offset, k[5] * down])
+}
+
+/// The usual distant start: 20 % off every coefficient (and K_L0, K_M0 moved by 0.5).
 pub fn twenty_percent_off() -> QuadraticHydro {
-    let k = truth();
-    QuadraticHydro::from_six([0.5, k[1] * 1.2, k[2] * 0.8, k[3] * 1.2, -0.5, k[5] * 0.8])
+    off_by(0.2, 0.5)
 }
 
 /// Error scaled like the A-optimal criterion: |x - K| / max(|K|, 1).
