@@ -2,8 +2,8 @@
 //! of xtask/assets, with its licence there) or SVG, returned as bytes so that they are written
 //! with the other outputs.
 use anyhow::{Context, Result, bail};
+use glider_flight::{FlightParam, FlightTrace, SegmentEstimate};
 use image::ImageEncoder;
-use lsq_ident::flight::{FlightParam, FlightTrace, SegmentEstimate};
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;

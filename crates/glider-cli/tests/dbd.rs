@@ -67,9 +67,10 @@ fn flight_log_reproduces_the_comet_csv() {
     assert_eq!(summary["engine"], "m_ballast_pumped");
     let ours = std::fs::read_to_string(&out).unwrap();
     let _ = std::fs::remove_file(&out);
-    let reference =
-        std::fs::read_to_string(data().join("../../../crates/lsq-ident/tests/data/comet-2016-174/comet-2016-174.csv"))
-            .unwrap();
+    let reference = std::fs::read_to_string(
+        data().join("../../../crates/glider-flight/tests/data/comet-2016-174/comet-2016-174.csv"),
+    )
+    .unwrap();
     // The reference has a sixth column (ADCP speed, not from these files); the first five
     // agree to the last bit (required: 1e-9 relative, density 1e-3 kg/m^3).
     let numbers = |l: &str| l.split(',').take(5).map(|x| x.parse::<f64>().unwrap()).collect::<Vec<f64>>();
@@ -217,7 +218,7 @@ fn flight_fit_reads_the_raw_files_in_one_step() {
             .map(String::from),
     );
     let (cd0, mg) = run(raw);
-    let csv = data().join("../../../crates/lsq-ident/tests/data/comet-2016-174/comet-2016-174.csv");
+    let csv = data().join("../../../crates/glider-flight/tests/data/comet-2016-174/comet-2016-174.csv");
     let (cd0_csv, mg_csv) = run(vec!["--data".into(), csv.display().to_string()]);
     assert_eq!((cd0, mg), (cd0_csv, mg_csv), "the raw files give the author's log bit for bit, so the same fit");
     assert!((cd0 - 0.14962).abs() <= 2e-5 && (mg - 70.103).abs() <= 7.5e-3, "C_d0 {cd0}, m_g {mg}");

@@ -9,7 +9,7 @@ fn glider(args: &[&str]) -> Output {
 
 fn comet() -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../lsq-ident/tests/data/comet-2016-174/comet-2016-174.csv")
+        .join("../glider-flight/tests/data/comet-2016-174/comet-2016-174.csv")
         .display()
         .to_string()
 }

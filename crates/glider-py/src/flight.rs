@@ -1,10 +1,10 @@
 //! `flight_fit`: the steady-state flight-model calibration of a glider log (Merckelbach et al.
 //! 2019), the report of `glider flight-fit --json` plus the model along the whole log.
 use crate::{Done, bad, detached, read_file, value, within};
-use lsq_ident::NalgebraSvd;
-use lsq_ident::flight::{
+use glider_flight::{
     ADCP_COLUMN, FitConfig, FlightLog, FlightParam, FlightParams, FlightReport, FlightTrace, KForm, calibrate,
 };
+use lsq_solver::NalgebraSvd;
 use pyo3::prelude::*;
 use std::fmt::Write as _;
 

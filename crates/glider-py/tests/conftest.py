@@ -13,7 +13,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[3]
 PARAMS = ROOT / "params" / "report-glider.toml"
 PULSES = ROOT / "examples" / "pulses.csv"
-# The project's copy of the comet log (crates/lsq-ident/tests/data/comet-2016-174, with its
+# The project's copy of the comet log (crates/glider-flight/tests/data/comet-2016-174, with its
 # LICENSE and provenance README).
 COMET = ROOT / "crates" / "lsq-ident" / "tests" / "data" / "comet-2016-174" / "comet-2016-174.csv"
 COMET_REFERENCE = dict(

@@ -27,6 +27,7 @@ use crate::std_errors::{colored_middle, sqrt_diag};
 use crate::{IdentError, IdentProblem, Identification, LagWindow, LeastSquares, Measurements, ObservedData};
 use glider_model::Parameter;
 use glider_model::integrate::Dop853;
+use lsq_solver::{Budget, LmSettings, LsqError, Residuals, Trial, levenberg_marquardt};
 use nalgebra::{DMatrix, DVector};
 use sensitivity::{Experiment, InitialState, InitialUnknown, NoiseModel, Sensors};
 
@@ -194,8 +195,8 @@ impl OutputError {
         let fine = Dop853::new(self.rtol, self.atol)?;
         let coarse =
             Dop853::new((self.rtol * 1e3).min(1e-7).max(self.rtol), (self.atol * 1e3).min(1e-9).max(self.atol))?;
-        let mut fine_mode = coarse == fine;
-        let mut integrator = if fine_mode { fine } else { coarse };
+        let fine_mode = coarse == fine;
+        let integrator = if fine_mode { fine } else { coarse };
         let mut k: Vec<f64> = params.iter().map(|p| p.get(&first.vehicle, &first.hydro)).collect();
         for ((problem, _), (unknowns, _)) in experiments.iter().zip(&layout.blocks) {
             k.extend(unknowns.iter().map(|u| problem.y0[u.state_index()]));
@@ -203,55 +204,15 @@ impl OutputError {
         debug_assert_eq!(k.len(), layout.total);
         let scale: Vec<f64> = k.iter().map(|v| v.abs().max(1.0)).collect();
         let floor = noise_floor(experiments, m);
-        let mut ev = self.evaluate(experiments, &layout, &k, &integrator)?;
-        let mut r = self.covariance(&ev.resid, &floor);
+        let ev = self.evaluate(experiments, &layout, &k, &integrator)?;
+        let r = self.covariance(&ev.resid, &floor);
         crate::finite::check_residuals(experiments, &ev.resid, &r)?;
-        let mut cost = cost_of(&ev.resid, &r);
-        let (mut damping, mut iterations, mut converged) = (crate::solver::Damping::default(), 0usize, false);
-        'outer: while iterations < self.max_iterations {
-            iterations += 1;
-            let (a, b) = weighted_system(&ev, &r);
-            let d: Vec<f64> = a.column_iter().map(|c| c.norm()).collect();
-            loop {
-                let lambda = damping.lambda();
-                let step = crate::solver::marquardt_step(solver, &a, &b, &d, lambda, &name_refs)?;
-                let trial: Vec<f64> = k.iter().zip(step.iter()).map(|(x, s)| x + s).collect();
-                let next = self.evaluate(experiments, &layout, &trial, &integrator).ok();
-                let trial_cost = next.as_ref().map_or(f64::INFINITY, |e| cost_of(&e.resid, &r));
-                let rel_step = step.iter().zip(&scale).map(|(s, c)| (s / c).abs()).fold(0.0, f64::max);
-                // A Gauss-Newton step below the step tolerance changes the cost by less than its
-                // rounding: accept it whichever way the rounding went (otherwise the damping
-                // would grow on noise, and two solvers agreeing to 1e-12 could stop apart).
-                let negligible = lambda == 0.0 && rel_step < self.step_tol;
-                if trial_cost.is_finite() && (trial_cost <= cost || negligible) {
-                    let rel_cost = if cost > 0.0 { (cost - trial_cost) / cost } else { 0.0 };
-                    let gauss_newton = lambda == 0.0;
-                    k = trial;
-                    ev = next.expect("a finite cost comes from an evaluation");
-                    damping.relax();
-                    r = self.covariance(&ev.resid, &floor);
-                    cost = cost_of(&ev.resid, &r);
-                    if !fine_mode {
-                        if rel_step < 1e-3 {
-                            fine_mode = true;
-                            integrator = fine;
-                            ev = self.evaluate(experiments, &layout, &k, &integrator)?;
-                            r = self.covariance(&ev.resid, &floor);
-                            cost = cost_of(&ev.resid, &r);
-                        }
-                        break;
-                    }
-                    if rel_step < self.step_tol || (gauss_newton && rel_cost < self.cost_tol) {
-                        converged = true;
-                        break 'outer;
-                    }
-                    break;
-                }
-                if !damping.raise() {
-                    break 'outer;
-                }
-            }
-        }
+        let mut fit = Fit { method: self, experiments, layout: &layout, scale, floor, r, fine, integrator, fine_mode };
+        let settings = LmSettings { budget: Budget::Steps(self.max_iterations), column_floor: None };
+        let out = levenberg_marquardt(&mut fit, solver, &name_refs, k, ev, &settings)?;
+        let (converged, iterations) = (out.converged(), out.steps);
+        let (k, mut ev, mut cost) = (out.x, out.eval, out.cost);
+        let Fit { mut r, floor, fine_mode, .. } = fit;
         if !fine_mode {
             // Stopped before reaching the full tolerance: the statistics use it all the same.
             ev = self.evaluate(experiments, &layout, &k, &fine)?;
@@ -393,6 +354,83 @@ impl OutputError {
                 .map(|j| (resid.iter().map(|v| v[j] * v[j]).sum::<f64>() / resid.len() as f64).max(floor[j]))
                 .collect(),
         }
+    }
+}
+
+/// Output error as a problem of the generic Levenberg-Marquardt loop: the experiments, the
+/// noise covariance R (re-estimated at every accepted point unless it is known) and the
+/// integrator, coarse until the relative step falls below 1e-3 and fine from then on.
+struct Fit<'a> {
+    method: &'a OutputError,
+    experiments: &'a [(IdentProblem, ObservedData)],
+    layout: &'a Layout,
+    /// max(|K_j|, 1) at the start: the scale of the relative step.
+    scale: Vec<f64>,
+    /// Smallest variance of an estimated R ([`noise_floor`]).
+    floor: Vec<f64>,
+    /// The diagonal of R.
+    r: Vec<f64>,
+    fine: Dop853,
+    integrator: Dop853,
+    /// Whether the integrator is the fine one.
+    fine_mode: bool,
+}
+
+impl Fit<'_> {
+    /// The largest relative step `|dK_j| / max(|K_j|, 1)`.
+    fn rel_step(&self, step: &DVector<f64>) -> f64 {
+        step.iter().zip(&self.scale).map(|(s, c)| (s / c).abs()).fold(0.0, f64::max)
+    }
+}
+
+impl Residuals for Fit<'_> {
+    type Eval = Eval;
+    type Error = IdentError;
+
+    fn system(&mut self, _: &[f64], ev: &Eval) -> Result<(DMatrix<f64>, DVector<f64>), IdentError> {
+        Ok(weighted_system(ev, &self.r))
+    }
+
+    fn evaluate(&mut self, k: &[f64]) -> Option<Eval> {
+        self.method.evaluate(self.experiments, self.layout, k, &self.integrator).ok()
+    }
+
+    fn cost(&self, ev: &Eval) -> f64 {
+        cost_of(&ev.resid, &self.r)
+    }
+
+    /// A Gauss-Newton step below the step tolerance changes the cost by less than its
+    /// rounding: it is accepted whichever way the rounding went (otherwise the damping would
+    /// grow on noise, and two solvers agreeing to 1e-12 could stop apart).
+    fn accept(&self, t: &Trial<'_>) -> bool {
+        let negligible = t.lambda == 0.0 && self.rel_step(t.step) < self.method.step_tol;
+        t.trial_cost.is_finite() && (t.trial_cost <= t.cost || negligible)
+    }
+
+    /// Re-estimates R; in coarse mode switches to the fine integrator once the relative step
+    /// is below 1e-3 (convergence is only declared at the full tolerance); in fine mode the
+    /// fit has converged when the relative step is below `step_tol` or a Gauss-Newton step
+    /// changes the cost by less than `cost_tol` relative.
+    fn accepted(&mut self, t: &Trial<'_>, ev: Eval) -> Result<(Eval, bool), IdentError> {
+        let rel_step = self.rel_step(t.step);
+        let rel_cost = if t.cost > 0.0 { (t.cost - t.trial_cost) / t.cost } else { 0.0 };
+        let gauss_newton = t.lambda == 0.0;
+        self.r = self.method.covariance(&ev.resid, &self.floor);
+        if !self.fine_mode {
+            if rel_step < 1e-3 {
+                self.fine_mode = true;
+                self.integrator = self.fine;
+                let ev = self.method.evaluate(self.experiments, self.layout, t.next, &self.integrator)?;
+                self.r = self.method.covariance(&ev.resid, &self.floor);
+                return Ok((ev, false));
+            }
+            return Ok((ev, false));
+        }
+        Ok((ev, rel_step < self.method.step_tol || (gauss_newton && rel_cost < self.method.cost_tol)))
+    }
+
+    fn step_error(&self, e: LsqError) -> IdentError {
+        e.into()
     }
 }
 

@@ -21,7 +21,7 @@
 //! nose-up positive). Converting a CFD export to these conventions is the user's job.
 use crate::error::positive;
 use glider_model::{HydroForces, HydrodynamicModel, QuadraticHydro, Scalar};
-use lsq_ident::{LeastSquares, LsqError};
+use lsq_solver::{LeastSquares, LsqError};
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 use thiserror::Error;
@@ -319,7 +319,7 @@ impl QuadraticFit {
 /// let csv = "alpha_deg,cl,cd,cm\n-4,-0.4,0.05,0.02\n0,0.0,0.04,0.0\n4,0.4,0.05,-0.02\n8,0.8,0.08,-0.04\n";
 /// let table = CfdTable::from_csv_str(csv, "sweep.csv")?;
 /// let reference = ReferenceConditions::new(0.0057, 0.83, 0.5, 1005.0)?;
-/// let fit = fit_quadratic(&table, &reference, &lsq_ident::NalgebraSvd::new())?;
+/// let fit = fit_quadratic(&table, &reference, &lsq_solver::NalgebraSvd::new())?;
 /// assert!(fit.hydro.k_l > 0.0 && fit.rms.lift < 1e-12);
 /// assert!(fit.toml_section().starts_with("[hydrodynamics]"));
 /// # Ok::<(), myring_geometry::CfdError>(())

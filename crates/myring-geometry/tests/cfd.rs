@@ -2,7 +2,7 @@
 //! at its nodes and carries dual-number derivatives; the least-squares fit recovers known K's.
 use approx::assert_relative_eq;
 use glider_model::{HydrodynamicModel, QuadraticHydro};
-use lsq_ident::{FaerSvd, NalgebraSvd};
+use lsq_solver::{FaerSvd, NalgebraSvd};
 use myring_geometry::cfd::{CfdError, CfdTable, ReferenceConditions, TabulatedHydro, fit_quadratic};
 use num_dual::Dual64;
 

@@ -1,5 +1,5 @@
 //! The comet log made from the deployment's 20 raw files reproduces the log its author made
-//! (crates/lsq-ident/tests/data/comet-2016-174/comet-2016-174.csv, from gliderflight 1.2.1; MIT).
+//! (crates/glider-flight/tests/data/comet-2016-174/comet-2016-174.csv, from gliderflight 1.2.1; MIT).
 use slocum_dbd::ReadOptions;
 use slocum_log::{LogOptions, build_log};
 use std::path::PathBuf;
@@ -14,9 +14,10 @@ fn comet_files() -> Vec<PathBuf> {
 
 /// The author's log: rows of (time, pressure, pitch, buoyancy, density).
 fn reference() -> Vec<[f64; 5]> {
-    let text =
-        std::fs::read_to_string(data().join("../../../crates/lsq-ident/tests/data/comet-2016-174/comet-2016-174.csv"))
-            .unwrap();
+    let text = std::fs::read_to_string(
+        data().join("../../../crates/glider-flight/tests/data/comet-2016-174/comet-2016-174.csv"),
+    )
+    .unwrap();
     let mut lines = text.lines();
     assert_eq!(lines.next().unwrap(), "time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3,u_adcp_m_s");
     lines

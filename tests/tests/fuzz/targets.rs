@@ -43,8 +43,8 @@ pub fn measurements(t: &str) -> Result<String, String> {
 }
 
 pub fn flight_log(t: &str) -> Result<String, String> {
-    let map = lsq_ident::flight::ColumnMap::default();
-    lsq_ident::flight::FlightLog::read(t.as_bytes(), "log.csv", &map)
+    let map = glider_flight::ColumnMap::default();
+    glider_flight::FlightLog::read(t.as_bytes(), "log.csv", &map)
         .map(|(log, report)| format!("{log:?} {report:?}"))
         .map_err(text)
 }

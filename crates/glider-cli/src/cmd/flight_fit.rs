@@ -7,12 +7,12 @@
 use crate::common::{Outputs, print_json};
 use crate::plot::{Format, flight_figure, segment_figure};
 use anyhow::{Context, Result, bail};
-use lsq_ident::NalgebraSvd;
-use lsq_ident::flight::profiles::{ProfileKind, ProfileRule, Segment, detect_profiles, period_segments, yo_segments};
-use lsq_ident::flight::{
+use glider_flight::profiles::{ProfileKind, ProfileRule, Segment, detect_profiles, period_segments, yo_segments};
+use glider_flight::{
     Calibration, ColumnMap, FitConfig, FlightFit, FlightLog, FlightParam, FlightParams, FlightReport, FlightTrace,
     KForm, LogReport, calibrate, calibrate_segments,
 };
+use lsq_solver::NalgebraSvd;
 use serde_json::{Map, Value, json};
 use std::path::{Path, PathBuf};
 
@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, clap::Args)]
 #[command(
     allow_negative_numbers = true,
-    after_help = "Example (the published comet reference fit):\n  glider flight-fit --data crates/lsq-ident/tests/data/comet-2016-174/comet-2016-174.csv \\\n    --fit cd0,mg --min-depth 10 --max-depth 35 \\\n    --rho0 1004 --set ah=3.8,cd1=10.5 --initial mg=70,vg=0.0697211155,cd0=0.15 --json\nPer dive (C_d0 shared, V_g per dive and its climb):\n  glider flight-fit --data crates/lsq-ident/tests/data/comet-2016-174/comet-2016-174.csv \\\n    --fit cd0 --per profile --set ah=3.8,cd1=10.5 --json\nFrom the raw Slocum files in one step:\n  glider flight-fit --dbd tests/data/comet-2016-174/dbd/*.[de]bd --cache-dir tests/data/comet-2016-174/dbd/cache \\\n    --lon 15 --lat 54 --pitch-scale 0.86 --pitch-offset -0.004 --fit cd0,mg --min-depth 10 --max-depth 35 \\\n    --rho0 1004 --set ah=3.8,cd1=10.5 --initial mg=70,vg=0.0697211155,cd0=0.15"
+    after_help = "Example (the published comet reference fit):\n  glider flight-fit --data crates/glider-flight/tests/data/comet-2016-174/comet-2016-174.csv \\\n    --fit cd0,mg --min-depth 10 --max-depth 35 \\\n    --rho0 1004 --set ah=3.8,cd1=10.5 --initial mg=70,vg=0.0697211155,cd0=0.15 --json\nPer dive (C_d0 shared, V_g per dive and its climb):\n  glider flight-fit --data crates/glider-flight/tests/data/comet-2016-174/comet-2016-174.csv \\\n    --fit cd0 --per profile --set ah=3.8,cd1=10.5 --json\nFrom the raw Slocum files in one step:\n  glider flight-fit --dbd tests/data/comet-2016-174/dbd/*.[de]bd --cache-dir tests/data/comet-2016-174/dbd/cache \\\n    --lon 15 --lat 54 --pitch-scale 0.86 --pitch-offset -0.004 --fit cd0,mg --min-depth 10 --max-depth 35 \\\n    --rho0 1004 --set ah=3.8,cd1=10.5 --initial mg=70,vg=0.0697211155,cd0=0.15"
 )]
 pub struct Args {
     /// Flight log (CSV: time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3, optional

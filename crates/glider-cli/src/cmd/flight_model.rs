@@ -5,7 +5,7 @@ use super::flight_fit::{ColumnsArg, read_log, report_json, report_lines};
 use crate::common::{Outputs, print_json};
 use crate::plot::{Format, flight_figure};
 use anyhow::{Context, Result};
-use lsq_ident::flight::{Calibration, FlightTrace, compare_adcp};
+use glider_flight::{Calibration, FlightTrace, compare_adcp};
 use serde_json::json;
 use std::path::PathBuf;
 

@@ -1,6 +1,6 @@
 //! The flight-log reader on what real files hold: quoted headers, a byte-order mark, empty and
 //! NaN cells, repeated and backwards time stamps, the glider's own sensor names.
-use lsq_ident::flight::{ClockStep, ColumnMap, FlightLog, LogError, LogReport};
+use glider_flight::{ClockStep, ColumnMap, FlightLog, LogError, LogReport};
 
 const HEADER: &str = "time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3,u_adcp_m_s\n";
 const ROWS: &str =

@@ -4,7 +4,7 @@
 //!
 //! Tolerances are stated per test; every matrix used for a numerical comparison has a known
 //! small condition number, so the tolerances are many orders above the expected rounding error.
-use lsq_ident::{FaerSvd, LeastSquares, LsqError, LsqSolution, NalgebraSvd};
+use lsq_solver::{FaerSvd, LeastSquares, LsqError, LsqSolution, NalgebraSvd};
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 

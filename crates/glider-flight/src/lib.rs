@@ -3,11 +3,13 @@
 //! implications for turbulence microstructure measurements*, J. Atmos. Oceanic Technol. 36(2),
 //! 281-296, section 2, with the constants of gliderflight 1.2.1.
 //!
+//! * [`FlightModel`]: the per-sample model behind every fit (inputs -> U, alpha, w with exact
+//!   parameter derivatives), implemented by the steady Slocum model [`SteadySlocum`].
 //! * [`model`]: buoyancy, lift and drag, the steady angle of attack per sample, w and U with
 //!   exact parameter derivatives.
 //! * [`FlightLog`]: the CSV log (robust to what real files hold, [`LogReport`]) and dh/dt from
 //!   pressure; [`clean`]: strictly increasing time stamps.
-//! * [`calibrate`]: nonlinear least squares through a [`LeastSquares`](crate::LeastSquares)
+//! * [`calibrate`]: nonlinear least squares through a [`LeastSquares`](lsq_solver::LeastSquares)
 //!   solver, standard errors, correlations and identifiability notes; [`calibrate_segments`]
 //!   with one volume or mass per dive or per period ([`profiles`]).
 //! * [`FlightTrace`]: the flight along the whole mission (U, alpha, w, vertical water velocity).
@@ -18,7 +20,7 @@
 //!   report it.
 //!
 //! ```
-//! use lsq_ident::flight::{FlightInput, FlightLog, FlightParams, model::steady_flight};
+//! use glider_flight::{FlightInput, FlightLog, FlightParams, model::steady_flight};
 //! // A dive at -26 deg pitch with the pump at -230 cc, gliderflight's default constants.
 //! let p = FlightParams::default();
 //! let f = steady_flight(&p, &FlightInput { pitch: -0.45, rho: 1006.0, pressure_pa: 2e5, dv_m3: -230e-6 });
@@ -32,6 +34,7 @@
 mod calibration;
 pub mod clean;
 mod fit;
+mod flight_model;
 mod k_form;
 mod log;
 pub mod model;
@@ -45,6 +48,7 @@ pub use fit::{
     AdcpComparison, CONDITION_WARNING, CORRELATION_LIMIT, FitConfig, FlightFit, MOVING_SPEED, SegmentEstimate,
     calibrate, calibrate_segments, compare_adcp,
 };
+pub use flight_model::{FlightModel, SampleFlight, SteadySlocum};
 pub use k_form::KForm;
 pub use log::{ADCP_COLUMN, ClockStep, ColumnMap, FlightLog, LogError, LogReport, REQUIRED_COLUMNS};
 pub use model::{FlightInput, FlightParam, FlightParams, SteadyFlight};
@@ -53,7 +57,7 @@ pub use report::{
 };
 pub use trace::{FlightTrace, TRACE_HEADER};
 
-use crate::LsqError;
+use lsq_solver::LsqError;
 use thiserror::Error;
 
 /// Everything that can stop a flight-model calibration.

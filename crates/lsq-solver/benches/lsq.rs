@@ -2,7 +2,7 @@
 //! hydrodynamic coefficients to 750 samples (columns of very different magnitudes, as in the
 //! real regressors).
 use criterion::{Criterion, criterion_group, criterion_main};
-use lsq_ident::{FaerSvd, LeastSquares, NalgebraSvd};
+use lsq_solver::{FaerSvd, LeastSquares, NalgebraSvd};
 use nalgebra::{DMatrix, DVector};
 use std::hint::black_box;
 

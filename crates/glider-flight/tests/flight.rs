@@ -1,11 +1,11 @@
 //! The steady-state flight-model calibration: the published comet reference fit, recovery of
 //! known parameters from a synthetic log made by the model itself, and bad logs.
-use lsq_ident::flight::model::steady_flight;
-use lsq_ident::flight::profiles::{ProfileKind, ProfileRule, detect_profiles, yo_segments};
-use lsq_ident::flight::{
+use glider_flight::model::steady_flight;
+use glider_flight::profiles::{ProfileKind, ProfileRule, detect_profiles, yo_segments};
+use glider_flight::{
     FitConfig, FlightError, FlightInput, FlightLog, FlightParam, FlightParams, LogError, calibrate, calibrate_segments,
 };
-use lsq_ident::{FaerSvd, NalgebraSvd};
+use lsq_solver::{FaerSvd, NalgebraSvd};
 use std::path::PathBuf;
 
 fn comet() -> FlightLog {

@@ -16,11 +16,12 @@
 //! [`FlightFit::warnings`]; a numerically rank-deficient Jacobian is an error naming the
 //! parameters ([`FlightError::NotIdentifiable`]).
 use super::FlightError;
+use super::flight_model::SteadySlocum;
 use super::log::FlightLog;
 use super::model::{FlightParam, FlightParams, steady_flight};
-use super::problem::{Problem, identifiability, levenberg_marquardt};
+use super::problem::{Problem, identifiability, levenberg_marquardt_fit};
 use super::profiles::Segment;
-use crate::LeastSquares;
+use lsq_solver::LeastSquares;
 use nalgebra::DMatrix;
 
 /// A pair whose correlation exceeds this in magnitude is reported as not separately identifiable.
@@ -247,13 +248,15 @@ fn fit<S: LeastSquares>(
         _ => Vec::new(),
     };
     let problem = Problem {
+        model: SteadySlocum,
         inputs: window.iter().map(|&i| log.input(i)).collect(),
         w_obs: window.iter().map(|&i| w_all[i]).collect(),
         segment,
         per: per.map(|(q, s)| (q, s.len())),
         adcp,
         adcp_weight: config.adcp_weight.unwrap_or(0.0),
-        config,
+        fit: &config.fit,
+        initial: config.initial,
     };
     let mut labels: Vec<String> = config.fit.iter().map(|q| q.name().to_string()).collect();
     let mut x0: Vec<f64> = config.fit.iter().map(|q| config.initial.get(*q)).collect();
@@ -264,8 +267,8 @@ fn fit<S: LeastSquares>(
     let names: Vec<&str> = labels.iter().map(String::as_str).collect();
     // Approach on the continued model (stalled samples keep a gradient), finish on the physical
     // one (gliderflight's cost: U = w = 0 where there is no steady flight).
-    let (x1, it1) = levenberg_marquardt(&problem, solver, &names, x0, true)?;
-    let (x, it2) = levenberg_marquardt(&problem, solver, &names, x1, false)?;
+    let (x1, it1) = levenberg_marquardt_fit(&problem, solver, &names, x0, true, config.max_iterations)?;
+    let (x, it2) = levenberg_marquardt_fit(&problem, solver, &names, x1, false, config.max_iterations)?;
     let ps = problem.params_at(&x)?;
     let (r, j) = problem.residuals(&ps, true, false);
     let cost = r.norm_squared();

@@ -2,9 +2,9 @@
 //! C_d0 and m_g; and the per-dive fit (C_d0 shared, V_g for each of the 18 dives).
 //! gliderflight 1.2.1 takes about 0.5-0.7 s for the single fit in Python.
 use criterion::{Criterion, criterion_group, criterion_main};
-use lsq_ident::NalgebraSvd;
-use lsq_ident::flight::profiles::{ProfileRule, detect_profiles, yo_segments};
-use lsq_ident::flight::{FitConfig, FlightLog, FlightParam, calibrate, calibrate_segments};
+use glider_flight::profiles::{ProfileRule, detect_profiles, yo_segments};
+use glider_flight::{FitConfig, FlightLog, FlightParam, calibrate, calibrate_segments};
+use lsq_solver::NalgebraSvd;
 use std::hint::black_box;
 
 fn comet(c: &mut Criterion) {
