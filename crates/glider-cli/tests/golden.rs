@@ -50,7 +50,7 @@ fn blessing() -> bool {
 }
 
 /// The comet log of `flight-fit`, at its path in the repository.
-const COMET: &str = "crates/lsq-ident/tests/data/comet-2016-174/comet-2016-174.csv";
+const COMET: &str = "crates/glider-flight/tests/data/comet-2016-174/comet-2016-174.csv";
 /// The comet binary files (20 files, 10 segments).
 const DBD: &str = "tests/data/comet-2016-174/dbd";
 /// The sensor-list cache of the comet binary files.
