@@ -1,6 +1,6 @@
 //! The identification problem (vehicle, engines, schedule, known initial state and fills) and
 //! its result, shared by the equation-error and output-error methods (the crate README, "Identification").
-use crate::{EquationError, IdentError, LeastSquares, Measurements, OutputError};
+use crate::IdentError;
 use ballast_actuator::{FillTrajectory, Schedule, TwinEngines};
 use glider_model::integrate::Dop853;
 use glider_model::{QuadraticHydro, TwinEngineGlider, Vehicle};
@@ -132,29 +132,5 @@ impl Identification {
             }
         }
         h
-    }
-}
-
-/// Either identification method.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Method {
-    /// Equation error (report eqs. 13-14).
-    EquationError(EquationError),
-    /// Output error (maximum likelihood).
-    OutputError(OutputError),
-}
-
-impl Method {
-    /// Runs the method.
-    pub fn identify<S: LeastSquares>(
-        &self,
-        problem: &IdentProblem,
-        data: &Measurements,
-        solver: &S,
-    ) -> Result<Identification, IdentError> {
-        match self {
-            Self::EquationError(m) => m.identify(problem, data, solver),
-            Self::OutputError(m) => m.identify(problem, data, solver),
-        }
     }
 }

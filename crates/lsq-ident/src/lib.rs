@@ -27,6 +27,7 @@ mod error;
 mod fft;
 mod finite;
 mod identification;
+mod method;
 mod monte_carlo;
 mod noise;
 mod observed;
@@ -37,11 +38,12 @@ pub use data::{InitialRow, Measurements};
 pub use differentiate::SavitzkyGolay;
 pub use equation_error::{EquationError, ThetaSource};
 pub use error::IdentError;
-pub use identification::{IdentProblem, Identification, Method};
+pub use identification::{IdentProblem, Identification};
 pub use lsq_solver::{
     Budget, DEFAULT_RCOND, Damping, FaerSvd, LeastSquares, LmOutcome, LmSettings, LsqError, LsqSolution, NalgebraSvd,
     Residuals, Stop, Trial, levenberg_marquardt, marquardt_step,
 };
+pub use method::Method;
 pub use monte_carlo::{CoefficientStats, MonteCarlo, MonteCarloReport};
 pub use noise::{NormalStream, add_noise, standard_normals};
 pub use observed::{InitialValues, ObservedData};
