@@ -16,153 +16,22 @@
 //! [`FlightFit::warnings`]; a numerically rank-deficient Jacobian is an error naming the
 //! parameters ([`FlightError::NotIdentifiable`]).
 use super::FlightError;
+use super::config::{FitConfig, check_config};
 use super::flight_model::SteadySlocum;
 use super::log::FlightLog;
 use super::model::{FlightParam, FlightParams, steady_flight};
 use super::problem::{Problem, identifiability, levenberg_marquardt_fit};
 use super::profiles::Segment;
+use super::result::{AdcpComparison, CORRELATION_LIMIT, FlightFit, SegmentEstimate};
 use lsq_solver::LeastSquares;
 use nalgebra::DMatrix;
 
-/// A pair whose correlation exceeds this in magnitude is reported as not separately identifiable.
-pub const CORRELATION_LIMIT: f64 = 0.999;
 /// A column-scaled Jacobian condition number above this gives a warning: a relative change of
 /// the data of 1e-6 may then move some combination of the parameters by order one.
 pub const CONDITION_WARNING: f64 = 1e6;
 /// |dh/dt| above which a window sample counts as moving (m/s) for the coverage checks (a
 /// glider's vertical speed is 0.05-0.3 m/s; the CTD's pressure noise gives a few mm/s).
 pub const MOVING_SPEED: f64 = 0.02;
-
-/// The settings of a calibration.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FitConfig {
-    /// Parameters to fit (a subset of [`FlightParam::FITTABLE`], no repeats).
-    pub fit: Vec<FlightParam>,
-    /// Fixed values and starting values of the fitted ones.
-    pub initial: FlightParams,
-    /// Depth window (m) (pressure in dbar taken as metres), inclusive at both ends. Samples
-    /// whose dh/dt is undefined (repeated time stamps on both sides) are left out as well.
-    pub min_depth: f64,
-    /// Upper end of the depth window (m).
-    pub max_depth: f64,
-    /// Density converting pressure into depth for dh/dt (kg/m^3) (gliderflight's rho0).
-    pub rho0: f64,
-    /// Weight of the speed-through-water residuals against the vertical-speed ones (`None`:
-    /// vertical speed only).
-    pub adcp_weight: Option<f64>,
-    /// Iteration limit of Levenberg-Marquardt.
-    pub max_iterations: usize,
-}
-
-impl FitConfig {
-    /// The settings of the published comet fit: C_d0 and m_g, a_h = 3.8, C_d1 = 10.5, 10-35 m,
-    /// rho0 = 1004, from C_d0 = 0.15, m_g = 70 kg, V_g = 70/1004 m^3.
-    pub fn comet_reference() -> Self {
-        let initial = FlightParams { cd1: Some(10.5), ..FlightParams::default() };
-        Self {
-            fit: vec![FlightParam::Cd0, FlightParam::Mg],
-            initial,
-            min_depth: 10.0,
-            max_depth: 35.0,
-            rho0: 1004.0,
-            adcp_weight: None,
-            max_iterations: 100,
-        }
-    }
-}
-
-/// Modelled against ADCP speed through water over the window samples that have one.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AdcpComparison {
-    /// rms of U_model - U_adcp (m/s).
-    pub rms: f64,
-    /// Mean of U_model - U_adcp (m/s).
-    pub bias: f64,
-    /// Samples compared.
-    pub samples: usize,
-}
-
-/// The estimate of the per-segment constant on one segment.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SegmentEstimate {
-    /// The segment's label.
-    pub label: String,
-    /// Time of its first and last sample `[s]`.
-    pub time_s: (f64, f64),
-    /// Window samples fitted in it.
-    pub samples: usize,
-    /// The estimate (unit of the constant).
-    pub value: f64,
-    /// Its standard error.
-    pub std_error: f64,
-    /// rms of w - dh/dt over its samples (m/s).
-    pub rms_vertical_speed: f64,
-}
-
-/// The result of a calibration.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FlightFit {
-    /// All constants at the optimum (fitted and fixed). In a per-segment fit the per-segment
-    /// constant holds the mean of the segment estimates (used outside every segment).
-    pub params: FlightParams,
-    /// The fitted shared parameters, in the order of the configuration.
-    pub names: Vec<FlightParam>,
-    /// Their values.
-    pub values: Vec<f64>,
-    /// Standard errors sqrt(s^2 diag (J^T J)^-1), s^2 = |r|^2 / (m - n). They treat the
-    /// residuals as independent, which 1-Hz flight data are not: read them as lower bounds.
-    pub std_error: Vec<f64>,
-    /// Correlation matrix of the shared estimates.
-    pub correlation: DMatrix<f64>,
-    /// rms of w - dh/dt over the window (m/s).
-    pub rms_vertical_speed: f64,
-    /// Samples in the depth window (and, per segment, in a segment).
-    pub samples_used: usize,
-    /// Window samples where the model has no steady flight at the optimum (U = w = 0).
-    pub samples_without_flight: usize,
-    /// Window samples diving (pitch < 0, dh/dt < -[`MOVING_SPEED`]) and climbing.
-    pub dives_and_climbs: (usize, usize),
-    /// Condition number of the column-scaled Jacobian at the optimum.
-    pub condition_number: f64,
-    /// Modelled against ADCP speed (window samples with an ADCP value), if the log has them.
-    pub adcp: Option<AdcpComparison>,
-    /// Pairs that cannot be separately identified (|correlation| > [`CORRELATION_LIMIT`]).
-    pub unidentifiable_pairs: Vec<(FlightParam, FlightParam, f64)>,
-    /// What the data determine poorly (see the module doc), one sentence each.
-    pub warnings: Vec<String>,
-    /// Levenberg-Marquardt iterations (accepted and rejected steps).
-    pub iterations: usize,
-    /// The per-segment constant, if any, and its estimate per segment.
-    pub per_segment: Option<(FlightParam, Vec<SegmentEstimate>)>,
-    /// Constants of each segment (empty without segments).
-    pub segment_params: Vec<FlightParams>,
-    /// Segment of every log sample (empty without segments).
-    pub segment_of_sample: Vec<Option<usize>>,
-}
-
-impl FlightFit {
-    /// One sentence per pair that cannot be separately identified, then the warnings.
-    pub fn identifiability_notes(&self) -> Vec<String> {
-        let pairs = self.unidentifiable_pairs.iter().map(|(a, b, r)| {
-            let why = if matches!((a, b), (FlightParam::Mg, FlightParam::Vg) | (FlightParam::Vg, FlightParam::Mg)) {
-                ": they enter only through rho V_g - m_g, so they trade off unless the density varies \
-                 strongly or another constraint fixes one"
-            } else {
-                ""
-            };
-            format!("{a} and {b} cannot be separately identified (correlation {r:.6}){why}")
-        });
-        pairs.chain(self.warnings.iter().cloned()).collect()
-    }
-
-    /// The constants that apply to log sample `i` (its segment's, or [`params`](Self::params)).
-    pub fn params_for(&self, i: usize) -> &FlightParams {
-        match self.segment_of_sample.get(i) {
-            Some(Some(s)) => &self.segment_params[*s],
-            _ => &self.params,
-        }
-    }
-}
 
 /// Calibrates the flight model on `log` with `solver` for every linear step.
 pub fn calibrate<S: LeastSquares>(log: &FlightLog, config: &FitConfig, solver: &S) -> Result<FlightFit, FlightError> {
@@ -362,33 +231,6 @@ fn coverage_warning(missing: &str, present: &str) -> String {
          as a ratio, separated only by differences of pump setting, density and pressure, so C_d0 and the mass \
          or volume may be poorly determined; read the standard errors and the correlation"
     )
-}
-
-fn check_config(config: &FitConfig, per: Option<FlightParam>) -> Result<(), FlightError> {
-    if config.fit.is_empty() && per.is_none() {
-        return Err(FlightError::NothingToFit);
-    }
-    for (k, q) in config.fit.iter().chain(per.as_ref()).enumerate() {
-        if !q.is_fittable() {
-            return Err(FlightError::NotFittable { name: q.name() });
-        }
-        if config.fit[..k.min(config.fit.len())].contains(q) {
-            return Err(FlightError::Repeated { name: q.name() });
-        }
-    }
-    let window_ok = config.min_depth.is_finite() && config.max_depth.is_finite() && config.min_depth < config.max_depth;
-    if !window_ok {
-        return Err(FlightError::BadWindow { min: config.min_depth, max: config.max_depth });
-    }
-    if !(config.rho0.is_finite() && config.rho0 > 0.0) {
-        return Err(FlightError::InvalidValue { name: "rho0", value: config.rho0, range: "> 0 kg/m^3" });
-    }
-    if let Some(w) = config.adcp_weight
-        && !(w.is_finite() && w > 0.0)
-    {
-        return Err(FlightError::InvalidValue { name: "adcp_weight", value: w, range: "> 0" });
-    }
-    Ok(())
 }
 
 /// Modelled minus ADCP speed over the `samples` that have an ADCP value (`None` without any),

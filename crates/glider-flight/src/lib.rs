@@ -1,7 +1,8 @@
-//! Steady-state flight-model calibration of real glider logs: the model of Merckelbach,
-//! Berger, Krahmann, Dengler & Carpenter (2019), *A dynamic flight model for Slocum gliders and
-//! implications for turbulence microstructure measurements*, J. Atmos. Oceanic Technol. 36(2),
-//! 281-296, section 2, with the constants of gliderflight 1.2.1.
+//! Flight models of real gliders calibrated on their own logs, behind the [`FlightModel`] trait.
+//! The model here is the steady-state Slocum model of Merckelbach, Berger, Krahmann, Dengler &
+//! Carpenter (2019), *A dynamic flight model for Slocum gliders and implications for turbulence
+//! microstructure measurements*, J. Atmos. Oceanic Technol. 36(2), 281-296, section 2, with the
+//! constants of gliderflight 1.2.1.
 //!
 //! * [`FlightModel`]: the per-sample model behind every fit (inputs -> U, alpha, w with exact
 //!   parameter derivatives), implemented by the steady Slocum model [`SteadySlocum`].
@@ -9,7 +10,7 @@
 //!   exact parameter derivatives.
 //! * [`FlightLog`]: the CSV log (robust to what real files hold, [`LogReport`]) and dh/dt from
 //!   pressure; [`clean`]: strictly increasing time stamps.
-//! * [`calibrate`]: nonlinear least squares through a [`LeastSquares`](lsq_solver::LeastSquares)
+//! * [`FitConfig`], [`calibrate`], [`FlightFit`]: nonlinear least squares through a [`LeastSquares`](lsq_solver::LeastSquares)
 //!   solver, standard errors, correlations and identifiability notes; [`calibrate_segments`]
 //!   with one volume or mass per dive or per period ([`profiles`]).
 //! * [`FlightTrace`]: the flight along the whole mission (U, alpha, w, vertical water velocity).
@@ -33,6 +34,7 @@
 //! ```
 mod calibration;
 pub mod clean;
+mod config;
 mod fit;
 mod flight_model;
 mod k_form;
@@ -41,13 +43,12 @@ pub mod model;
 mod problem;
 pub mod profiles;
 mod report;
+mod result;
 mod trace;
 
 pub use calibration::{Calibration, CalibrationError};
-pub use fit::{
-    AdcpComparison, CONDITION_WARNING, CORRELATION_LIMIT, FitConfig, FlightFit, MOVING_SPEED, SegmentEstimate,
-    calibrate, calibrate_segments, compare_adcp,
-};
+pub use config::FitConfig;
+pub use fit::{CONDITION_WARNING, MOVING_SPEED, calibrate, calibrate_segments, compare_adcp};
 pub use flight_model::{FlightModel, SampleFlight, SteadySlocum};
 pub use k_form::KForm;
 pub use log::{ADCP_COLUMN, ClockStep, ColumnMap, FlightLog, LogError, LogReport, REQUIRED_COLUMNS};
@@ -55,6 +56,7 @@ pub use model::{FlightInput, FlightParam, FlightParams, SteadyFlight};
 pub use report::{
     ALL_PARAMS, AdcpReport, CorrelationReport, DivesAndClimbs, FlightReport, PerSegmentReport, SegmentReport,
 };
+pub use result::{AdcpComparison, CORRELATION_LIMIT, FlightFit, SegmentEstimate};
 pub use trace::{FlightTrace, TRACE_HEADER};
 
 use lsq_solver::LsqError;
