@@ -68,7 +68,7 @@ pub fn designs(file: &VehicleFile, progress: &(dyn Fn(usize, usize) + Sync)) -> 
     // Table 1 is the report's problem: its grid (one amplitude for both engines, commands beyond
     // 0..capacity illegal), like for like with the report's DP.
     let mut cfg = DesignConfig::default();
-    cfg.search.space = "report-grid".into();
+    cfg.search.space = dp_optimizer::Space::ReportGrid.into();
     let (opt, conv) = design(file, &cfg, progress)?;
     let engines = file.require_engines()?;
     let glide = glider_model::steady::steady_glide(

@@ -1,6 +1,6 @@
 //! The stage-wise search (dynamic programming with a beam) and the evaluation of schedules.
 use crate::decision::{Decision, StageChoice, legal_decisions, physical_decisions, schedule_of, schedule_of_stages};
-use crate::{DesignConfig, DesignError, Space, conventional, multistart, refine};
+use crate::{Criterion, DesignConfig, DesignError, Space, conventional, multistart, refine};
 use ballast_actuator::{Schedule, Stage};
 use glider_model::Parameter;
 use glider_model::VehicleFile;
@@ -9,10 +9,7 @@ use glider_model::steady::{steady_glide, twin_fills};
 use glider_model::{GlideSpec, ModelError, SteadyGlide};
 use nalgebra::{DMatrix, SVector};
 use rayon::prelude::*;
-use sensitivity::{
-    AOptimal, Checkpoint, DOptimal, DesignCriterion, EOptimal, Experiment, FisherInfo, InitialState, NoiseModel,
-    Sensors,
-};
+use sensitivity::{Checkpoint, DesignCriterion, Experiment, FisherInfo, InitialState, NoiseModel, Sensors};
 
 /// One stage of a result with the cost of the partial design ending there.
 #[derive(Debug, Clone, PartialEq)]
@@ -169,7 +166,7 @@ impl Setup {
         let base = base.with_initial_state(obs.initial)?.with_trim_glide(glide_known)?;
         let search = base.clone().with_integrator(Dop853::new(cfg.search.search_rtol, cfg.search.search_rtol * 0.1)?);
         let exact = base.with_integrator(Dop853::new(cfg.search.final_rtol, cfg.search.final_rtol * 0.1)?);
-        let criterion = criterion_by_name(&cfg.search.criterion)?;
+        let criterion = Criterion::of(&cfg.search.criterion)?.cost_function();
         // Weak prior for ranking partial designs: prior sd of 100 s_i per parameter.
         let nominal = search.nominal();
         let prior = DMatrix::from_fn(nominal.len(), nominal.len(), |i, j| {
@@ -226,21 +223,6 @@ impl Setup {
             depth_range: cp.depth_range,
             constraints_ok,
         })
-    }
-}
-
-/// The criterion of a name (`a_optimal`, `d_optimal`, `e_optimal`).
-pub(crate) fn criterion_by_name(name: &str) -> Result<Box<dyn DesignCriterion>, DesignError> {
-    match name {
-        "a_optimal" => Ok(Box::new(AOptimal)),
-        "d_optimal" => Ok(Box::new(DOptimal)),
-        "e_optimal" => Ok(Box::new(EOptimal)),
-        other => Err(DesignError::Invalid {
-            file: "<config>".into(),
-            field: "search.criterion".into(),
-            value: other.into(),
-            reason: "must be a_optimal, d_optimal or e_optimal".into(),
-        }),
     }
 }
 

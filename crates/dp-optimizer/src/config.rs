@@ -2,7 +2,7 @@
 //! constraints, search, experiment and the conventional baseline. Every key is optional; the
 //! defaults are the physical problem of the report's glider (`search.space = "physical"`); the
 //! report's narrow grid is `search.space = "report-grid"`.
-use crate::DesignError;
+use crate::{Criterion, DesignError, Keyword, Space};
 use sensitivity::MAX_SAMPLES;
 use serde::Deserialize;
 use std::path::Path;
@@ -63,16 +63,6 @@ impl Default for Bounds {
     }
 }
 
-/// The search space (`search.space`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Space {
-    /// The physical problem of `[bounds]`.
-    Physical,
-    /// The report's grid of `[grid]` (one amplitude for both engines, commands beyond
-    /// `0..capacity` illegal, refinement at the search's total duration).
-    ReportGrid,
-}
-
 /// Constraints every returned design satisfies.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -111,7 +101,7 @@ impl Default for Constraints {
 #[serde(deny_unknown_fields, default)]
 pub struct SearchConfig {
     /// `physical` (the problem of `[bounds]`) or `report-grid` (the report's grid of `[grid]`).
-    pub space: String,
+    pub space: Keyword<Space>,
     /// Physical space: grid points of each engine's command offset over `-a_max..=a_max` in
     /// the search (commands beyond `0..capacity` saturate at the bound).
     pub grid_commands: usize,
@@ -128,7 +118,7 @@ pub struct SearchConfig {
     /// Partial designs kept per stage.
     pub beam_width: usize,
     /// Design criterion: `a_optimal`, `d_optimal` or `e_optimal`.
-    pub criterion: String,
+    pub criterion: Keyword<Criterion>,
     /// Relative tolerance of the integration during the search (final costs use `final_rtol`).
     pub search_rtol: f64,
     /// Relative tolerance of the final evaluation.
@@ -144,7 +134,7 @@ pub struct SearchConfig {
 impl Default for SearchConfig {
     fn default() -> Self {
         Self {
-            space: "physical".into(),
+            space: Space::Physical.into(),
             grid_commands: 5,
             grid_rates: 2,
             grid_stage_times: 3,
@@ -152,7 +142,7 @@ impl Default for SearchConfig {
             children: 1,
             polish_sweeps: 12,
             beam_width: 12,
-            criterion: "a_optimal".into(),
+            criterion: Criterion::AOptimal.into(),
             search_rtol: 1e-6,
             final_rtol: 1e-8,
             refine: true,
@@ -262,7 +252,7 @@ impl DesignConfig {
 
     /// The search space of `search.space` (validated: anything else is refused on reading).
     pub fn space(&self) -> Space {
-        if self.search.space == "report-grid" { Space::ReportGrid } else { Space::Physical }
+        self.search.space.known().copied().unwrap_or(Space::Physical)
     }
 
     /// The shortest and longest stage time of the search space (s).
@@ -347,8 +337,8 @@ impl DesignConfig {
                 return Err(bad(field, format!("{list:?}"), "must be a non-empty list of positive numbers"));
             }
         }
-        if !["physical", "report-grid"].contains(&s.space.as_str()) {
-            return Err(bad("search.space", s.space.clone(), "must be physical or report-grid"));
+        if let Keyword::Unknown(word) = &s.space {
+            return Err(bad("search.space", word.clone(), "must be physical or report-grid"));
         }
         self.validate_bounds(file)?;
         if !(c.max_abs_alpha_deg > 0.0 && c.max_abs_alpha_deg < 90.0) {
@@ -436,8 +426,8 @@ impl DesignConfig {
                 &format!("must be at most {MAX_REFINE_ITERATIONS}"),
             ));
         }
-        if !["a_optimal", "d_optimal", "e_optimal"].contains(&s.criterion.as_str()) {
-            return Err(bad("search.criterion", s.criterion.clone(), "must be a_optimal, d_optimal or e_optimal"));
+        if let Keyword::Unknown(word) = &s.criterion {
+            return Err(bad("search.criterion", word.clone(), "must be a_optimal, d_optimal or e_optimal"));
         }
         for (field, v) in [("search.search_rtol", s.search_rtol), ("search.final_rtol", s.final_rtol)] {
             if !(MIN_RTOL..1e-2).contains(&v) {

@@ -37,25 +37,31 @@
 mod beam;
 mod config;
 mod conventional;
+mod criterion;
 mod decision;
 mod error;
+mod keyword;
 mod multistart;
 mod refine;
 mod report;
 mod robust;
+mod space;
 
 pub use beam::{
     DesignResult, Evaluation, Observation, StageRecord, design, design_observed, evaluate_schedule,
     evaluate_schedule_observed,
 };
-pub use config::{Bounds, Constraints, DesignConfig, Grid, SearchConfig, Space};
+pub use config::{Bounds, Constraints, DesignConfig, Grid, SearchConfig};
 pub use conventional::conventional;
+pub use criterion::Criterion;
 pub use decision::{
     Decision, StageChoice, command_box, legal_decisions, linspace, physical_decisions, schedule_of, schedule_of_stages,
 };
 pub use error::DesignError;
+pub use keyword::Keyword;
 pub use multistart::refine_stages;
 pub use refine::DesignFills;
 pub(crate) use refine::refine;
 pub use report::{DesignReport, ResultReport, StageRow, schedule_rows};
 pub use robust::{Prior, PriorCosts, PriorEntry, RobustOptions, RobustResult, design_robust};
+pub use space::Space;

@@ -393,7 +393,7 @@ mod tests {
     /// A report-grid design problem of `stages` stages with rates of 3 to 6 g/s.
     fn report_grid(stages: usize, durations_s: &[f64], amplitudes_kg: &[f64]) -> DesignConfig {
         let mut cfg = DesignConfig::default();
-        cfg.search.space = "report-grid".into();
+        cfg.search.space = crate::Space::ReportGrid.into();
         cfg.grid.stages = stages;
         cfg.grid.durations_s = durations_s.to_vec();
         cfg.grid.amplitudes_kg = amplitudes_kg.to_vec();

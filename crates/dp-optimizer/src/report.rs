@@ -104,7 +104,7 @@ impl DesignReport {
             },
         };
         Self {
-            criterion: cfg.search.criterion.clone(),
+            criterion: cfg.search.criterion.to_string(),
             parameters: opt.fim.names.clone(),
             outputs,
             initial_state: obs.initial.name().to_string(),

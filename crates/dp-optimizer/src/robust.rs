@@ -256,7 +256,7 @@ pub fn design_robust(
         return Err(DesignError::Invalid {
             file: cfg.source_name().into(),
             field: "search.space".into(),
-            value: cfg.search.space.clone(),
+            value: cfg.search.space.to_string(),
             reason: "a robust design (a prior) needs the physical space".into(),
         });
     }

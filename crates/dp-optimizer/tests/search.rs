@@ -11,7 +11,7 @@ fn small() -> DesignConfig {
     c.grid.rates_g_per_s = vec![4.0];
     c.grid.amplitudes_kg = vec![0.1, 0.2];
     c.grid.durations_s = vec![40.0];
-    c.search.space = "report-grid".into();
+    c.search.space = dp_optimizer::Space::ReportGrid.into();
     c.search.refine = false;
     c
 }
