@@ -34,34 +34,38 @@
 //! search is a heuristic: a basin its grid misses is not found (docs/design.md).
 #![deny(missing_docs)]
 
-mod beam;
+mod baseline;
 mod config;
 mod conventional;
 mod criterion;
 mod decision;
+mod driver;
 mod error;
+mod fills;
 mod keyword;
-mod multistart;
+mod layout;
+mod observation;
+mod problem;
 mod refine;
 mod report;
+mod result;
 mod robust;
+mod search;
 mod space;
+mod threads;
 
-pub use beam::{
-    DesignResult, Evaluation, Observation, StageRecord, design, design_observed, evaluate_schedule,
-    evaluate_schedule_observed,
-};
 pub use config::{Bounds, Constraints, DesignConfig, Grid, SearchConfig};
 pub use conventional::conventional;
 pub use criterion::Criterion;
 pub use decision::{
     Decision, StageChoice, command_box, legal_decisions, linspace, physical_decisions, schedule_of, schedule_of_stages,
 };
+pub use driver::{design, design_observed, evaluate_schedule, evaluate_schedule_observed, refine_stages};
 pub use error::DesignError;
+pub use fills::DesignFills;
 pub use keyword::Keyword;
-pub use multistart::refine_stages;
-pub use refine::DesignFills;
-pub(crate) use refine::refine;
+pub use observation::Observation;
 pub use report::{DesignReport, ResultReport, StageRow, schedule_rows};
+pub use result::{DesignResult, Evaluation, StageRecord};
 pub use robust::{Prior, PriorCosts, PriorEntry, RobustOptions, RobustResult, design_robust};
 pub use space::Space;

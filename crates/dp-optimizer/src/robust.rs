@@ -13,9 +13,13 @@
 //! `search_samples` random samples (each gradient costs one propagation per variable and
 //! point, so a few); the reported mean, worst and nominal costs of both designs are over
 //! `samples` independent random samples (many: one evaluation each).
-use crate::beam::{DesignResult, Observation, Setup, check_baseline, conventional_for, finalists, with_threads};
-use crate::multistart::{Objective, refine_all};
-use crate::{DesignConfig, DesignError, Space};
+use crate::baseline::{check_baseline, conventional_for};
+use crate::problem::DesignProblem;
+use crate::refine::{Objective, refine_all};
+use crate::result::DesignResult;
+use crate::search::finalists;
+use crate::threads::with_threads;
+use crate::{DesignConfig, DesignError, Observation, Space};
 use glider_model::{Parameter, VehicleFile};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -269,35 +273,36 @@ pub fn design_robust(
         });
     }
     with_threads(cfg, || {
-        let setup = Setup::observed(file, cfg, obs)?;
-        check_baseline(&setup, cfg)?;
+        let problem = DesignProblem::observed(file, cfg, obs)?;
+        check_baseline(&problem, cfg)?;
         // One stream: the reported samples first, then the search's.
         let drawn = prior.samples(file, opt.samples + opt.search_samples, opt.seed);
-        let setups: Vec<Result<Setup, DesignError>> = drawn.par_iter().map(|f| Setup::observed(f, cfg, obs)).collect();
-        let mut all = Vec::with_capacity(setups.len());
-        for (k, s) in setups.into_iter().enumerate() {
+        let problems: Vec<Result<DesignProblem, DesignError>> =
+            drawn.par_iter().map(|f| DesignProblem::observed(f, cfg, obs)).collect();
+        let mut all = Vec::with_capacity(problems.len());
+        for (k, s) in problems.into_iter().enumerate() {
             all.push(s.map_err(|e| DesignError::Infeasible {
                 reason: format!("prior sample {k} (seed {}): {e}", opt.seed),
             })?);
         }
-        let mut search_setups = all.split_off(opt.samples);
+        let mut search_problems = all.split_off(opt.samples);
         if opt.search_samples == 0 {
-            let points: Vec<Result<Setup, DesignError>> =
-                prior.cubature(file).par_iter().map(|f| Setup::observed(f, cfg, obs)).collect();
-            search_setups = Vec::with_capacity(points.len());
+            let points: Vec<Result<DesignProblem, DesignError>> =
+                prior.cubature(file).par_iter().map(|f| DesignProblem::observed(f, cfg, obs)).collect();
+            search_problems = Vec::with_capacity(points.len());
             for (k, s) in points.into_iter().enumerate() {
-                search_setups
+                search_problems
                     .push(s.map_err(|e| DesignError::Infeasible { reason: format!("prior cubature point {k}: {e}") })?);
             }
         }
-        let mut starts = finalists(&setup, cfg, progress)?;
+        let mut starts = finalists(&problem, cfg, progress)?;
         starts.truncate(cfg.search.starts);
-        let nominal = refine_all(&setup, &Objective::Nominal, cfg, starts.clone())?.0;
+        let nominal = refine_all(&problem, &Objective::Nominal, cfg, starts.clone())?.0;
         starts.push(nominal.clone());
-        let robust = refine_all(&setup, &Objective::Mean(&search_setups), cfg, starts)?.0;
+        let robust = refine_all(&problem, &Objective::Mean(&search_problems), cfg, starts)?.0;
         let stats = |d: &DesignResult| -> Result<PriorCosts, DesignError> {
             let costs: Vec<Result<f64, DesignError>> =
-                all.par_iter().map(|s| s.evaluate(cfg, &d.schedule, d.duration).map(|e| e.cost)).collect();
+                all.par_iter().map(|s| s.evaluate(&d.schedule, d.duration).map(|e| e.cost)).collect();
             let (mut sum, mut worst) = (0.0, f64::NEG_INFINITY);
             for c in costs {
                 let c = c?;
@@ -307,7 +312,7 @@ pub fn design_robust(
             Ok(PriorCosts { mean: sum / all.len() as f64, worst, nominal: d.cost })
         };
         let (robust_costs, nominal_costs) = (stats(&robust)?, stats(&nominal)?);
-        let conventional = conventional_for(&setup, cfg, robust.duration)?;
+        let conventional = conventional_for(&problem, cfg, robust.duration)?;
         Ok(RobustResult { robust, nominal, conventional, robust_costs, nominal_costs })
     })
 }
