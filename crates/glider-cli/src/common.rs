@@ -101,3 +101,8 @@ pub fn print_json(value: &serde_json::Value) -> Result<()> {
     text.push('\n');
     print_stdout(&text)
 }
+
+/// Parses a comma-separated list of numbers.
+pub fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>> {
+    text.split(',').map(|s| s.trim().parse::<f64>().with_context(|| format!("{flag}: `{s}` is not a number"))).collect()
+}

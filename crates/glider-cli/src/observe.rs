@@ -1,7 +1,7 @@
 //! The flags `fisher`, `design` and `identify` share to say what the experiment measures
 //! (`--outputs`, `--noise`), how its initial state is defined (`--initial-state`,
 //! `--initial-depth`) and which parameters are estimated (`--estimate`).
-use crate::cmd::fisher::parse_list;
+use crate::common::parse_list;
 use anyhow::{Context, Result, bail};
 use glider_model::{OutputSet, Parameter};
 use sensitivity::{InitialState, Sensors};

@@ -1,6 +1,6 @@
 //! `glider fisher`: the Fisher information of an input schedule, its Cramer-Rao bounds and the
 //! A/D/E design criteria, from exact output sensitivities.
-use crate::common::{InitialGlide, ParamsArg, print_json};
+use crate::common::{InitialGlide, ParamsArg, parse_list, print_json};
 use crate::observe::{InitialArg, ObserveArgs, parse_parameters};
 use anyhow::{Context, Result, bail};
 use ballast_actuator::Schedule;
@@ -65,11 +65,6 @@ pub struct Args {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
-}
-
-/// Parses a comma-separated list of numbers.
-pub fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>> {
-    text.split(',').map(|s| s.trim().parse::<f64>().with_context(|| format!("{flag}: `{s}` is not a number"))).collect()
 }
 
 /// Runs the command.

@@ -7,7 +7,6 @@ pub mod flight_log;
 pub mod flight_model;
 pub mod hull;
 pub mod identify;
-mod identify_oe;
 pub mod noise;
 pub mod simulate;
 pub mod steady;

@@ -1,8 +1,9 @@
 //! `glider identify --method output-error`: any sensor set, the initial state as the
 //! experiment defines it (known, trim, estimate), the depth offset, a parameter subset and
 //! several experiments fitted jointly.
-use crate::cmd::fisher::parse_list;
-use crate::cmd::identify::{Args, Fit, StartArg, duration, equation_error_method, initial_json, measured_problem};
+use crate::cmd::identify::args::{Args, StartArg};
+use crate::cmd::identify::fit::{Fit, duration, equation_error_method, initial_json, measured_problem};
+use crate::common::parse_list;
 use crate::observe::parse_parameters;
 use anyhow::{Context, Result, bail};
 use ballast_actuator::Schedule;
