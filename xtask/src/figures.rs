@@ -1,8 +1,8 @@
 //! The report's figures regenerated for the project's optimal and conventional inputs:
 //! inputs (report Figs. 7-8), output sensitivities (Figs. 9-26), angle of attack and pitch
 //! (Figs. 27-28), trajectory (Fig. 29) and velocities (Figs. 30-32).
+use crate::input::InputRun;
 use crate::plot::{CONVENTIONAL, OPTIMAL, Panel, Series, figure};
-use crate::study::InputRun;
 use anyhow::Result;
 use plotters::style::RGBColor;
 use std::path::Path;

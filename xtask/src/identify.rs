@@ -5,7 +5,8 @@
 //! seed (base seed + run index: the same numbers on every machine and thread count), and
 //! identifies the six K's by equation error (the report's method) and by output error started
 //! from the equation-error estimate.
-use crate::study::{InputRun, MethodSummary};
+use crate::input::InputRun;
+use crate::summary::MethodSummary;
 use anyhow::Result;
 use glider_model::VehicleFile;
 use lsq_ident::{EquationError, IdentProblem, Measurements, NalgebraSvd, OutputError, add_noise};

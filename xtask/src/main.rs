@@ -12,8 +12,10 @@ mod bench;
 mod figures;
 mod fixture;
 mod identify;
+mod input;
 mod plot;
 mod study;
+mod summary;
 mod table;
 
 /// Project automation for the glider workspace.

@@ -1,31 +1,15 @@
 //! The report's study end to end: the optimal design and the conventional input, noisy
 //! experiments with each, identification by equation error and output error, and the cost of
 //! each input.
+use crate::input::InputRun;
+use crate::summary::MethodSummary;
 use anyhow::{Context, Result};
-use ballast_actuator::{FillTrajectory, Schedule};
+use ballast_actuator::FillTrajectory;
 use dp_optimizer::{DesignConfig, DesignResult, design};
 use glider_model::integrate::Dop853;
-use glider_model::simulate::{Sample, output_grid, run};
+use glider_model::simulate::{output_grid, run};
 use glider_model::{TwinEngineGlider, VehicleFile};
-use sensitivity::{Experiment, SensitivitySample};
-
-/// One input of the study and everything computed from it.
-pub struct InputRun {
-    /// The schedule.
-    pub schedule: Schedule,
-    /// Duration (s).
-    pub duration: f64,
-    /// A-optimal cost.
-    pub cost: f64,
-    /// Largest |alpha| (deg).
-    pub max_abs_alpha_deg: f64,
-    /// Cramer-Rao standard deviations of the six K's.
-    pub crb_sd: Vec<f64>,
-    /// Trajectory sampled every 0.5 s (for figures).
-    pub trajectory: Vec<Sample>,
-    /// Output sensitivities every second (for figures).
-    pub sensitivities: Vec<SensitivitySample>,
-}
+use sensitivity::Experiment;
 
 /// The design part of the study.
 pub struct Designs {
@@ -85,53 +69,6 @@ pub fn designs(file: &VehicleFile, progress: &(dyn Fn(usize, usize) + Sync)) -> 
         result: opt,
         trim,
     })
-}
-
-/// The identification results of one method on one input, over the runs.
-#[derive(Debug, Clone)]
-pub struct MethodSummary {
-    /// Mean estimate per coefficient.
-    pub mean: Vec<f64>,
-    /// Mean reported (conventional) standard error.
-    pub mean_std_error: Vec<f64>,
-    /// Mean colored-residual corrected standard error.
-    pub mean_std_error_corrected: Vec<f64>,
-    /// Sample standard deviation of the estimates.
-    pub sd: Vec<f64>,
-    /// |mean - true|.
-    pub error: Vec<f64>,
-    /// Mean of `error` over the coefficients (the report's "avg. error").
-    pub avg_error: f64,
-}
-
-impl MethodSummary {
-    /// Summarises per-run estimates and standard errors against the truth.
-    pub fn new(estimates: &[Vec<f64>], std_errors: &[Vec<f64>], corrected: &[Vec<f64>], truth: &[f64]) -> Self {
-        let n = estimates.len() as f64;
-        let p = truth.len();
-        let mean_of = |v: &[Vec<f64>], i: usize| v.iter().map(|r| r[i]).sum::<f64>() / n;
-        let mean: Vec<f64> = (0..p).map(|i| mean_of(estimates, i)).collect();
-        let sd = (0..p)
-            .map(|i| (estimates.iter().map(|r| (r[i] - mean[i]).powi(2)).sum::<f64>() / (n - 1.0)).sqrt())
-            .collect();
-        let error: Vec<f64> = (0..p).map(|i| (mean[i] - truth[i]).abs()).collect();
-        Self {
-            avg_error: error.iter().sum::<f64>() / p as f64,
-            mean_std_error: (0..p).map(|i| mean_of(std_errors, i)).collect(),
-            mean_std_error_corrected: (0..p).map(|i| mean_of(corrected, i)).collect(),
-            mean,
-            sd,
-            error,
-        }
-    }
-
-    fn json(&self) -> serde_json::Value {
-        serde_json::json!({
-            "estimate": self.mean, "std_error": self.mean_std_error,
-            "std_error_corrected": self.mean_std_error_corrected, "sd": self.sd,
-            "error": self.error, "avg_error": self.avg_error,
-        })
-    }
 }
 
 /// The whole study.

@@ -1,5 +1,6 @@
 //! docs/table1.md: the report's Table 1 and the project's numbers, column for column.
-use crate::study::{MethodSummary, Study};
+use crate::study::Study;
+use crate::summary::MethodSummary;
 use std::fmt::Write;
 
 const NAMES: [&str; 6] = ["K_L0", "K_L", "K_D0", "K_D", "K_M0", "K_M"];
