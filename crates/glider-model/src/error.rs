@@ -104,3 +104,13 @@ pub enum ModelError {
         reason: String,
     },
 }
+
+/// `Ok` when `value` is finite and `ok` holds, else [`ModelError::Invalid`] naming `file`,
+/// `field`, the value and `range` (the range check of every vehicle-file value).
+pub(crate) fn check(file: &str, field: &'static str, value: f64, ok: bool, range: &str) -> Result<(), ModelError> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(ModelError::Invalid { file: file.to_string(), field, value, range: range.to_string() })
+    }
+}

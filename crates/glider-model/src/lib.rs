@@ -34,19 +34,22 @@ pub mod report;
 mod scalar;
 pub mod simulate;
 pub mod six_dof;
+mod slot;
 pub mod steady;
 pub mod tangent;
 pub mod trim;
 pub mod twin;
+mod vehicle;
 
 pub use error::ModelError;
 pub use hydro::{HydroForces, HydroPartials, HydrodynamicModel, QuadraticHydro};
 pub use observe::{ObservationModel, Output, OutputSet};
 pub use parameter::Parameter;
-pub use params::{Vehicle, VehicleFile};
+pub use params::VehicleFile;
 pub use scalar::Scalar;
 pub use steady::{GlideSpec, SteadyGlide};
 pub use twin::TwinEngineGlider;
+pub use vehicle::Vehicle;
 
 /// Re-export of the actuator crate whose fills drive the twin-engine glider.
 pub use ballast_actuator;

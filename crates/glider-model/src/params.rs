@@ -1,112 +1,16 @@
 //! Vehicle parameters and the vehicle TOML file (`[vehicle]`, `[hydrodynamics]`, `[ballast]`).
 //!
 //! Unknown keys are rejected, and every value is checked against its physical range; the error
-//! names the file, the key, the value and the range.
-use crate::{ModelError, QuadraticHydro, Scalar};
+//! names the file, the key, the value and the range. [`Vehicle`], the `[vehicle]` section, has a
+//! file of its own and is re-exported here.
+use crate::error::check;
+use crate::six_dof::SixDofSection;
+use crate::{ModelError, Parameter, QuadraticHydro};
 use ballast_actuator::TwinEngines;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// Mass and inertia properties of a vertical-plane glider (Leonard & Graver 2001).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, bound(deserialize = "T: Deserialize<'de> + From<f64>"))]
-pub struct Vehicle<T = f64> {
-    /// Mass of displaced fluid m (kg).
-    pub displaced_mass: T,
-    /// Uniformly distributed hull mass m_h (kg).
-    pub hull_mass: T,
-    /// Movable (or equivalent movable) mass mbar (kg).
-    pub movable_mass: T,
-    /// Added mass along the hull m_f1 (kg).
-    pub added_mass_axial: T,
-    /// Added mass normal to the hull m_f3 (kg).
-    pub added_mass_normal: T,
-    /// Pitch inertia J2, body plus added [kg m^2].
-    pub pitch_inertia: T,
-    /// Vertical offset of the movable mass r_P3 (m) (positive down).
-    pub movable_mass_z: T,
-    /// Gravitational acceleration g [m/s^2] (default 9.81).
-    #[serde(default = "default_gravity")]
-    pub gravity: T,
-}
-
-fn default_gravity<T: From<f64>>() -> T {
-    T::from(9.81)
-}
-
-impl Vehicle<f64> {
-    /// The report's glider (docs/model.md, "The report's numbers": the Slocum set of Graver 2005).
-    pub fn report() -> Self {
-        Self {
-            displaced_mass: 50.0,
-            hull_mass: 40.0,
-            movable_mass: 9.0,
-            added_mass_axial: 5.0,
-            added_mass_normal: 70.0,
-            pitch_inertia: 12.0,
-            movable_mass_z: 0.05,
-            gravity: 9.81,
-        }
-    }
-
-    /// The parameters in another scalar type.
-    pub fn cast<T: Scalar>(&self) -> Vehicle<T> {
-        Vehicle {
-            displaced_mass: T::from(self.displaced_mass),
-            hull_mass: T::from(self.hull_mass),
-            movable_mass: T::from(self.movable_mass),
-            added_mass_axial: T::from(self.added_mass_axial),
-            added_mass_normal: T::from(self.added_mass_normal),
-            pitch_inertia: T::from(self.pitch_inertia),
-            movable_mass_z: T::from(self.movable_mass_z),
-            gravity: T::from(self.gravity),
-        }
-    }
-
-    /// Neutral ballast m - m_h - mbar (kg): the ballast of a neutrally buoyant glider.
-    pub fn neutral_ballast(&self) -> f64 {
-        self.displaced_mass - self.hull_mass - self.movable_mass
-    }
-
-    /// Checks every field; `file` names the source in errors.
-    pub fn validate(&self, file: &str) -> Result<(), ModelError> {
-        let positive = [
-            ("vehicle.displaced_mass", self.displaced_mass),
-            ("vehicle.hull_mass", self.hull_mass),
-            ("vehicle.movable_mass", self.movable_mass),
-            ("vehicle.pitch_inertia", self.pitch_inertia),
-            ("vehicle.gravity", self.gravity),
-        ];
-        for (field, value) in positive {
-            check(file, field, value, value > 0.0, "must be > 0")?;
-        }
-        for (field, value) in
-            [("vehicle.added_mass_axial", self.added_mass_axial), ("vehicle.added_mass_normal", self.added_mass_normal)]
-        {
-            check(file, field, value, value >= 0.0, "must be >= 0")?;
-        }
-        check(file, "vehicle.movable_mass_z", self.movable_mass_z, true, "must be finite")?;
-        let neutral = self.neutral_ballast();
-        check(
-            file,
-            "vehicle.displaced_mass",
-            self.displaced_mass,
-            neutral >= 0.0,
-            &format!(
-                "must be at least hull_mass + movable_mass = {} kg (neutral buoyancy needs the ballast m - m_h - mbar >= 0: displacing less, the glider is heavier than the water it displaces even with no ballast and can never be neutrally buoyant)",
-                self.hull_mass + self.movable_mass
-            ),
-        )
-    }
-}
-
-fn check(file: &str, field: &'static str, value: f64, ok: bool, range: &str) -> Result<(), ModelError> {
-    if value.is_finite() && ok {
-        Ok(())
-    } else {
-        Err(ModelError::Invalid { file: file.to_string(), field, value, range: range.to_string() })
-    }
-}
+pub use crate::vehicle::Vehicle;
 
 /// Checks the quadratic coefficients: all finite, K_L > 0, K_D0 > 0, K_D >= 0, K_Omega2 <= 0.
 ///
@@ -160,7 +64,7 @@ pub struct VehicleFile {
     /// `[six_dof]`, optional: lateral properties of the 6-DOF model (defaults when absent,
     /// see [`crate::six_dof::SixDofSection`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub six_dof: Option<crate::six_dof::SixDofSection>,
+    pub six_dof: Option<SixDofSection>,
     /// `[std_error]`, optional: the standard errors of the coefficients as estimated by the
     /// identification that wrote the file (`glider identify --out-params`), by parameter name
     /// (`k_l = 0.77`). The model does not use them; `glider design --prior` reads them as the
@@ -189,7 +93,7 @@ impl VehicleFile {
                 file: source.to_string(),
                 message: format!("std_error.{name} = {sd}: {reason}"),
             };
-            if name.parse::<crate::Parameter>().is_err() {
+            if name.parse::<Parameter>().is_err() {
                 return Err(bad(
                     "not a parameter name (k_l0, k_l, k_d0, k_d, k_m0, k_m, k_omega2, pitch_inertia, ...)",
                 ));

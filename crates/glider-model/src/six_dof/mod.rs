@@ -17,6 +17,7 @@
 pub mod dynamics;
 pub mod hydro3d;
 pub mod kinematics;
+mod resolve;
 mod section;
 pub mod spiral;
 pub mod trajectory;

@@ -1,8 +1,7 @@
 //! The optional `[six_dof]` section of the vehicle file: the lateral mass properties and
 //! hydrodynamic coefficients the vertical-plane model does not need. Every key is optional;
 //! the defaults and their sources are listed on each field and in `docs/six-dof.md`.
-use super::hydro3d::QuadraticHydro3d;
-use crate::{ModelError, Vehicle, VehicleFile};
+use crate::{ModelError, Vehicle};
 use serde::{Deserialize, Serialize};
 
 /// `[six_dof]`: lateral properties. `None` means "use the documented default".
@@ -75,26 +74,6 @@ impl Vehicle3d<f64> {
 type Rule = (&'static str, Option<f64>, fn(f64) -> bool, &'static str);
 
 impl SixDofSection {
-    /// The 3D vehicle and hydrodynamics of a vehicle file, with the defaults filled in.
-    pub fn resolve(file: &VehicleFile) -> (Vehicle3d, QuadraticHydro3d) {
-        let s = file.six_dof.unwrap_or_default();
-        let v = Vehicle3d {
-            planar: file.vehicle,
-            added_mass_lateral: s.added_mass_lateral.unwrap_or(file.vehicle.added_mass_normal),
-            roll_inertia: s.roll_inertia.unwrap_or(DEFAULT_ROLL_INERTIA),
-            yaw_inertia: s.yaw_inertia.unwrap_or(DEFAULT_YAW_INERTIA),
-        };
-        let h = QuadraticHydro3d {
-            planar: file.hydrodynamics,
-            k_beta: s.k_beta.unwrap_or(DEFAULT_K_BETA),
-            k_mr: s.k_mr.unwrap_or(DEFAULT_K_MR),
-            k_my: s.k_my.unwrap_or(DEFAULT_K_MY),
-            k_p: s.k_p.unwrap_or(DEFAULT_K_P),
-            k_r: s.k_r.unwrap_or(DEFAULT_K_R),
-        };
-        (v, h)
-    }
-
     /// Checks every key that is present; `file` names the source in errors.
     pub fn validate(&self, file: &str) -> Result<(), ModelError> {
         let rules: [Rule; 8] = [
