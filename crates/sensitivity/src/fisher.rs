@@ -1,5 +1,6 @@
 //! The Fisher information of a sampled experiment and its Cramer-Rao bounds.
-use crate::{SensitivityError, check_identifiable};
+use crate::SensitivityError;
+use crate::identifiable::{SINGULAR_RATIO, check_identifiable};
 use nalgebra::DMatrix;
 
 /// The Fisher information `F = sum_k S_k^T R^-1 S_k` of an experiment.
@@ -30,7 +31,7 @@ impl FisherInfo {
         let n = DMatrix::from_fn(d.len(), d.len(), |i, j| self.matrix[(i, j)] / (d[i] * d[j]));
         let inv = n.cholesky().map(|c| c.inverse()).ok_or_else(|| SensitivityError::Singular {
             ratio: 0.0,
-            threshold: crate::criteria::SINGULAR_RATIO,
+            threshold: SINGULAR_RATIO,
             involved: self.names.clone(),
         })?;
         Ok(DMatrix::from_fn(d.len(), d.len(), |i, j| inv[(i, j)] / (d[i] * d[j])))
