@@ -1,8 +1,8 @@
-//! The experiment: vehicle, parameter set, noise, sampling; checkpoints and stage-wise
-//! accumulation of the information.
+//! The experiment: vehicle, parameter set, noise, sampling; checkpoints and the start from
+//! which the information is accumulated stage by stage.
 use crate::initial::{InitialState, InitialUnknown, initial_sensitivity};
-use crate::{FisherInfo, NoiseModel, SensitivityError, Sensors, propagate};
-use ballast_actuator::{FillTrajectory, Schedule, Stage, TwinEngines};
+use crate::{NoiseModel, SensitivityError, Sensors};
+use ballast_actuator::TwinEngines;
 use glider_model::integrate::{Dop853, Integrator};
 use glider_model::{Output, Parameter, QuadraticHydro, TwinEngineGlider, Vehicle, VehicleFile};
 use nalgebra::{DMatrix, SVector};
@@ -389,43 +389,5 @@ impl<I: Integrator> Experiment<I> {
             max_abs_alpha: y[5].atan2(y[4]).abs(),
             depth_range: (y[1], y[1]),
         })
-    }
-
-    /// Evaluates `stages` (the first starting at `cp.t`) until `t_end` from the checkpoint,
-    /// adding the information of the samples in `(cp.t, t_end]`.
-    pub fn advance(&self, cp: &Checkpoint, stages: &[Stage], t_end: f64) -> Result<Checkpoint, SensitivityError> {
-        let fills = FillTrajectory::from_stages(cp.t, cp.fills, stages, self.engines.capacity, t_end)?;
-        let (next, _) = propagate::advance(self, cp, &fills, None)?;
-        Ok(next)
-    }
-
-    /// The information of a whole schedule from the steady state `y0` with fills `fills0`; an
-    /// error ([`SensitivityError::NoSamples`]) when `t_end` is shorter than the sample interval.
-    pub fn information(
-        &self,
-        schedule: &Schedule,
-        y0: &SVector<f64, 6>,
-        fills0: (f64, f64),
-        t_end: f64,
-    ) -> Result<FisherInfo, SensitivityError> {
-        self.check_samples(t_end)?;
-        let cp = self.advance(&self.start(y0, fills0)?, schedule.stages(), t_end)?;
-        Ok(FisherInfo::new(self.names(), self.nominal(), cp.info, cp.samples))
-    }
-
-    /// The time histories of the outputs and their sensitivities at `times` (sorted, in
-    /// `[0, t_end]`), e.g. for plots or finite-difference checks.
-    pub fn history(
-        &self,
-        schedule: &Schedule,
-        y0: &SVector<f64, 6>,
-        fills0: (f64, f64),
-        t_end: f64,
-        times: &[f64],
-    ) -> Result<Vec<SensitivitySample>, SensitivityError> {
-        let cp = self.start(y0, fills0)?;
-        let fills = FillTrajectory::new(schedule, cp.fills, t_end)?;
-        let (_, hist) = propagate::advance(self, &cp, &fills, Some(times))?;
-        Ok(hist)
     }
 }

@@ -23,6 +23,7 @@
 
 mod criteria;
 mod error;
+mod evaluate;
 mod experiment;
 mod fisher;
 mod identifiable;
