@@ -15,7 +15,7 @@ PARAMS = ROOT / "params" / "report-glider.toml"
 PULSES = ROOT / "examples" / "pulses.csv"
 # The project's copy of the comet log (crates/glider-flight/tests/data/comet-2016-174, with its
 # LICENSE and provenance README).
-COMET = ROOT / "crates" / "lsq-ident" / "tests" / "data" / "comet-2016-174" / "comet-2016-174.csv"
+COMET = ROOT / "crates" / "glider-flight" / "tests" / "data" / "comet-2016-174" / "comet-2016-174.csv"
 COMET_REFERENCE = dict(
     fit=("cd0", "mg"), min_depth=10, max_depth=35, rho0=1004, set={"ah": 3.8, "cd1": 10.5},
     initial={"mg": 70, "vg": 0.0697211155, "cd0": 0.15},
