@@ -166,7 +166,7 @@ impl Prior {
     /// `n` vehicles with coefficients drawn from the prior, from `seed`; the normals are used
     /// sample by sample, in the order of `entries`.
     pub fn samples(&self, file: &VehicleFile, n: usize, seed: u64) -> Vec<VehicleFile> {
-        let mut z = lsq_ident::NormalStream::new(seed);
+        let mut z = sensitivity::NormalStream::new(seed);
         (0..n)
             .map(|_| {
                 let mut f = file.clone();

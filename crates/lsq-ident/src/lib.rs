@@ -29,7 +29,6 @@ mod finite;
 mod identification;
 mod method;
 mod monte_carlo;
-mod noise;
 mod observed;
 mod output_error;
 mod std_errors;
@@ -45,8 +44,8 @@ pub use lsq_solver::{
 };
 pub use method::Method;
 pub use monte_carlo::{CoefficientStats, MonteCarlo, MonteCarloReport};
-pub use noise::{NormalStream, add_noise, standard_normals};
 pub use observed::{InitialValues, ObservedData};
 pub use output_error::{NoiseWeighting, OutputError};
 pub use sensitivity::{InitialState, Output, OutputSet};
+pub use sensitivity::{NormalStream, add_noise, standard_normals};
 pub use std_errors::{LagWindow, colored_covariance_equation_error, colored_covariance_output_error};

@@ -195,7 +195,7 @@ pub(crate) fn sqrt_diag(c: &DMatrix<f64>) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::noise::standard_normals;
+    use crate::standard_normals;
 
     #[test]
     fn lag_window() {

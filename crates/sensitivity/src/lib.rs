@@ -29,6 +29,7 @@ mod fisher;
 mod identifiable;
 mod initial;
 mod noise;
+mod normal;
 mod propagate;
 mod report;
 
@@ -41,5 +42,6 @@ pub use glider_model::{Output, OutputSet};
 pub use identifiable::check_identifiable;
 pub use initial::{InitialState, InitialUnknown};
 pub use noise::{NoiseModel, Sensors};
+pub use normal::{NormalStream, add_noise, standard_normals};
 pub use propagate::{BaseFills, DirectionalInfo, information_directional};
 pub use report::{Criteria, FisherReport, OutputsReport};

@@ -5,9 +5,9 @@
 //! ChaCha8 (`rand_chacha`) yields the same uniform stream on every platform and every thread
 //! count, so a seed fixes an experiment's noise exactly (up to the last bit of `ln`, `cos` and
 //! `sin` of the platform's libm).
+use crate::NoiseModel;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use sensitivity::NoiseModel;
 
 /// `n` independent standard normal numbers from `seed` (the first `n` of [`NormalStream`]).
 pub fn standard_normals(seed: u64, n: usize) -> Vec<f64> {
