@@ -7,7 +7,9 @@
 //! Every computation here is a library call; the long ones run with the interpreter detached
 //! (other Python threads, e.g. Dask's, go on meanwhile). Errors are the libraries' own
 //! messages on one line, as the CLI prints them: `OSError` when a file cannot be read,
-//! `ValueError` for everything else.
+//! `NotIdentifiableError` (a `ValueError` carrying the names of the coefficients that cannot
+//! be separately identified as `coefficients`) for a rank-deficient fit or a singular
+//! information matrix, `ValueError` for everything else.
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyByteArray, PyDict, PyList, PyString};
@@ -22,6 +24,14 @@ mod identify;
 mod run;
 mod vehicle;
 
+pyo3::create_exception!(
+    _native,
+    NotIdentifiableError,
+    PyValueError,
+    "The data or the input cannot separate some coefficients (a rank-deficient fit, a singular \
+     information matrix); `coefficients` names them. A subclass of ValueError."
+);
+
 /// What a computation fails with before it is raised in Python.
 #[derive(Debug)]
 pub(crate) enum Failure {
@@ -29,6 +39,25 @@ pub(crate) enum Failure {
     Io(String),
     /// Any other bad input or infeasible request (`ValueError`).
     Value(String),
+    /// Coefficients that cannot be separately identified (`NotIdentifiableError`): the
+    /// message and their names.
+    NotIdentifiable(String, Vec<String>),
+}
+
+impl Failure {
+    /// The Python exception, with `coefficients` set on a `NotIdentifiableError`.
+    fn into_py_err(self, py: Python<'_>) -> PyErr {
+        match self {
+            Failure::NotIdentifiable(m, names) => {
+                let err = NotIdentifiableError::new_err(m);
+                match err.value(py).setattr("coefficients", names) {
+                    Ok(()) => err,
+                    Err(e) => e,
+                }
+            }
+            other => other.into(),
+        }
+    }
 }
 
 impl From<Failure> for PyErr {
@@ -36,8 +65,32 @@ impl From<Failure> for PyErr {
         match f {
             Failure::Io(m) => PyOSError::new_err(m),
             Failure::Value(m) => PyValueError::new_err(m),
+            Failure::NotIdentifiable(m, _) => NotIdentifiableError::new_err(m),
         }
     }
+}
+
+/// The coefficients that cannot be separately identified, if `e` (or a cause of it) says so.
+fn not_identifiable(e: &(dyn Error + 'static)) -> Option<Vec<String>> {
+    use glider_flight::FlightError;
+    use lsq_ident::{IdentError, LsqError};
+    use sensitivity::SensitivityError;
+    let mut cause = Some(e);
+    while let Some(c) = cause {
+        let involved = match (c.downcast_ref(), c.downcast_ref(), c.downcast_ref(), c.downcast_ref()) {
+            (Some(FlightError::NotIdentifiable { involved, .. }), ..)
+            | (_, Some(LsqError::RankDeficient { involved, .. }), ..)
+            | (_, _, Some(SensitivityError::Singular { involved, .. }), _)
+            | (_, _, _, Some(IdentError::Lsq(LsqError::RankDeficient { involved, .. })))
+            | (_, _, _, Some(IdentError::Sensitivity(SensitivityError::Singular { involved, .. }))) => Some(involved),
+            _ => None,
+        };
+        if let Some(names) = involved {
+            return Some(names.clone());
+        }
+        cause = c.source();
+    }
+    None
 }
 
 /// The result type of the native functions before they reach Python.
@@ -59,14 +112,23 @@ pub(crate) fn one_line(e: &dyn Error) -> String {
 }
 
 /// A library error as a `ValueError`.
-pub(crate) fn value<E: Error>(e: E) -> Failure {
-    Failure::Value(one_line(&e))
+pub(crate) fn value<E: Error + 'static>(e: E) -> Failure {
+    classify(one_line(&e), &e)
+}
+
+/// A `NotIdentifiable` failure when `e` names coefficients that cannot be identified, else a
+/// `Value` one, with the message `m`.
+fn classify(m: String, e: &(dyn Error + 'static)) -> Failure {
+    match not_identifiable(e) {
+        Some(names) => Failure::NotIdentifiable(m, names),
+        None => Failure::Value(m),
+    }
 }
 
 /// A library error after a context, as the CLI's `context` prints it: `context: error`.
-pub(crate) fn within<E: Error>(context: &str, e: E) -> Failure {
+pub(crate) fn within<E: Error + 'static>(context: &str, e: E) -> Failure {
     let m = one_line(&e);
-    Failure::Value(if m.contains(context) { m } else { format!("{context}: {m}") })
+    classify(if m.contains(context) { m } else { format!("{context}: {m}") }, &e)
 }
 
 /// A message of the bindings themselves.
@@ -77,7 +139,7 @@ pub(crate) fn bad(message: String) -> Failure {
 /// Reads the file at `path` through the library reader `read` (which validates it) and returns
 /// the value and the file's text. A file that cannot be read is an `OSError` with the
 /// library's message.
-pub(crate) fn read_file<T, E: Error>(path: &str, read: impl Fn(&Path) -> Result<T, E>) -> Done<(T, String)> {
+pub(crate) fn read_file<T, E: Error + 'static>(path: &str, read: impl Fn(&Path) -> Result<T, E>) -> Done<(T, String)> {
     let p = Path::new(path);
     match std::fs::read_to_string(p) {
         Ok(text) => Ok((read(p).map_err(value)?, text)),
@@ -96,7 +158,7 @@ pub(crate) fn to_json<T: serde::Serialize>(v: &T) -> Done<Value> {
 /// Runs `f` with the interpreter detached, then raises its failure or returns its report as
 /// Python objects ([`to_py`]).
 pub(crate) fn detached(py: Python<'_>, f: impl FnOnce() -> Done<Value> + Send) -> PyResult<Py<PyAny>> {
-    let v = py.detach(f)?;
+    let v = py.detach(f).map_err(|e| e.into_py_err(py))?;
     Ok(to_py(py, &v)?.unbind())
 }
 
@@ -182,5 +244,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(identify::identify, m)?)?;
     m.add_function(wrap_pyfunction!(flight::flight_fit, m)?)?;
     m.add_function(wrap_pyfunction!(hull::hull, m)?)?;
+    m.add("NotIdentifiableError", m.py().get_type::<NotIdentifiableError>())?;
     Ok(())
 }

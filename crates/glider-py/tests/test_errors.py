@@ -212,3 +212,25 @@ def test_writing_into_a_missing_folder_leaves_nothing(tmp_path):
     with raises(OSError, "is a folder"):
         gt.Schedule.from_csv(PULSES).to_csv(tmp_path)
     assert os.listdir(tmp_path) == []
+
+
+def test_inseparable_coefficients_raise_not_identifiable_with_their_names():
+    """Constant density and no compressibility: w depends on rho V_g - m_g only, so m_g and V_g
+    cannot be fitted together (an exactly rank-deficient Jacobian). The error is a ValueError
+    (old code that catches ValueError still works) naming both."""
+    t = np.arange(600.0)
+    down = t < 300
+    depth = np.where(down, 5.0 + 0.1 * t, 35.0 - 0.1 * (t - 300))
+    data = {
+        "time_s": t,
+        "pressure_bar": depth / 10.0,
+        "pitch_rad": np.where(down, -0.45, 0.45),
+        "buoyancy_change_cc": np.where(down, -200.0, 200.0),
+        "density_kg_m3": np.full_like(t, 1025.0),
+    }
+    with pytest.raises(gt.NotIdentifiableError) as e:
+        gt.flight_fit(data, fit=("cd0", "mg", "vg"), rho0=1025, set={"epsilon": 0, "ah": 3.8, "cd1": 10.5})
+    assert isinstance(e.value, ValueError)
+    assert set(e.value.coefficients) >= {"mg", "vg"}, e.value.coefficients
+    assert "cannot be separately identified" in str(e.value)
+    assert "mg" in str(e.value) and "vg" in str(e.value)

@@ -3,16 +3,20 @@
 The Python face of the glider toolkit's Rust crates: the same computations as the ``glider``
 command-line tool, with its JSON keys, returning dicts of numpy arrays. Data go in as CSV
 paths, pandas DataFrames or dicts of arrays; bad input raises ``ValueError`` (``OSError`` for a
-file that cannot be read) with the tool's message. Long calls release the GIL.
+file that cannot be read) with the tool's message; coefficients that the data cannot separate
+raise ``NotIdentifiableError``, a ``ValueError`` whose ``coefficients`` names them. Long calls
+release the GIL.
 
 See docs/python.md; ``glider_toolkit.fleet`` maps calibrations and designs over a Dask cluster.
 """
 from . import _native
 from ._api import DEFAULT_OUTPUTS, SIX, design, fisher, flight_fit, hull, identify, simulate, steady
 from ._model import Schedule, Vehicle
+from ._native import NotIdentifiableError
 
 __all__ = [
     "DEFAULT_OUTPUTS",
+    "NotIdentifiableError",
     "SIX",
     "Schedule",
     "Vehicle",

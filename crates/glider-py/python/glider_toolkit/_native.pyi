@@ -3,6 +3,9 @@ tool, taking the vehicle and the schedule as (file text, source name) and return
 command's JSON report as a dict (numpy arrays for the lists of numbers). Use the functions of `glider_toolkit` instead."""
 from typing import Any
 
+class NotIdentifiableError(ValueError):
+    coefficients: list[str]
+
 def vehicle_from_path(path: str) -> tuple[str, str]:
     """Reads and validates a vehicle file: (text, source)."""
 def vehicle_report() -> tuple[str, str]:
