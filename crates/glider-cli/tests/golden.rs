@@ -437,6 +437,36 @@ fn design_and_identify() {
         s.run(&format!("identify-{method}"), &identify, &[]);
         s.run(&format!("identify-{method}-json"), &[&identify[..], &["--json"]].concat(), &[]);
     }
+    // Output error's other options on the same data: a subset of the K's with fixed noise
+    // and the initial state estimated, and the start at the equation-error estimate.
+    let base = ["identify", "--params", "examples/guess-glider.toml", "--schedule", "opt.csv", "--data", "meas.csv"];
+    s.run(
+        "identify-estimate-json",
+        &[
+            &base[..],
+            &[
+                "--method",
+                "output-error",
+                "--initial-state",
+                "estimate",
+                "--estimate",
+                "k_d0,k_d,k_m0,k_m",
+                "--noise",
+                "1e-3,5e-3,5e-3",
+                "--lags",
+                "4",
+                "--json",
+            ],
+        ]
+        .concat(),
+        &[],
+    );
+    s.run(
+        "identify-start-equation-error-json",
+        &[&base[..], &["--method", "output-error", "--start", "equation-error", "--solver", "nalgebra", "--json"]]
+            .concat(),
+        &[],
+    );
     s.finish();
 }
 
@@ -501,6 +531,20 @@ fn real_data_design_and_identify() {
     s.run(
         "real-identify-glide-json",
         &[&identify[..], &["--glide-angle-deg", "-30", "--speed", "0.4", "--json"]].concat(),
+        &[],
+    );
+    // Two experiments fitted jointly (the same log twice: a depth offset each), and a known
+    // start whose attitude comes from the glide of the vehicle file (with its warning).
+    let twice = [&identify[..], &["--schedule", "opt.csv", "--data", "log.csv"]].concat();
+    s.run(
+        "real-identify-two-json",
+        &[&twice[..], &["--initial-state", "trim", "--initial-fills", "0.760028,0.310761", "--json"]].concat(),
+        &[],
+    );
+    s.run(
+        "real-identify-known-glide",
+        &[&identify[..], &["--initial-state", "known", "--initial-fills", "0.760028,0.310761", "--initial-depth", "0"]]
+            .concat(),
         &[],
     );
     s.run(
