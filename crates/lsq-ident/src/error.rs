@@ -50,6 +50,18 @@ pub enum IdentError {
         /// The valid range.
         reason: String,
     },
+    /// A request the options make impossible: which option, why, and what to give instead.
+    #[error("{0}")]
+    Request(String),
+    /// An error of one experiment or option, named by `context`.
+    #[error("{context}")]
+    Within {
+        /// Which experiment, option or step.
+        context: String,
+        /// What went wrong there.
+        #[source]
+        source: Box<IdentError>,
+    },
     /// A least-squares problem could not be solved (rank deficiency names the coefficients).
     #[error(transparent)]
     Lsq(#[from] LsqError),
@@ -62,4 +74,11 @@ pub enum IdentError {
     /// The schedule or the fills are invalid.
     #[error(transparent)]
     Actuator(#[from] ballast_actuator::ActuatorError),
+}
+
+impl IdentError {
+    /// `e` in a context (`context: e`, as the command line prints it).
+    pub fn within(context: &str, e: IdentError) -> Self {
+        Self::Within { context: context.to_string(), source: Box::new(e) }
+    }
 }

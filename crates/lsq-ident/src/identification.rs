@@ -85,7 +85,8 @@ impl IdentProblem {
 pub struct Identification {
     /// `equation-error` or `output-error`.
     pub method: &'static str,
-    /// Parameter names, in the order of the other vectors.
+    /// Parameter names, in the order of the other vectors (`parameters` in the reports).
+    #[serde(rename = "parameters")]
     pub names: Vec<String>,
     /// The estimates.
     pub estimate: Vec<f64>,

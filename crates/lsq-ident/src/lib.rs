@@ -16,6 +16,10 @@
 //!   on the exact sensitivities of the `sensitivity` crate.
 //! * [`Identification`]: estimates, conventional and colored-residual corrected standard
 //!   errors ([`LagWindow`]), residual statistics.
+//! * [`IdentifyRequest`]: an identification as its user asks for it (the experiments' files,
+//!   the method, the sensors, the estimated parameters, the start by the documented rule of
+//!   [`InitialRequest`]), run to an [`IdentifyReport`] and the fitted vehicle file: what
+//!   `glider identify` and the Python `identify` both call.
 //! * [`MonteCarlo`]: seeded ([`add_noise`], ChaCha8 + Box-Muller), parallel studies reporting
 //!   bias, spread and the honesty of the standard errors.
 #![deny(missing_docs)]
@@ -31,6 +35,9 @@ mod method;
 mod monte_carlo;
 mod observed;
 mod output_error;
+mod report;
+mod request;
+mod start;
 mod std_errors;
 
 pub use data::{InitialRow, Measurements};
@@ -46,6 +53,9 @@ pub use method::Method;
 pub use monte_carlo::{CoefficientStats, MonteCarlo, MonteCarloReport};
 pub use observed::{InitialValues, ObservedData};
 pub use output_error::{NoiseWeighting, OutputError};
-pub use sensitivity::{InitialState, Output, OutputSet};
+pub use report::{FittedOutputs, IdentifyReport, InitialReport};
+pub use request::{ExperimentInput, Identified, IdentifyRequest, MethodChoice, Source, StartFrom};
+pub use sensitivity::{ExperimentSpec, InitialCondition, InitialState, Output, OutputSet};
 pub use sensitivity::{NormalStream, add_noise, standard_normals};
+pub use start::{InitialRequest, KnownStart, Start, StartSource};
 pub use std_errors::{LagWindow, colored_covariance_equation_error, colored_covariance_output_error};

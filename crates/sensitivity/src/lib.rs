@@ -17,6 +17,8 @@
 //! * [`FisherInfo`]: the information matrix `F = sum_k S_k^T R^-1 S_k` and its Cramer-Rao bounds.
 //! * [`DesignCriterion`]: the A-, D- and E-optimal costs, with singular information reported as
 //!   an error naming the coefficients that cannot be identified.
+//! * [`ExperimentSpec`]: one description of an experiment (sensors, parameters, sampling, the
+//!   depth at t = 0) with its [`InitialCondition`], which [`Experiment::with_spec`] applies.
 //! * [`FisherReport`]: the matrix, bounds and criteria of one experiment, as `glider fisher
 //!   --json` and the Python bindings report them.
 #![deny(missing_docs)]
@@ -32,6 +34,7 @@ mod noise;
 mod normal;
 mod propagate;
 mod report;
+mod spec;
 
 pub use criteria::{AOptimal, DOptimal, DesignCriterion, EOptimal};
 pub use error::SensitivityError;
@@ -45,3 +48,4 @@ pub use noise::{NoiseModel, Sensors};
 pub use normal::{NormalStream, add_noise, standard_normals};
 pub use propagate::{BaseFills, DirectionalInfo, information_directional};
 pub use report::{Criteria, FisherReport, OutputsReport};
+pub use spec::{ExperimentSpec, InitialCondition};
