@@ -7,8 +7,8 @@ Compared exactly: every key the function shares with the command's JSON (floats 
 arrays element by element), the CSV columns of `simulate` and of `flight_fit`'s trace (the
 CLI's `--out`), the designed schedules (the files of `--out-optimal`/`--out-conventional`).
 The keys that only one side has are listed in each test, so a key added or dropped shows.
-`identify` is compared on the README's omega2, v1, v3 data (it has no `outputs`/`initial_state`
-for the pitch-depth-speed log yet, docs/python.md); `design` for those sensors against the
+`identify` is compared whole, on the README's omega2, v1, v3 data and on the pitch-depth-speed
+log, with each of its options the golden cases use; `design` for those sensors against the
 text report (the README gives that run without --json) and its schedule.
 """
 import csv
@@ -150,9 +150,65 @@ def test_design_for_pitch_depth_and_speed_and_the_redesign():
 @pytest.mark.parametrize("method", ["output-error", "equation-error"])
 def test_identify_on_the_measured_optimal_input(method):
     py = gt.identify(GUESS, GOLDEN / "design" / "opt.csv", GOLDEN / "simulate-noise" / "meas.csv", method=method)
-    cli = golden_json(f"identify-{method}-json")
-    same_shared(py.pop("initial"), cli.pop("initial"), set(), {"depth", "source"})
-    same_shared(py, cli, set(), {"experiments", "initial_state", "outputs"})
+    same(py, golden_json(f"identify-{method}-json"))
+
+
+def test_identify_with_a_subset_fixed_noise_and_the_start_estimated():
+    py = gt.identify(GUESS, GOLDEN / "design" / "opt.csv", GOLDEN / "simulate-noise" / "meas.csv",
+                     initial_state="estimate", estimate=("k_d0", "k_d", "k_m0", "k_m"), noise=(1e-3, 5e-3, 5e-3),
+                     lags=4)
+    same(py, golden_json("identify-estimate-json"))
+
+
+def test_identify_from_the_equation_error_start():
+    py = gt.identify(GUESS, GOLDEN / "design" / "opt.csv", GOLDEN / "simulate-noise" / "meas.csv",
+                     start="equation-error", solver="nalgebra")
+    same(py, golden_json("identify-start-equation-error-json"))
+
+
+REAL = dict(outputs=("theta", "depth", "speed"), noise=(2e-3, 0.02, 0.01))
+
+
+def real_log():
+    """The pitch-depth-speed log of the golden cases (`t,theta,depth,speed` from the simulated
+    CSV, the numbers copied as they are, as the Rust golden test writes it)."""
+    sim = golden_csv("real-simulate-log", "sim.csv")
+    return {"t": sim["t"], "theta": sim["theta"], "depth": sim["z"], "speed": sim["speed"]}
+
+
+def test_identify_pitch_depth_speed_from_the_known_fills_with_the_fitted_vehicle(tmp_path):
+    log = real_log()
+    out = tmp_path / "fit.toml"
+    py = gt.identify(GUESS, GOLDEN / "real-design" / "opt.csv", log, initial_state="trim",
+                     initial_fills=(0.760028, 0.310761), out_params=out, **REAL)
+    same(py, golden_json("real-identify-fills-json"))
+    assert out.read_text() == (GOLDEN / "real-identify-fills-json" / "fit.toml").read_text()
+
+
+def test_identify_pitch_depth_speed_from_the_known_glide():
+    py = gt.identify(GUESS, GOLDEN / "real-design" / "opt.csv", real_log(), glide_angle_deg=-30, speed=0.4,
+                     **REAL)
+    same(py, golden_json("real-identify-glide-json"))
+
+
+def test_identify_two_experiments_jointly():
+    log = real_log()
+    opt = GOLDEN / "real-design" / "opt.csv"
+    py = gt.identify(GUESS, [opt, opt], [log, log], initial_state="trim", initial_fills=(0.760028, 0.310761), **REAL)
+    same(py, golden_json("real-identify-two-json"))
+
+
+def test_identify_warns_of_a_start_held_at_the_guess():
+    with pytest.warns(UserWarning) as caught:
+        py = gt.identify(GUESS, GOLDEN / "real-design" / "opt.csv", real_log(), initial_state="known",
+                         initial_fills=(0.760028, 0.310761), initial_depth=0, **REAL)
+    stderr = (GOLDEN / "real-identify-known-glide" / "stderr").read_text().splitlines()
+    # The CLI's message names the file; the columns are `data`.
+    assert [str(w.message) for w in caught] == [line.removeprefix("warning: ").replace("log.csv", "data")
+                                                for line in stderr]
+    text = (GOLDEN / "real-identify-known-glide" / "stdout").read_text().splitlines()
+    for name, est, se, corrected in zip(py["parameters"], py["estimate"], py["std_error"], py["std_error_corrected"]):
+        assert f"  {name:<10} {est:>14.6f} " in "\n".join(text)
 
 
 def test_flight_fit_and_its_trace():
@@ -170,3 +226,18 @@ def test_hull():
     py = gt.hull(nose_length=0.042, body_length=0.688, tail_length=0.1, diameter=0.085, nose_index=3,
                  tail_angle_deg=25, speed=0.5, density=1005, viscosity=1.33e-3, y_plus=2.4)
     same(py, golden_json("hull-json"))
+
+
+def test_identify_has_a_keyword_for_every_flag_of_the_command():
+    """Every flag of `glider identify --help` is a keyword of `identify` (named as the flag,
+    dashes as underscores; --params is `vehicle`, --json is what the function returns)."""
+    import inspect
+
+    from conftest import run_glider
+
+    help_text = run_glider("identify", "--help").stdout
+    flags = set(re.findall(r"^\s+--([a-z0-9-]+)", help_text, re.MULTILINE)) - {"help", "json"}
+    keywords = set(inspect.signature(gt.identify).parameters)
+    named = {{"params": "vehicle"}.get(f, f.replace("-", "_")) for f in flags}
+    assert len(flags) >= 20, flags
+    assert named <= keywords, f"flags without a keyword: {sorted(named - keywords)}"

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import json
 import os
+import warnings
 from typing import Any, Iterable, Mapping
 
 from . import _native
-from ._convert import columns, is_path
+from ._convert import columns, is_path, write_atomic
 from ._model import Schedule, Vehicle
 
 #: The outputs observed by `fisher` (and fitted by `identify`) in this version.
@@ -152,16 +153,21 @@ def design(
 
 def identify(
     vehicle: Vehicle | str | os.PathLike | None,
-    schedule: Schedule | str | os.PathLike,
+    schedule: Schedule | str | os.PathLike | Iterable[Schedule | str | os.PathLike],
     data: Any,
     method: str = "output-error",
     *,
     outputs: Iterable[str] = DEFAULT_OUTPUTS,
+    noise: Iterable[float] | None = None,
+    estimate: Iterable[str] = SIX,
+    initial_state: str | None = None,
+    initial_theta_deg: float | None = None,
+    initial_fills: Iterable[float] | None = None,
+    initial_depth: float | None = None,
     duration: float | None = None,
     glide_angle_deg: float = -30.0,
     speed: float = 0.4,
     start: str = "params",
-    noise: Iterable[float] | None = None,
     rtol: float = 1e-10,
     atol: float = 1e-12,
     max_iterations: int = 50,
@@ -170,22 +176,53 @@ def identify(
     theta: str = "auto",
     lags: int | None = None,
     solver: str = "faer",
+    out_params: str | os.PathLike | None = None,
 ) -> dict:
-    """Identifies the hydrodynamic coefficients from measured data (a CSV path, a DataFrame or a
-    dict of arrays with t, omega2, v1, v3) by ``equation-error`` or ``output-error``
-    (``glider identify --json``); the vehicle's [hydrodynamics] are the starting guess. The
-    initial state comes from a data row at t = 0 with theta, fore_fill and aft_fill (as
-    `simulate` returns), else from the steady glide of `glide_angle_deg` and `speed`."""
-    _outputs(outputs)
+    """Identifies the hydrodynamic coefficients from measured data by ``equation-error`` or
+    ``output-error`` (``glider identify --json``, every option of which is a keyword here, named
+    as the flag). `data` is a CSV path, a DataFrame or a dict of arrays with t and one column
+    per output of `outputs`; for several experiments fitted jointly (output error), give lists
+    of schedules and data, paired in order. The vehicle's coefficients are the starting guess.
+    The initial state follows the CLI's rule: known from a full data row at t = 0 (as
+    `simulate` returns), else trim of the known fills (`initial_fills` or the row's), else trim
+    of the glide of `glide_angle_deg` and `speed`; `initial_state` chooses known, trim or
+    estimate. Warnings the CLI prints (a start held at a guess, no convergence, a negative
+    drag) are issued as `UserWarning`s. `out_params` writes the vehicle file with the estimates
+    (as ``--out-params``)."""
+    several = isinstance(data, (list, tuple))
+    datas = list(data) if several else [data]
+    schedules = list(schedule) if isinstance(schedule, (list, tuple)) else [schedule]
+    if len(schedules) != len(datas):
+        raise ValueError(
+            f"{len(schedules)} schedules and {len(datas)} data: give them in pairs, one schedule per data set"
+        )
+    experiments = []
+    for k, (s, d) in enumerate(zip(schedules, datas)):
+        what = f"data[{k + 1}]" if several else "data"
+        path, cols = (os.fspath(d), None) if is_path(d) else (None, columns(d, what))
+        experiments.append((_schedule(s)._arg, path, cols))
+    fills = None
+    if initial_fills is not None:
+        fills = tuple(float(x) for x in initial_fills)
+        if len(fills) != 2:
+            raise ValueError("initial_fills: expected two values (fore, aft) [kg]")
     options = {
-        "method": method, "duration": duration, "glide_angle_deg": float(glide_angle_deg), "speed": float(speed),
-        "start": start, "noise": None if noise is None else [float(x) for x in noise], "rtol": float(rtol),
-        "atol": float(atol), "max_iterations": int(max_iterations), "sg_half_width": int(sg_half_width),
-        "sg_degree": int(sg_degree), "theta": theta, "lags": lags, "solver": solver,
+        "method": method, "outputs": [str(o) for o in outputs],
+        "noise": None if noise is None else [float(x) for x in noise],
+        "estimate": [str(p) for p in estimate], "initial_state": initial_state,
+        "initial_theta_deg": None if initial_theta_deg is None else float(initial_theta_deg),
+        "initial_fills": fills, "initial_depth": None if initial_depth is None else float(initial_depth),
+        "duration": duration, "glide_angle_deg": float(glide_angle_deg), "speed": float(speed), "start": start,
+        "rtol": float(rtol), "atol": float(atol), "max_iterations": int(max_iterations),
+        "sg_half_width": int(sg_half_width), "sg_degree": int(sg_degree), "theta": theta, "lags": lags,
+        "solver": solver,
     }
-    v, s = _vehicle(vehicle), _schedule(schedule)
-    path, cols = (os.fspath(data), None) if is_path(data) else (None, columns(data))
-    return _native.identify(v._arg, s._arg, path, cols, options)
+    done = _native.identify(_vehicle(vehicle)._arg, experiments, options)
+    for w in done["warnings"]:
+        warnings.warn(w, UserWarning, stacklevel=2)
+    if out_params is not None:
+        write_atomic(out_params, done["fitted"])
+    return done["report"]
 
 
 def _assignments(what: str, values: Mapping[str, float] | None) -> list[tuple[str, float]]:

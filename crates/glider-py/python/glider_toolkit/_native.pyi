@@ -38,10 +38,11 @@ def design(
 def design_config_from_path(path: str) -> tuple[str, str]:
     """Reads and validates a design.toml: (text, source)."""
 def identify(
-    vehicle: tuple[str, str], schedule: tuple[str, str], path: str | None,
-    columns: list[tuple[str, list[float]]] | None, options: dict[str, Any],
+    vehicle: tuple[str, str],
+    experiments: list[tuple[tuple[str, str], str | None, list[tuple[str, list[float]]] | None]],
+    options: dict[str, Any],
 ) -> dict[str, Any]:
-    """`glider identify --json`."""
+    """`glider identify --json` (`report`), its warnings and the fitted vehicle file (`fitted`)."""
 def flight_fit(
     path: str | None, columns: list[tuple[str, list[float]]] | None, fit: list[str], min_depth: float,
     max_depth: float, rho0: float, set: list[tuple[str, float]], initial: list[tuple[str, float]],
