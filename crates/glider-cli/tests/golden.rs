@@ -359,6 +359,11 @@ fn steady_simulate_fisher_hull() {
         &["spiral.csv"],
     );
     s.run(
+        "simulate-six-dof-json",
+        &["simulate", "--model", "six-dof", "--rp2", "0.02", "--duration", "30", "--out", "spiral.csv", "--json"],
+        &["spiral.csv=simulate-six-dof/spiral.csv"],
+    );
+    s.run(
         "hull-json",
         &[
             "hull",

@@ -31,6 +31,7 @@ pub mod observe;
 pub mod parameter;
 pub mod params;
 pub mod report;
+pub mod run_report;
 mod scalar;
 pub mod simulate;
 pub mod six_dof;

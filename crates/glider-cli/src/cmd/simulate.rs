@@ -6,9 +6,9 @@ use crate::outputs::Stream;
 use anyhow::{Context, Result};
 use ballast_actuator::{FillTrajectory, Schedule};
 use glider_model::integrate::{Dop853, Dopri5, Integrator, Rk4, Stats};
+use glider_model::run_report::{IntegratorReport, RunSummary};
 use glider_model::simulate::{Sample, output_grid, run_with as simulate_with};
 use glider_model::{QuadraticHydro, TwinEngineGlider};
-use serde_json::json;
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::PathBuf;
@@ -179,23 +179,6 @@ fn note_written(a: &Args, rows: usize, stats: &Stats, model: &str) {
     }
 }
 
-/// What the JSON summary needs, gathered as the rows stream by.
-#[derive(Debug, Default)]
-struct Summary {
-    last: Option<Sample>,
-    max_abs_alpha: f64,
-    depth_range: Option<(f64, f64)>,
-}
-
-impl Summary {
-    fn add(&mut self, s: &Sample) {
-        self.last = Some(*s);
-        self.max_abs_alpha = self.max_abs_alpha.max(s.alpha.abs());
-        let z = s.state[1];
-        self.depth_range = Some(self.depth_range.map_or((z, z), |(lo, hi)| (lo.min(z), hi.max(z))));
-    }
-}
-
 /// Where the planar rows go.
 enum Destination {
     /// The temporary file of `--out`.
@@ -303,7 +286,7 @@ pub fn run(a: Args) -> Result<()> {
     let grid = output_grid(a.duration, a.output_interval).context("--duration and --output-interval")?;
     let y0 = glide.twin_state();
     let mut rows = RowWriter::new(&a, &mut outputs, HEADER)?;
-    let mut summary = Summary::default();
+    let mut summary = RunSummary::default();
     let mut sink = |s: &Sample| {
         summary.add(s);
         rows.row(planar_row(s));
@@ -312,29 +295,14 @@ pub fn run(a: Args) -> Result<()> {
     let written = rows.finish(&a, &mut outputs)?;
     outputs.commit()?;
     note_written(&a, written, &stats, "planar");
-    if let Some((top, _)) = summary.depth_range {
+    if let Some(top) = summary.top() {
         warn_above_surface(top);
     }
     if a.json {
-        let last = summary.last.as_ref().context("no output samples")?;
-        let max_alpha = summary.max_abs_alpha;
-        let (min_depth, max_depth) = summary.depth_range.context("no output samples")?;
-        print_json(&json!({
-            "out": a.out.as_ref().map(|p| p.display().to_string()),
-            "rows": written,
-            "duration": a.duration,
-            "final": {
-                "t": last.t, "x": last.state[0], "z": last.state[1], "theta": last.state[2],
-                "omega2": last.state[3], "v1": last.state[4], "v3": last.state[5],
-                "fore_fill": last.fills.0, "aft_fill": last.fills.1,
-            },
-            "max_abs_alpha_deg": max_alpha.to_degrees(),
-            "depth_range": [min_depth, max_depth],
-            "integrator": {
-                "method": format!("{:?}", a.integrator).to_lowercase(),
-                "steps": stats.steps, "rejected": stats.rejected, "rhs_evals": stats.rhs_evals,
-            },
-        }))?;
+        let out = a.out.as_ref().map(|p| p.display().to_string());
+        let integrator = IntegratorReport::new(&format!("{:?}", a.integrator).to_lowercase(), &stats);
+        let report = summary.report(out, written, a.duration, integrator).context("no output samples")?;
+        print_json(&serde_json::to_value(report)?)?;
     }
     Ok(())
 }
@@ -406,11 +374,11 @@ mod six_dof {
     use ballast_actuator::{FillTrajectory, TwinEngines};
     use glider_model::VehicleFile;
     use glider_model::integrate::{Integrator, Stats};
+    use glider_model::run_report::{IntegratorReport, SpiralSummary};
     use glider_model::simulate::output_grid;
     use glider_model::six_dof::trajectory::{HEADER_3D, Sample3d, run_with as simulate3d, spiral_svg};
     use glider_model::six_dof::{QuadraticHydro3d, SixDofSection, TwinGlider3d, from_planar};
     use glider_model::steady::SteadyGlide;
-    use serde_json::json;
 
     pub(super) fn run(
         a: &Args,
@@ -437,7 +405,7 @@ mod six_dof {
         let mut writer = RowWriter::new(a, &mut outputs, HEADER_3D)?;
         let stride = if a.svg.is_some() { grid.len().div_ceil(FIGURE_POINTS).max(1) } else { usize::MAX };
         let mut figure = Vec::new();
-        let mut summary = Summary::default();
+        let mut summary = SpiralSummary::default();
         let mut k = 0usize;
         let mut sink = |s: &Sample3d| {
             summary.add(s);
@@ -449,7 +417,7 @@ mod six_dof {
         };
         let stats = with_integrator(a, Spatial { glider: &glider, fills, y0: &y0, grid: &grid, sink: &mut sink })?;
         let rows = writer.finish(a, &mut outputs)?;
-        super::warn_above_surface(summary.min_depth);
+        super::warn_above_surface(summary.top());
         if a.svg.is_some() {
             let svg = spiral_svg(&figure, &format!("6-DOF glide, rP2 = {rp2} m, {} s", a.duration));
             outputs.put("--svg", svg.into_bytes());
@@ -457,62 +425,17 @@ mod six_dof {
         outputs.commit()?;
         note_written(a, rows, &stats, "six-dof");
         if a.json {
-            let last = summary.last.context("no output samples")?;
-            let Summary { max_alpha, min_depth, max_depth, max_roll, .. } = summary;
-            let (p, e, o, v) = (last.position, last.euler, last.omega, last.v);
-            print_json(&json!({
-                "model": "six-dof",
-                "out": a.out.as_ref().map(|p| p.display().to_string()),
-                "svg": a.svg.as_ref().map(|p| p.display().to_string()),
-                "rows": rows,
-                "duration": a.duration,
-                "rp2": rp2,
-                "final": {
-                    "t": last.t, "x": p[0], "y": p[1], "z": p[2],
-                    "phi": e.phi, "theta": e.theta, "psi": e.psi,
-                    "omega1": o[0], "omega2": o[1], "omega3": o[2],
-                    "v1": v[0], "v2": v[1], "v3": v[2],
-                    "fore_fill": last.fills.0, "aft_fill": last.fills.1,
-                },
-                "max_abs_alpha_deg": max_alpha.to_degrees(),
-                "max_abs_phi_deg": max_roll.to_degrees(),
-                "depth_range": [min_depth, max_depth],
-                "integrator": {
-                    "method": format!("{:?}", a.integrator).to_lowercase(),
-                    "steps": stats.steps, "rejected": stats.rejected, "rhs_evals": stats.rhs_evals,
-                },
-            }))?;
+            let files =
+                (a.out.as_ref().map(|p| p.display().to_string()), a.svg.as_ref().map(|p| p.display().to_string()));
+            let integrator = IntegratorReport::new(&format!("{:?}", a.integrator).to_lowercase(), &stats);
+            let report = summary.report(files, rows, a.duration, rp2, integrator).context("no output samples")?;
+            print_json(&serde_json::to_value(report)?)?;
         }
         Ok(())
     }
 
     /// The most samples drawn in the --svg figure.
     const FIGURE_POINTS: usize = 20_000;
-
-    /// What the JSON summary needs, gathered as the rows stream by.
-    struct Summary {
-        last: Option<Sample3d>,
-        max_alpha: f64,
-        min_depth: f64,
-        max_depth: f64,
-        max_roll: f64,
-    }
-
-    impl Default for Summary {
-        fn default() -> Self {
-            Self { last: None, max_alpha: 0.0, min_depth: f64::INFINITY, max_depth: f64::NEG_INFINITY, max_roll: 0.0 }
-        }
-    }
-
-    impl Summary {
-        fn add(&mut self, s: &Sample3d) {
-            self.last = Some(*s);
-            self.max_alpha = self.max_alpha.max(s.alpha.abs());
-            self.min_depth = self.min_depth.min(s.position[2]);
-            self.max_depth = self.max_depth.max(s.position[2]);
-            self.max_roll = self.max_roll.max(s.euler.phi.abs());
-        }
-    }
 
     /// The 6-DOF run, handing each sample to `sink`.
     struct Spatial<'a> {
