@@ -6,8 +6,8 @@ use crate::vehicle::{ScheduleText, VehicleText, load_vehicle};
 use crate::{Done, Failure, bad, detached, one_line, value, within};
 use glider_model::Parameter;
 use lsq_ident::{
-    EquationError, ExperimentInput, FaerSvd, IdentError, IdentifyRequest, InitialRequest, InitialState, LagWindow, LeastSquares,
-    MethodChoice, NalgebraSvd, OutputSet, SavitzkyGolay, Source, StartFrom, ThetaSource,
+    EquationError, ExperimentInput, FaerSvd, IdentError, IdentifyRequest, InitialRequest, InitialState, LagWindow,
+    LeastSquares, MethodChoice, NalgebraSvd, OutputSet, SavitzkyGolay, Source, StartFrom, ThetaSource,
 };
 use pyo3::prelude::*;
 

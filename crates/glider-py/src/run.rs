@@ -11,7 +11,7 @@ use glider_model::six_dof::{SixDofSection, TwinGlider3d, from_planar};
 use glider_model::steady::{SteadyGlide, steady_glide, twin_fills};
 use glider_model::{GlideSpec, Parameter, TwinEngineGlider, VehicleFile};
 use pyo3::prelude::*;
-use sensitivity::{Experiment, FisherReport, InitialState, OutputSet, Sensors};
+use sensitivity::{Experiment, ExperimentSpec, FisherReport, InitialCondition, InitialState, OutputSet, Sensors};
 
 /// The steady glide at `glide_angle_deg` (deg) with the speed (m/s) or the excess mass (kg).
 #[pyfunction]
@@ -214,21 +214,27 @@ pub(crate) fn fisher(
             .iter()
             .map(|s| s.trim().parse::<Parameter>().map_err(|e| within("parameters", e)))
             .collect::<Done<_>>()?;
-        let exp = Experiment::from_file(&file)
-            .and_then(|e| e.with_parameters(&params))
-            .and_then(|e| e.with_sensors(sensors))
-            .and_then(|e| e.with_initial_state(initial))
-            // A trim start is known by its glide (as `glider fisher` without --initial-fills).
-            .and_then(|e| {
-                e.with_trim_glide((initial == InitialState::Trim).then(|| (o.glide_angle_deg.to_radians(), o.speed)))
-            })
-            .map(|e| e.with_depth0_known(o.initial_depth.is_some()))
-            .and_then(|e| e.with_sample_interval(o.sample_interval))
-            .map_err(value)?
-            .with_integrator(Dop853::new(o.rtol, o.atol).map_err(value)?);
         positive_duration(duration)?;
         let mut y0 = glide.twin_state();
         y0[1] = o.initial_depth.unwrap_or(0.0);
+        let spec = ExperimentSpec {
+            sensors,
+            parameters: params,
+            sample_interval: Some(o.sample_interval),
+            initial_depth: o.initial_depth,
+            initial: match initial {
+                InitialState::Known => InitialCondition::Known { y0, fills: fills0 },
+                // A trim start is known by its glide (as `glider fisher` without --initial-fills).
+                InitialState::Trim => {
+                    InitialCondition::TrimAtGlide { xi: o.glide_angle_deg.to_radians(), speed: o.speed }
+                }
+                InitialState::Estimate => InitialCondition::Estimate { y0, fills: fills0 },
+            },
+        };
+        let exp = Experiment::from_file(&file)
+            .and_then(|e| e.with_spec(&spec))
+            .map_err(value)?
+            .with_integrator(Dop853::new(o.rtol, o.atol).map_err(value)?);
         to_json(&FisherReport::compute(&exp, &sched, &y0, fills0, duration).map_err(value)?)
     })
 }

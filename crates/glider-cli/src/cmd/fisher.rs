@@ -5,7 +5,7 @@ use crate::observe::{InitialArg, ObserveArgs, parse_parameters};
 use anyhow::{Context, Result, bail};
 use ballast_actuator::Schedule;
 use glider_model::integrate::Dop853;
-use sensitivity::{Criteria, Experiment, FisherReport};
+use sensitivity::{Criteria, Experiment, ExperimentSpec, FisherReport, InitialCondition};
 use std::path::PathBuf;
 
 /// Flags of `glider fisher`.
@@ -75,17 +75,21 @@ pub fn run(a: Args) -> Result<()> {
     let sensors = a.observe.sensors(a.noise.as_deref())?;
     let params = parse_parameters("--parameters", &a.parameters)?;
     let (y0, fills0) = initial(&a, &file, &engines)?;
-    let exp = Experiment::from_file(&file)?
-        .with_parameters(&params)?
-        .with_sensors(sensors.clone())?
-        .with_initial_state(a.initial_state.into())?
-        .with_trim_glide(
-            (a.initial_state == InitialArg::Trim && a.initial_fills.is_none())
-                .then(|| (a.initial.glide_angle_deg.to_radians(), a.initial.speed)),
-        )?
-        .with_depth0_known(a.observe.initial_depth.is_some())
-        .with_sample_interval(a.sample_interval)?
-        .with_integrator(Dop853::new(a.rtol, a.atol)?);
+    let spec = ExperimentSpec {
+        sensors,
+        parameters: params,
+        sample_interval: Some(a.sample_interval),
+        initial_depth: a.observe.initial_depth,
+        initial: match (a.initial_state, &a.initial_fills) {
+            (InitialArg::Known, _) => InitialCondition::Known { y0, fills: fills0 },
+            (InitialArg::Trim, Some(_)) => InitialCondition::TrimAtFills { fills: fills0 },
+            (InitialArg::Trim, None) => {
+                InitialCondition::TrimAtGlide { xi: a.initial.glide_angle_deg.to_radians(), speed: a.initial.speed }
+            }
+            (InitialArg::Estimate, _) => InitialCondition::Estimate { y0, fills: fills0 },
+        },
+    };
+    let exp = Experiment::from_file(&file)?.with_spec(&spec)?.with_integrator(Dop853::new(a.rtol, a.atol)?);
     if !(a.duration.is_finite() && a.duration > 0.0) {
         bail!("--duration {}: must be a positive time in s", ballast_actuator::show_number(a.duration));
     }
