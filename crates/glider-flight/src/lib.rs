@@ -9,7 +9,8 @@
 //! * [`model`]: buoyancy, lift and drag, the steady angle of attack per sample, w and U with
 //!   exact parameter derivatives.
 //! * [`FlightLog`]: the CSV log (robust to what real files hold, [`LogReport`]) and dh/dt from
-//!   pressure; [`clean`]: strictly increasing time stamps.
+//!   pressure; [`clean`]: strictly increasing time stamps; [`FlightLog::from_columns`]: the same
+//!   log from columns of numbers (the Python bindings' arrays), without text in between.
 //! * [`FitConfig`], [`calibrate`], [`FlightFit`]: nonlinear least squares through a [`LeastSquares`](lsq_solver::LeastSquares)
 //!   solver, standard errors, correlations and identifiability notes; [`calibrate_segments`]
 //!   with one volume or mass per dive or per period ([`profiles`]).
@@ -34,6 +35,7 @@
 //! ```
 mod calibration;
 pub mod clean;
+mod columns;
 mod config;
 mod fit;
 mod flight_model;

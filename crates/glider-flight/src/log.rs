@@ -8,6 +8,8 @@
 //! clock steps backwards are removed and reported ([`super::clean`]); the columns may carry the
 //! glider's own sensor names through a [`ColumnMap`]. Anything else that is not a finite number
 //! in range is an error naming the file, the line and the column.
+//! The checks of a row and the assembly of the log (`Assembler`) are shared with the reader
+//! of columns of numbers (`columns.rs`).
 use super::clean::{TimeEvent, monotonic_samples};
 use super::model::{FlightInput, G};
 use std::io::Read;
@@ -72,6 +74,46 @@ pub enum LogError {
         rows: usize,
         /// Samples left out for missing values.
         excluded: usize,
+    },
+    /// A required column is absent from the columns given as numbers ([`FlightLog::from_columns`]).
+    #[error(
+        "{source_name}: missing column `{column}` (need time_s, pressure_bar, pitch_rad, \
+         buoyancy_change_cc, density_kg_m3; u_adcp_m_s optional)"
+    )]
+    MissingArray {
+        /// What the columns are called in messages.
+        source_name: String,
+        /// The missing column.
+        column: String,
+    },
+    /// Columns given as numbers that differ in length.
+    #[error("{source_name}: column `{column}` has {len} values, `{first}` has {first_len}")]
+    Ragged {
+        /// What the columns are called in messages.
+        source_name: String,
+        /// The column whose length differs from the first one's.
+        column: String,
+        /// Its length.
+        len: usize,
+        /// The first column.
+        first: String,
+        /// The first column's length.
+        first_len: usize,
+    },
+    /// A number out of range in the columns given as numbers; rows count from 0 (numpy's and
+    /// pandas' `iloc` index).
+    #[error("{source_name}: row {row}, column `{column}`: `{value:?}` {expected}")]
+    BadNumber {
+        /// What the columns are called in messages.
+        source_name: String,
+        /// 0-based row.
+        row: usize,
+        /// Column name.
+        column: String,
+        /// The offending value.
+        value: f64,
+        /// What was expected.
+        expected: &'static str,
     },
 }
 
@@ -177,6 +219,145 @@ fn is_missing(text: &str) -> bool {
     text.is_empty() || text.eq_ignore_ascii_case("nan")
 }
 
+/// Column `k`'s name as the reader matches it: without surrounding white space, and the first
+/// one without a UTF-8 byte-order mark.
+pub(crate) fn header_name(k: usize, name: &str) -> &str {
+    if k == 0 { name.trim().trim_start_matches('\u{feff}').trim() } else { name.trim() }
+}
+
+/// Where the log's columns are among the header's names.
+pub(crate) struct Layout {
+    /// The required columns, in the order of [`REQUIRED_COLUMNS`].
+    required: [usize; 5],
+    /// The ADCP column, if there is one.
+    adcp: Option<usize>,
+}
+
+impl Layout {
+    /// The log's columns in `header` (names as [`header_name`] gives them), through `columns`;
+    /// the first duplicate name wins. The error is the first required column missing, as the
+    /// header should name it.
+    pub(crate) fn find<S: AsRef<str>>(header: &[S], columns: &ColumnMap) -> Result<Self, String> {
+        let find = |c: &str| header.iter().position(|h| h.as_ref() == c);
+        let mut required = [0usize; 5];
+        for (k, c) in REQUIRED_COLUMNS.iter().enumerate() {
+            let name = columns.file_name(c);
+            required[k] = find(name).ok_or_else(|| name.to_string())?;
+        }
+        Ok(Self { required, adcp: find(columns.file_name(ADCP_COLUMN)) })
+    }
+}
+
+/// One cell as a reader has it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Cell {
+    /// No value: an empty cell or NaN.
+    Missing,
+    /// A number.
+    Number(f64),
+    /// Text that is not a number.
+    NotANumber,
+}
+
+/// Why a row cannot be taken: its header column and what was expected there.
+pub(crate) struct Rejected {
+    /// The header column.
+    pub(crate) col: usize,
+    /// What was expected.
+    pub(crate) expected: &'static str,
+}
+
+/// The log as the rows come in, whatever they are read from: the checks of a sample, the
+/// count of samples left out for missing values, and the time stamps made increasing at the
+/// end. Both readers (CSV text, columns of numbers) build the log through it.
+pub(crate) struct Assembler {
+    layout: Layout,
+    log: FlightLog,
+    report: LogReport,
+    /// Each sample's position in its source (the CSV line, the row of the columns).
+    positions: Vec<usize>,
+}
+
+impl Assembler {
+    /// An empty log for the columns of `layout` in `header`.
+    pub(crate) fn new<S: AsRef<str>>(layout: Layout, header: &[S]) -> Self {
+        let missing = layout.required.iter().map(|&k| (header[k].as_ref().to_string(), 0)).collect();
+        let log = FlightLog { u_adcp_m_s: layout.adcp.map(|_| Vec::new()), ..Default::default() };
+        Self { layout, log, report: LogReport { missing, ..LogReport::default() }, positions: Vec::new() }
+    }
+
+    /// Adds the row at `position` whose header column `col` holds `cell(col)`: left out and
+    /// counted when a required cell has no value, an error when a value is not a number, not
+    /// finite or out of range (an ADCP cell may have no value).
+    pub(crate) fn push(&mut self, position: usize, cell: impl Fn(usize) -> Cell) -> Result<(), Rejected> {
+        let idx = self.layout.required;
+        self.report.rows += 1;
+        let cells = idx.map(&cell);
+        if let Some(k) = cells.iter().position(|c| matches!(c, Cell::Missing)) {
+            self.report.missing[k].1 += 1;
+            return Ok(());
+        }
+        let mut v = [0.0; 5];
+        for k in 0..5 {
+            let bad = |expected| Rejected { col: idx[k], expected };
+            v[k] = match cells[k] {
+                Cell::Number(x) if x.is_finite() => x,
+                Cell::Number(_) => return Err(bad("is not finite")),
+                Cell::Missing | Cell::NotANumber => return Err(bad("is not a number")),
+            };
+        }
+        let [t, p, pitch, dv, rho] = v;
+        if !(pitch.abs() < std::f64::consts::FRAC_PI_2) {
+            return Err(Rejected { col: idx[2], expected: "must be in (-pi/2, pi/2) rad" });
+        }
+        if !(rho > 0.0) {
+            return Err(Rejected { col: idx[4], expected: "must be > 0 kg/m^3" });
+        }
+        if let (Some(col), Some(u)) = (self.layout.adcp, self.log.u_adcp_m_s.as_mut()) {
+            let bad = |expected| Rejected { col, expected };
+            u.push(match cell(col) {
+                Cell::Missing => None,
+                Cell::Number(x) if x.is_finite() && x >= 0.0 => Some(x),
+                Cell::Number(_) => return Err(bad("must be a speed >= 0 m/s or empty")),
+                Cell::NotANumber => return Err(bad("is not a number or empty")),
+            });
+        }
+        self.positions.push(position);
+        let log = &mut self.log;
+        log.time_s.push(t);
+        log.pressure_bar.push(p);
+        log.pitch_rad.push(pitch);
+        log.buoyancy_change_cc.push(dv);
+        log.density_kg_m3.push(rho);
+        Ok(())
+    }
+
+    /// The log with strictly increasing times ([`monotonic_samples`]) and the report (clock
+    /// steps at their samples' positions); too short a log is an error naming `source_name`.
+    pub(crate) fn finish(self, source_name: &str) -> Result<(FlightLog, LogReport), LogError> {
+        let Self { mut log, mut report, positions, .. } = self;
+        let (keep, events) = monotonic_samples(&log.time_s);
+        for e in events {
+            match e {
+                TimeEvent::Duplicate { .. } => report.duplicate_times += 1,
+                TimeEvent::Backwards { index, before_s, after_s, removed } => {
+                    report.clock_steps.push(ClockStep { line: positions[index], before_s, after_s, removed })
+                }
+            }
+        }
+        log.retain(&keep);
+        report.samples = log.len();
+        if log.len() < 3 {
+            return Err(LogError::TooShort {
+                source_name: source_name.to_string(),
+                rows: log.len(),
+                excluded: report.missing_total(),
+            });
+        }
+        Ok((log, report))
+    }
+}
+
 impl FlightLog {
     /// Reads a log file with the canonical column names.
     pub fn from_path(path: &Path) -> Result<Self, LogError> {
@@ -206,20 +387,11 @@ impl FlightLog {
             .map_err(|e| io(e.to_string()))?
             .iter()
             .enumerate()
-            .map(|(k, h)| if k == 0 { h.trim_start_matches('\u{feff}').trim().to_string() } else { h.to_string() })
+            .map(|(k, h)| header_name(k, h).to_string())
             .collect();
-        let find = |c: &str| header.iter().position(|h| h == c);
-        let mut idx = [0usize; 5];
-        for (k, c) in REQUIRED_COLUMNS.iter().enumerate() {
-            let name = columns.file_name(c);
-            idx[k] = find(name)
-                .ok_or_else(|| LogError::MissingColumn { source_name: source_name.into(), column: name.into() })?;
-        }
-        let adcp = find(columns.file_name(ADCP_COLUMN));
-        let mut report =
-            LogReport { missing: idx.iter().map(|&k| (header[k].clone(), 0)).collect(), ..LogReport::default() };
-        let mut log = FlightLog { u_adcp_m_s: adcp.map(|_| Vec::new()), ..Default::default() };
-        let mut lines = Vec::new();
+        let layout = Layout::find(&header, columns)
+            .map_err(|column| LogError::MissingColumn { source_name: source_name.into(), column })?;
+        let mut rows = Assembler::new(layout, &header);
         let mut record = csv::StringRecord::new();
         loop {
             match reader.read_record(&mut record) {
@@ -231,74 +403,20 @@ impl FlightLog {
             if record.iter().all(str::is_empty) {
                 continue;
             }
-            report.rows += 1;
-            let bad = |col: usize, text: &str, expected: &'static str| LogError::BadValue {
+            let text = |col: usize| record.get(col).unwrap_or("");
+            let cell = |col: usize| match text(col) {
+                t if is_missing(t) => Cell::Missing,
+                t => t.parse().map_or(Cell::NotANumber, Cell::Number),
+            };
+            rows.push(line, cell).map_err(|Rejected { col, expected }| LogError::BadValue {
                 source_name: source_name.to_string(),
                 line,
                 column: header[col].clone(),
-                text: text.to_string(),
+                text: text(col).to_string(),
                 expected,
-            };
-            let cell = |col: usize| record.get(col).unwrap_or("");
-            if let Some(k) = idx.iter().position(|&col| is_missing(cell(col))) {
-                report.missing[k].1 += 1;
-                continue;
-            }
-            let mut v = [0.0; 5];
-            for k in 0..5 {
-                let text = cell(idx[k]);
-                let x: f64 = text.parse().map_err(|_| bad(idx[k], text, "is not a number"))?;
-                if !x.is_finite() {
-                    return Err(bad(idx[k], text, "is not finite"));
-                }
-                v[k] = x;
-            }
-            let [t, p, pitch, dv, rho] = v;
-            if !(pitch.abs() < std::f64::consts::FRAC_PI_2) {
-                return Err(bad(idx[2], cell(idx[2]), "must be in (-pi/2, pi/2) rad"));
-            }
-            if !(rho > 0.0) {
-                return Err(bad(idx[4], cell(idx[4]), "must be > 0 kg/m^3"));
-            }
-            if let (Some(col), Some(u)) = (adcp, log.u_adcp_m_s.as_mut()) {
-                let text = cell(col);
-                let x = if is_missing(text) {
-                    None
-                } else {
-                    let x: f64 = text.parse().map_err(|_| bad(col, text, "is not a number or empty"))?;
-                    if !(x.is_finite() && x >= 0.0) {
-                        return Err(bad(col, text, "must be a speed >= 0 m/s or empty"));
-                    }
-                    Some(x)
-                };
-                u.push(x);
-            }
-            lines.push(line);
-            log.time_s.push(t);
-            log.pressure_bar.push(p);
-            log.pitch_rad.push(pitch);
-            log.buoyancy_change_cc.push(dv);
-            log.density_kg_m3.push(rho);
+            })?;
         }
-        let (keep, events) = monotonic_samples(&log.time_s);
-        for e in events {
-            match e {
-                TimeEvent::Duplicate { .. } => report.duplicate_times += 1,
-                TimeEvent::Backwards { index, before_s, after_s, removed } => {
-                    report.clock_steps.push(ClockStep { line: lines[index], before_s, after_s, removed })
-                }
-            }
-        }
-        log.retain(&keep);
-        report.samples = log.len();
-        if log.len() < 3 {
-            return Err(LogError::TooShort {
-                source_name: source_name.to_string(),
-                rows: log.len(),
-                excluded: report.missing_total(),
-            });
-        }
-        Ok((log, report))
+        rows.finish(source_name)
     }
 
     /// Keeps the samples whose `keep` entry is true.
