@@ -1,14 +1,14 @@
 //! `flight_fit`: the steady-state flight-model calibration of a glider log (Merckelbach et al.
 //! 2019), the report of `glider flight-fit --json` plus the model along the whole log.
 use crate::{Done, bad, detached, read_file, value, within};
-use glider_flight::{
-    ADCP_COLUMN, FitConfig, FlightLog, FlightParam, FlightParams, FlightReport, FlightTrace, KForm, calibrate,
-};
+use glider_flight::{FitConfig, FlightLog, FlightParam, FlightParams, FlightReport, FlightTrace, KForm, calibrate};
 use lsq_solver::NalgebraSvd;
+use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
 use std::fmt::Write as _;
 
-/// Data as Python passes them: named columns of equal length.
+/// Data as Python passes them as lists (`identify`; `flight_fit` takes numpy arrays): named
+/// columns of equal length.
 pub(crate) type Columns = Vec<(String, Vec<f64>)>;
 
 /// Columns as CSV text, every value written exactly (it reads back bit for bit); a NaN in a
@@ -52,14 +52,26 @@ fn assignments(what: &str, items: &[(String, f64)], fit: &[FlightParam], p: &mut
     Ok(())
 }
 
-/// Calibrates the flight model on a log (a CSV path or columns) and returns the report with
-/// the model along the log (`trace`: time_s, w_observed, w_model, speed, in_window).
+/// The log of named float64 columns (contiguous: the Python side makes them so), read in
+/// place by [`FlightLog::from_columns`]: no copy through Python lists or text.
+fn columns_log(columns: &[(String, PyReadonlyArray1<'_, f64>)]) -> Done<FlightLog> {
+    let slices = columns
+        .iter()
+        .map(|(name, a)| {
+            a.as_slice().map(|s| (name.as_str(), s)).map_err(|e| bad(format!("data: column `{name}`: {e}")))
+        })
+        .collect::<Done<Vec<_>>>()?;
+    FlightLog::from_columns(&slices, "data").map_err(value)
+}
+
+/// Calibrates the flight model on a log (a CSV path or float64 columns) and returns the report
+/// with the model along the log (`trace`: time_s, w_observed, w_model, speed, in_window).
 #[pyfunction]
 #[pyo3(signature = (path, columns, fit, min_depth, max_depth, rho0, set, initial, adcp_weight, max_iterations))]
 pub(crate) fn flight_fit(
     py: Python<'_>,
     path: Option<String>,
-    columns: Option<Columns>,
+    columns: Option<Vec<(String, PyReadonlyArray1<'_, f64>)>>,
     fit: Vec<String>,
     min_depth: f64,
     max_depth: f64,
@@ -69,13 +81,13 @@ pub(crate) fn flight_fit(
     adcp_weight: Option<f64>,
     max_iterations: usize,
 ) -> PyResult<Py<PyAny>> {
+    // The arrays are read while the interpreter is attached (no Python thread can change them
+    // meanwhile); the fit runs detached.
+    let given = columns.as_deref().map(columns_log);
     detached(py, move || {
-        let (log, source) = match (&path, &columns) {
+        let (log, source) = match (&path, given) {
             (Some(p), None) => (read_file(p, FlightLog::from_path)?.0, p.clone()),
-            (None, Some(c)) => {
-                let text = columns_csv("data", c, &[ADCP_COLUMN])?;
-                (FlightLog::from_csv_str(&text, "data").map_err(value)?, "data".to_string())
-            }
+            (None, Some(log)) => (log?, "data".to_string()),
             _ => return Err(bad("give the log as a path or as columns".into())),
         };
         let fit: Vec<FlightParam> =

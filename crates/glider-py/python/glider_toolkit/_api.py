@@ -8,7 +8,7 @@ import warnings
 from typing import Any, Iterable, Mapping
 
 from . import _native
-from ._convert import columns, is_path, write_atomic
+from ._convert import arrays, columns, is_path, write_atomic
 from ._model import Schedule, Vehicle
 
 #: The outputs observed by `fisher` (and fitted by `identify`) in this version.
@@ -248,12 +248,13 @@ def flight_fit(
     """Steady-state flight-model calibration of a glider log (``glider flight-fit --json``;
     Merckelbach et al. 2019): `data` is a CSV path, a DataFrame or a dict of arrays with
     time_s, pressure_bar, pitch_rad, buoyancy_change_cc, density_kg_m3 (u_adcp_m_s optional,
-    NaN where missing). Keys fitted, std_error, correlation, rms_vertical_speed,
+    NaN where missing; the columns go to the native module as float64 arrays, read in place,
+    with no text in between). Keys fitted, std_error, correlation, rms_vertical_speed,
     samples_used, parameters, k_l0, k_l, k_d0, k_d, adcp, identifiability, and ``trace``: the
     model along the log (time_s, w_observed, w_model, speed, in_window) as arrays."""
     if isinstance(fit, str):
         fit = fit.split(",")
-    path, cols = (os.fspath(data), None) if is_path(data) else (None, columns(data))
+    path, cols = (os.fspath(data), None) if is_path(data) else (None, arrays(data))
     return _native.flight_fit(
         path, cols, [str(f) for f in fit], float(min_depth), float(max_depth), float(rho0),
         _assignments("set", set), _assignments("initial", initial),

@@ -8,16 +8,14 @@ from typing import Any, Mapping
 import numpy as np
 
 
-def columns(data: Any, what: str = "data") -> list[tuple[str, list[float]]]:
-    """Named float columns of `data`: a pandas DataFrame, a mapping of name to array, or a
-    numpy structured array. Columns that are not numeric (text, dates) are left out, as the
-    CSV readers ignore extra columns."""
+def _numeric_columns(data: Any, what: str) -> list[tuple[str, np.ndarray]]:
+    """Named one-dimensional float64 columns of `data`: a pandas DataFrame, a mapping of name to
+    array, or a numpy structured array. Columns that are not numeric (text, dates) are left out,
+    as the CSV readers ignore extra columns."""
     if hasattr(data, "columns") and hasattr(data, "__getitem__"):  # pandas.DataFrame
-        names = [str(c) for c in data.columns]
         items = [(str(c), data[c]) for c in data.columns]
     elif isinstance(data, np.ndarray) and data.dtype.names:
-        names = list(data.dtype.names)
-        items = [(n, data[n]) for n in names]
+        items = [(n, data[n]) for n in data.dtype.names]
     elif isinstance(data, Mapping):
         items = [(str(k), v) for k, v in data.items()]
     else:
@@ -33,8 +31,21 @@ def columns(data: Any, what: str = "data") -> list[tuple[str, list[float]]]:
             continue
         if arr.ndim != 1:
             raise ValueError(f"{what}: column `{name}` must be one-dimensional, got shape {arr.shape}")
-        out.append((name, arr.tolist()))
+        out.append((name, arr))
     return out
+
+
+def columns(data: Any, what: str = "data") -> list[tuple[str, list[float]]]:
+    """The numeric columns of `data` (a DataFrame, a dict of arrays, a structured array) as
+    lists of floats."""
+    return [(name, arr.tolist()) for name, arr in _numeric_columns(data, what)]
+
+
+def arrays(data: Any, what: str = "data") -> list[tuple[str, np.ndarray]]:
+    """The numeric columns of `data` (a DataFrame, a dict of arrays or lists, a structured
+    array) as contiguous float64 arrays, which the native module reads in place (an array that
+    already is one is passed as it is, without a copy)."""
+    return [(name, np.ascontiguousarray(arr, dtype=float)) for name, arr in _numeric_columns(data, what)]
 
 
 def is_path(data: Any) -> bool:

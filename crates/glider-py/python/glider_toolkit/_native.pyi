@@ -3,6 +3,9 @@ tool, taking the vehicle and the schedule as (file text, source name) and return
 command's JSON report as a dict (numpy arrays for the lists of numbers). Use the functions of `glider_toolkit` instead."""
 from typing import Any
 
+import numpy as np
+from numpy.typing import NDArray
+
 class NotIdentifiableError(ValueError):
     coefficients: list[str]
 
@@ -44,7 +47,7 @@ def identify(
 ) -> dict[str, Any]:
     """`glider identify --json` (`report`), its warnings and the fitted vehicle file (`fitted`)."""
 def flight_fit(
-    path: str | None, columns: list[tuple[str, list[float]]] | None, fit: list[str], min_depth: float,
+    path: str | None, columns: list[tuple[str, NDArray[np.float64]]] | None, fit: list[str], min_depth: float,
     max_depth: float, rho0: float, set: list[tuple[str, float]], initial: list[tuple[str, float]],
     adcp_weight: float | None, max_iterations: int,
 ) -> dict[str, Any]:
