@@ -96,9 +96,7 @@ impl IdentifyReport {
             .into_iter()
             .chain(named("the standard error", &id.std_error))
             .chain(named("the corrected standard error", &id.std_error_corrected))
-            .chain(
-                id.residual_names.iter().zip(&id.residual_rms).map(|(n, r)| (format!("the {n} residual rms"), *r)),
-            )
+            .chain(id.residual_names.iter().zip(&id.residual_rms).map(|(n, r)| (format!("the {n} residual rms"), *r)))
             .chain([("the cost".to_string(), id.cost)])
             .find(|(_, v)| !v.is_finite())
     }
