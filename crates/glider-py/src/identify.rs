@@ -1,6 +1,7 @@
 //! `identify`: the hydrodynamic coefficients from measured outputs by equation error or output
 //! error, one or several experiments: the keywords map onto the library's `IdentifyRequest`,
 //! the one `glider identify` runs, and the result is its report (`glider identify --json`).
+use crate::errors::keywords;
 use crate::flight::{Columns, columns_csv};
 use crate::vehicle::{ScheduleText, VehicleText, load_vehicle};
 use crate::{Done, Failure, bad, detached, one_line, value, within};
@@ -86,10 +87,14 @@ fn run<S: LeastSquares>(
     solver: &S,
     warnings: &mut Vec<String>,
 ) -> Done<lsq_ident::Identified> {
-    request.run(file, solver, &mut |w| warnings.push(w)).map_err(|e| match e {
-        // A file that cannot be read is an OSError, as for every other reader.
-        IdentError::Io { .. } => Failure::Io(one_line(&e)),
-        e => value(e),
+    // The library's messages name the CLI's flags; here they name the keywords.
+    request.run(file, solver, &mut |w| warnings.push(keywords(&w))).map_err(|e| {
+        match e {
+            // A file that cannot be read is an OSError, as for every other reader.
+            IdentError::Io { .. } => Failure::Io(one_line(&e)),
+            e => value(e),
+        }
+        .map_message(keywords)
     })
 }
 

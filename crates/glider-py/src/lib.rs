@@ -9,8 +9,9 @@
 //! messages on one line, as the CLI prints them: `OSError` when a file cannot be read,
 //! `NotIdentifiableError` (a `ValueError` carrying the names of the coefficients that cannot
 //! be separately identified as `coefficients`) for a rank-deficient fit or a singular
-//! information matrix, `ValueError` for everything else.
-use pyo3::exceptions::{PyOSError, PyValueError};
+//! information matrix, `FileFormatError` (a `ValueError` with `path`, `line`, `offset`) for a
+//! file or columns whose content is not the documented format, `ValueError` for everything
+//! else.
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyByteArray, PyDict, PyList, PyString};
 use serde_json::Value;
@@ -18,123 +19,14 @@ use std::error::Error;
 use std::path::Path;
 
 mod design;
+mod errors;
 mod flight;
 mod hull;
 mod identify;
 mod run;
 mod vehicle;
 
-pyo3::create_exception!(
-    _native,
-    NotIdentifiableError,
-    PyValueError,
-    "The data or the input cannot separate some coefficients (a rank-deficient fit, a singular \
-     information matrix); `coefficients` names them. A subclass of ValueError."
-);
-
-/// What a computation fails with before it is raised in Python.
-#[derive(Debug)]
-pub(crate) enum Failure {
-    /// A file could not be read (`OSError`).
-    Io(String),
-    /// Any other bad input or infeasible request (`ValueError`).
-    Value(String),
-    /// Coefficients that cannot be separately identified (`NotIdentifiableError`): the
-    /// message and their names.
-    NotIdentifiable(String, Vec<String>),
-}
-
-impl Failure {
-    /// The Python exception, with `coefficients` set on a `NotIdentifiableError`.
-    fn into_py_err(self, py: Python<'_>) -> PyErr {
-        match self {
-            Failure::NotIdentifiable(m, names) => {
-                let err = NotIdentifiableError::new_err(m);
-                match err.value(py).setattr("coefficients", names) {
-                    Ok(()) => err,
-                    Err(e) => e,
-                }
-            }
-            other => other.into(),
-        }
-    }
-}
-
-impl From<Failure> for PyErr {
-    fn from(f: Failure) -> Self {
-        match f {
-            Failure::Io(m) => PyOSError::new_err(m),
-            Failure::Value(m) => PyValueError::new_err(m),
-            Failure::NotIdentifiable(m, _) => NotIdentifiableError::new_err(m),
-        }
-    }
-}
-
-/// The coefficients that cannot be separately identified, if `e` (or a cause of it) says so.
-fn not_identifiable(e: &(dyn Error + 'static)) -> Option<Vec<String>> {
-    use glider_flight::FlightError;
-    use lsq_ident::{IdentError, LsqError};
-    use sensitivity::SensitivityError;
-    let mut cause = Some(e);
-    while let Some(c) = cause {
-        let involved = match (c.downcast_ref(), c.downcast_ref(), c.downcast_ref(), c.downcast_ref()) {
-            (Some(FlightError::NotIdentifiable { involved, .. }), ..)
-            | (_, Some(LsqError::RankDeficient { involved, .. }), ..)
-            | (_, _, Some(SensitivityError::Singular { involved, .. }), _)
-            | (_, _, _, Some(IdentError::Lsq(LsqError::RankDeficient { involved, .. })))
-            | (_, _, _, Some(IdentError::Sensitivity(SensitivityError::Singular { involved, .. }))) => Some(involved),
-            _ => None,
-        };
-        if let Some(names) = involved {
-            return Some(names.clone());
-        }
-        cause = c.source();
-    }
-    None
-}
-
-/// The result type of the native functions before they reach Python.
-pub(crate) type Done<T> = Result<T, Failure>;
-
-/// An error and its causes on one line, as the CLI prints them (a cause already contained in
-/// the text so far is not repeated).
-pub(crate) fn one_line(e: &dyn Error) -> String {
-    let mut parts: Vec<String> = Vec::new();
-    let mut cause: Option<&dyn Error> = Some(e);
-    while let Some(c) = cause {
-        let s = c.to_string().replace('\n', " ");
-        if !parts.iter().any(|p| p.contains(&s)) {
-            parts.push(s);
-        }
-        cause = c.source();
-    }
-    parts.join(": ")
-}
-
-/// A library error as a `ValueError`.
-pub(crate) fn value<E: Error + 'static>(e: E) -> Failure {
-    classify(one_line(&e), &e)
-}
-
-/// A `NotIdentifiable` failure when `e` names coefficients that cannot be identified, else a
-/// `Value` one, with the message `m`.
-fn classify(m: String, e: &(dyn Error + 'static)) -> Failure {
-    match not_identifiable(e) {
-        Some(names) => Failure::NotIdentifiable(m, names),
-        None => Failure::Value(m),
-    }
-}
-
-/// A library error after a context, as the CLI's `context` prints it: `context: error`.
-pub(crate) fn within<E: Error + 'static>(context: &str, e: E) -> Failure {
-    let m = one_line(&e);
-    classify(if m.contains(context) { m } else { format!("{context}: {m}") }, &e)
-}
-
-/// A message of the bindings themselves.
-pub(crate) fn bad(message: String) -> Failure {
-    Failure::Value(message)
-}
+pub(crate) use errors::{Done, Failure, bad, one_line, value, within};
 
 /// Reads the file at `path` through the library reader `read` (which validates it) and returns
 /// the value and the file's text. A file that cannot be read is an `OSError` with the
@@ -244,6 +136,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(identify::identify, m)?)?;
     m.add_function(wrap_pyfunction!(flight::flight_fit, m)?)?;
     m.add_function(wrap_pyfunction!(hull::hull, m)?)?;
-    m.add("NotIdentifiableError", m.py().get_type::<NotIdentifiableError>())?;
+    m.add("NotIdentifiableError", m.py().get_type::<errors::NotIdentifiableError>())?;
+    m.add("FileFormatError", m.py().get_type::<errors::FileFormatError>())?;
     Ok(())
 }

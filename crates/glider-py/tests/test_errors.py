@@ -234,3 +234,35 @@ def test_inseparable_coefficients_raise_not_identifiable_with_their_names():
     assert set(e.value.coefficients) >= {"mg", "vg"}, e.value.coefficients
     assert "cannot be separately identified" in str(e.value)
     assert "mg" in str(e.value) and "vg" in str(e.value)
+
+
+def test_a_file_that_is_not_its_format_raises_file_format_error_with_where(tmp_path):
+    # A data file without the column an output needs: line 1 (the header) of that file.
+    bad = tmp_path / "meas.csv"
+    bad.write_text("t,omega2,v1\n1,0,0.4\n")
+    with pytest.raises(gt.FileFormatError) as e:
+        gt.identify(None, PULSES, bad)
+    assert isinstance(e.value, ValueError)
+    assert (e.value.path, e.value.line, e.value.offset) == (str(bad), 1, None)
+    assert str(e.value).startswith(f"{bad}: line 1: missing column `v3`"), str(e.value)
+    # A cell that is not a number, in the third line.
+    bad.write_text("t,omega2,v1,v3\n1,0,0.4,0\n2,x,0.4,0\n")
+    with pytest.raises(gt.FileFormatError) as e:
+        gt.identify(None, PULSES, bad)
+    assert (e.value.path, e.value.line) == (str(bad), 3), str(e.value)
+    # A vehicle file that is not TOML: the parser's line.
+    toml = tmp_path / "v.toml"
+    toml.write_text("[vehicle]\nhull_mass = 40\n= oops\n")
+    with pytest.raises(gt.FileFormatError) as e:
+        gt.Vehicle.from_toml(toml)
+    assert (e.value.path, e.value.line) == (str(toml), 3), str(e.value)
+    # A schedule with a bad header.
+    sched = tmp_path / "s.csv"
+    sched.write_text("t,fore,aft\n0,0.1,0.1\n")
+    with pytest.raises(gt.FileFormatError) as e:
+        gt.Schedule.from_csv(sched)
+    assert (e.value.path, e.value.line) == (str(sched), 1), str(e.value)
+    # A value out of its range is not a format error: a plain ValueError.
+    with pytest.raises(ValueError) as e:
+        gt.steady(None, 5.0, speed=0.4)
+    assert not isinstance(e.value, gt.FileFormatError)

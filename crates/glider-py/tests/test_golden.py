@@ -203,9 +203,14 @@ def test_identify_warns_of_a_start_held_at_the_guess():
         py = gt.identify(GUESS, GOLDEN / "real-design" / "opt.csv", real_log(), initial_state="known",
                          initial_fills=(0.760028, 0.310761), initial_depth=0, **REAL)
     stderr = (GOLDEN / "real-identify-known-glide" / "stderr").read_text().splitlines()
-    # The CLI's message names the file; the columns are `data`.
-    assert [str(w.message) for w in caught] == [line.removeprefix("warning: ").replace("log.csv", "data")
-                                                for line in stderr]
+    # The CLI's message names the file and the flags; here the columns are `data` and the flags
+    # are keywords.
+    def as_python(line: str) -> str:
+        line = line.removeprefix("warning: ").replace("log.csv", "data")
+        return re.sub(r"--([a-z][a-z0-9-]*)", lambda m: m.group(1).replace("-", "_"), line)
+
+    assert [str(w.message) for w in caught] == [as_python(line) for line in stderr]
+    assert "glide_angle_deg -30 speed 0.4" in str(caught[0].message)
     text = (GOLDEN / "real-identify-known-glide" / "stdout").read_text().splitlines()
     for name, est, se, corrected in zip(py["parameters"], py["estimate"], py["std_error"], py["std_error_corrected"]):
         assert f"  {name:<10} {est:>14.6f} " in "\n".join(text)

@@ -9,6 +9,11 @@ from numpy.typing import NDArray
 class NotIdentifiableError(ValueError):
     coefficients: list[str]
 
+class FileFormatError(ValueError):
+    path: str
+    line: int | None
+    offset: int | None
+
 def vehicle_from_path(path: str) -> tuple[str, str]:
     """Reads and validates a vehicle file: (text, source)."""
 def vehicle_report() -> tuple[str, str]:
