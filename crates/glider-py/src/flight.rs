@@ -5,38 +5,6 @@ use glider_flight::{FitConfig, FlightLog, FlightParam, FlightParams, FlightRepor
 use lsq_solver::NalgebraSvd;
 use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
-use std::fmt::Write as _;
-
-/// Data as Python passes them as lists (`identify`; `flight_fit` takes numpy arrays): named
-/// columns of equal length.
-pub(crate) type Columns = Vec<(String, Vec<f64>)>;
-
-/// Columns as CSV text, every value written exactly (it reads back bit for bit); a NaN in a
-/// column of `empty_nan` is an empty cell (no value), elsewhere it stays NaN (the reader counts
-/// it and leaves the sample out, as it does with a file's NaN or empty cell). Line k of the text is data row k - 2 (the header is line 1).
-pub(crate) fn columns_csv(what: &str, columns: &Columns, empty_nan: &[&str]) -> Done<String> {
-    let Some((first, head)) = columns.first() else { return Err(bad(format!("{what}: no columns"))) };
-    if let Some((name, c)) = columns.iter().find(|(_, c)| c.len() != head.len()) {
-        return Err(bad(format!("{what}: column `{name}` has {} values, `{first}` has {}", c.len(), head.len())));
-    }
-    if let Some((name, _)) = columns.iter().find(|(n, _)| n.contains([',', '\n', '\r'])) {
-        return Err(bad(format!("{what}: column name `{name}` contains a comma or a line break")));
-    }
-    let mut s = columns.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>().join(",");
-    s.push('\n');
-    for i in 0..head.len() {
-        for (k, (name, c)) in columns.iter().enumerate() {
-            if k > 0 {
-                s.push(',');
-            }
-            if !(c[i].is_nan() && empty_nan.contains(&name.as_str())) {
-                let _ = write!(s, "{:?}", c[i]);
-            }
-        }
-        s.push('\n');
-    }
-    Ok(s)
-}
 
 /// `name = value` pairs applied to `p` (see `glider flight-fit --help`): `set` may not name a
 /// fitted constant.

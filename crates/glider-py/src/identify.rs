@@ -2,7 +2,6 @@
 //! error, one or several experiments: the keywords map onto the library's `IdentifyRequest`,
 //! the one `glider identify` runs, and the result is its report (`glider identify --json`).
 use crate::errors::keywords;
-use crate::flight::{Columns, columns_csv};
 use crate::vehicle::{ScheduleText, VehicleText, load_vehicle};
 use crate::{Done, Failure, bad, detached, one_line, value, within};
 use glider_model::Parameter;
@@ -10,6 +9,7 @@ use lsq_ident::{
     EquationError, ExperimentInput, FaerSvd, IdentError, IdentifyRequest, InitialRequest, InitialState, LagWindow,
     LeastSquares, MethodChoice, NalgebraSvd, OutputSet, SavitzkyGolay, Source, StartFrom, ThetaSource,
 };
+use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
 
 /// What `identify` takes besides the vehicle and the experiments (see `glider identify
@@ -39,8 +39,9 @@ pub(crate) struct Options {
     solver: String,
 }
 
-/// One experiment as Python passes it: the schedule, and the data as a path or as columns.
-type Experiment = (ScheduleText, Option<String>, Option<Columns>);
+/// One experiment as Python passes it: the schedule, and the data as a path or as columns
+/// (float64 numpy arrays).
+type Experiment<'py> = (ScheduleText, Option<String>, Option<Vec<(String, PyReadonlyArray1<'py, f64>)>>);
 
 /// Identifies the coefficients from the experiments; returns the report, the warnings (as the
 /// CLI prints them on stderr) and the vehicle file with the estimates (TOML text, as
@@ -49,22 +50,33 @@ type Experiment = (ScheduleText, Option<String>, Option<Columns>);
 pub(crate) fn identify(
     py: Python<'_>,
     vehicle: VehicleText,
-    experiments: Vec<Experiment>,
+    experiments: Vec<Experiment<'_>>,
     options: Options,
 ) -> PyResult<Py<PyAny>> {
+    // The arrays are copied while the interpreter is attached (no Python thread can change
+    // them meanwhile); the fit runs detached.
+    let several = experiments.len() > 1;
+    let mut inputs = Vec::new();
+    for (k, (schedule, path, columns)) in experiments.iter().enumerate() {
+        let name = if several { format!("data[{}]", k + 1) } else { "data".to_string() };
+        let data = match (path, columns) {
+            (Some(p), None) => Source::Path(p.into()),
+            (None, Some(c)) => {
+                let mut copied = Vec::with_capacity(c.len());
+                for (n, a) in c {
+                    copied.push((
+                        n.clone(),
+                        a.as_slice().map_err(|e| crate::bad(format!("{name}: column `{n}`: {e}")))?.to_vec(),
+                    ));
+                }
+                Source::Columns { columns: copied, name }
+            }
+            _ => return Err(bad(format!("{name}: give the data as a path or as columns")).into()),
+        };
+        let schedule = Source::Text { text: schedule.0.clone(), name: schedule.1.clone() };
+        inputs.push(ExperimentInput { schedule, data });
+    }
     detached(py, move || {
-        let several = experiments.len() > 1;
-        let mut inputs = Vec::new();
-        for (k, (schedule, path, columns)) in experiments.iter().enumerate() {
-            let name = if several { format!("data[{}]", k + 1) } else { "data".to_string() };
-            let data = match (path, columns) {
-                (Some(p), None) => Source::Path(p.into()),
-                (None, Some(c)) => Source::Text { text: columns_csv(&name, c, &[])?, name },
-                _ => return Err(bad(format!("{name}: give the data as a path or as columns"))),
-            };
-            let schedule = Source::Text { text: schedule.0.clone(), name: schedule.1.clone() };
-            inputs.push(ExperimentInput { schedule, data });
-        }
         let request = request(&options, inputs)?;
         let file = load_vehicle(&vehicle)?;
         let mut warnings = Vec::new();

@@ -8,6 +8,7 @@
 //! non-increasing or negative time, sample after the end of the experiment) is an error naming
 //! the file and the one-based line (the header is line 1).
 use crate::IdentError;
+use crate::table::{Table, line_error};
 use std::path::Path;
 
 /// The required columns.
@@ -79,53 +80,41 @@ impl Measurements {
 
     /// Parses CSV text; `source` names the file in errors.
     pub fn from_csv_str(text: &str, source: &str) -> Result<Self, IdentError> {
+        Self::from_table(Table::csv(text, source)?, source)
+    }
+
+    /// The same measurements from named columns of numbers (as the CSV's header and columns
+    /// would give them): row k stands for line k + 2 in messages; `source` names the columns.
+    pub fn from_columns(columns: &[(&str, &[f64])], source: &str) -> Result<Self, IdentError> {
+        Self::from_table(Table::columns(columns, source)?, source)
+    }
+
+    fn from_table(mut table: Table<'_>, source: &str) -> Result<Self, IdentError> {
         let file = source.to_string();
-        let mut rdr = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(text.as_bytes());
-        let header = rdr.headers().map_err(|e| line_error(&file, 1, &e.to_string()))?.clone();
-        let col = |name: &str| header.iter().position(|h| h == name);
         let mut idx = [0usize; 4];
         for (i, name) in REQUIRED.into_iter().enumerate() {
-            idx[i] = col(name).ok_or(IdentError::MissingColumn { file: file.clone(), column: name })?;
+            idx[i] = table.col(name).ok_or(IdentError::MissingColumn { file: file.clone(), column: name })?;
         }
-        let theta_col = col("theta");
-        let fill_cols = col("fore_fill").zip(col("aft_fill"));
+        let theta_col = table.col("theta");
+        let fill_cols = table.col("fore_fill").zip(table.col("aft_fill"));
         let mut m =
             Self { source: file.clone(), t: vec![], y: vec![], theta: None, fills: None, lines: vec![], initial: None };
         let mut theta = Vec::new();
         let mut fills = Vec::new();
         let mut prev_t: Option<f64> = None;
-        // Lines counted from the byte offsets (line feeds before the record), so that files
-        // with CRLF endings are numbered as an editor shows them.
-        let mut lines = LineCounter::new(text.as_bytes());
-        for rec in rdr.records() {
-            let rec = rec.map_err(|e| {
-                let line = e.position().map_or(0, |p| lines.at(p.byte() as usize));
-                line_error(&file, line, &csv_message(&e))
-            })?;
-            let line = rec.position().map_or(0, |p| lines.at(p.byte() as usize));
-            let num = |c: usize, name: &str| -> Result<f64, IdentError> {
-                let cell = rec.get(c).unwrap_or("");
-                let v: f64 = cell
-                    .parse()
-                    .map_err(|_| line_error(&file, line, &format!("column `{name}` = `{cell}` is not a number")))?;
-                if v.is_finite() {
-                    Ok(v)
-                } else {
-                    Err(line_error(&file, line, &format!("column `{name}` = {cell} is not finite")))
-                }
-            };
-            let t = num(idx[0], "t")?;
-            let y = [num(idx[1], "omega2")?, num(idx[2], "v1")?, num(idx[3], "v3")?];
-            let th = theta_col.map(|c| num(c, "theta")).transpose()?;
+        table.rows(|line, num| {
+            let t = num(idx[0])?;
+            let y = [num(idx[1])?, num(idx[2])?, num(idx[3])?];
+            let th = theta_col.map(num).transpose()?;
             check_row(&file, line, t, &y, prev_t.unwrap_or(0.0), prev_t.is_none())?;
             prev_t = Some(t);
             let row_fills = match fill_cols {
-                Some((f, a)) => Some((num(f, "fore_fill")?, num(a, "aft_fill")?)),
+                Some((f, a)) => Some((num(f)?, num(a)?)),
                 None => None,
             };
             if t == 0.0 {
                 m.initial = Some(InitialRow { line, y, theta: th, fills: row_fills });
-                continue;
+                return Ok(());
             }
             if let Some(f) = row_fills {
                 fills.push(f);
@@ -136,7 +125,8 @@ impl Measurements {
             if let Some(th) = th {
                 theta.push(th);
             }
-        }
+            Ok(())
+        })?;
         if m.t.is_empty() {
             return Err(IdentError::NoSamples { file });
         }
@@ -232,46 +222,6 @@ fn check_row(file: &str, line: usize, t: f64, y: &[f64; 3], prev: f64, first: bo
         return Err(line_error(file, line, &format!("t = {t} s does not increase (previous row: {prev} s)")));
     }
     Ok(())
-}
-
-/// One-based line numbers of byte offsets, counted forward (offsets only increase).
-pub(crate) struct LineCounter<'a> {
-    text: &'a [u8],
-    offset: usize,
-    line: usize,
-}
-
-impl<'a> LineCounter<'a> {
-    /// A counter at the start of `text` (line 1).
-    pub(crate) fn new(text: &'a [u8]) -> Self {
-        Self { text, offset: 0, line: 1 }
-    }
-
-    pub(crate) fn at(&mut self, byte: usize) -> usize {
-        // A record of a CRLF file can start at the line feed of the line before it.
-        let mut byte = byte.min(self.text.len());
-        while byte < self.text.len() && matches!(self.text[byte], b'\r' | b'\n') {
-            byte += 1;
-        }
-        if byte > self.offset {
-            self.line += self.text[self.offset..byte].iter().filter(|&&b| b == b'\n').count();
-            self.offset = byte;
-        }
-        self.line
-    }
-}
-
-pub(crate) fn line_error(file: &str, line: usize, message: &str) -> IdentError {
-    IdentError::Line { file: file.to_string(), line, message: message.to_string() }
-}
-
-pub(crate) fn csv_message(e: &csv::Error) -> String {
-    match e.kind() {
-        csv::ErrorKind::UnequalLengths { expected_len, len, .. } => {
-            format!("{len} fields, expected {expected_len} (as many as the header)")
-        }
-        _ => e.to_string().lines().next().unwrap_or("").to_string(),
-    }
 }
 
 #[cfg(test)]

@@ -39,6 +39,7 @@ mod report;
 mod request;
 mod start;
 mod std_errors;
+mod table;
 
 pub use data::{InitialRow, Measurements};
 pub use differentiate::SavitzkyGolay;

@@ -5,7 +5,7 @@
 //! allowed), one row per sample, times increasing. A row at t = 0 is not a sample; the state
 //! columns it has (`theta`, `omega2`, `v1`, `v3`, `depth`, `fore_fill`, `aft_fill`) are kept as
 //! [`InitialValues`]. Every problem is an error naming the file, the line and the column.
-use crate::data::{LineCounter, csv_message, line_error};
+use crate::table::{Table, line_error};
 use crate::{IdentError, Measurements};
 use glider_model::{Output, OutputSet};
 use nalgebra::SVector;
@@ -118,10 +118,17 @@ impl ObservedData {
 
     /// Parses CSV text; `source` names the file in errors.
     pub fn from_csv_str(text: &str, source: &str, outputs: &OutputSet) -> Result<Self, IdentError> {
+        Self::from_table(Table::csv(text, source)?, source, outputs)
+    }
+
+    /// The same data from named columns of numbers (as the CSV's header and columns would
+    /// give them): row k stands for line k + 2 in messages; `source` names the columns.
+    pub fn from_columns(columns: &[(&str, &[f64])], source: &str, outputs: &OutputSet) -> Result<Self, IdentError> {
+        Self::from_table(Table::columns(columns, source)?, source, outputs)
+    }
+
+    fn from_table(mut table: Table<'_>, source: &str, outputs: &OutputSet) -> Result<Self, IdentError> {
         let file = source.to_string();
-        let mut rdr = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(text.as_bytes());
-        let header = rdr.headers().map_err(|e| line_error(&file, 1, &e.to_string()))?.clone();
-        let col = |name: &str| header.iter().position(|h| h == name);
         let missing = |name: &str| {
             line_error(
                 &file,
@@ -129,14 +136,15 @@ impl ObservedData {
                 &format!("missing column `{name}` (the header must contain t and one column per output: t,{outputs})"),
             )
         };
-        let t_col = col("t").ok_or_else(|| missing("t"))?;
+        let t_col = table.col("t").ok_or_else(|| missing("t"))?;
         let out_cols: Vec<usize> = outputs
             .outputs()
             .iter()
-            .map(|o| col(o.name()).ok_or_else(|| missing(o.name())))
+            .map(|o| table.col(o.name()).ok_or_else(|| missing(o.name())))
             .collect::<Result<_, _>>()?;
-        let state_cols = [Output::Theta, Output::Omega2, Output::V1, Output::V3, Output::Depth].map(|o| col(o.name()));
-        let fill_cols = col("fore_fill").zip(col("aft_fill"));
+        let state_cols =
+            [Output::Theta, Output::Omega2, Output::V1, Output::V3, Output::Depth].map(|o| table.col(o.name()));
+        let fill_cols = table.col("fore_fill").zip(table.col("aft_fill"));
         let mut m = Self {
             source: file.clone(),
             outputs: outputs.clone(),
@@ -147,24 +155,7 @@ impl ObservedData {
             initial: None,
         };
         let mut fills = Vec::new();
-        let mut lines = LineCounter::new(text.as_bytes());
-        for rec in rdr.records() {
-            let rec = rec.map_err(|e| {
-                let line = e.position().map_or(0, |p| lines.at(p.byte() as usize));
-                line_error(&file, line, &csv_message(&e))
-            })?;
-            let line = rec.position().map_or(0, |p| lines.at(p.byte() as usize));
-            let num = |c: usize| -> Result<f64, IdentError> {
-                let (cell, name) = (rec.get(c).unwrap_or(""), &header[c]);
-                let v: f64 = cell
-                    .parse()
-                    .map_err(|_| line_error(&file, line, &format!("column `{name}` = `{cell}` is not a number")))?;
-                if v.is_finite() {
-                    Ok(v)
-                } else {
-                    Err(line_error(&file, line, &format!("column `{name}` = {cell} is not finite")))
-                }
-            };
+        table.rows(|line, num| {
             let t = num(t_col)?;
             if t < 0.0 {
                 return Err(line_error(
@@ -191,7 +182,7 @@ impl ObservedData {
                     depth: depth?,
                     fills: row_fills,
                 });
-                continue;
+                return Ok(());
             }
             m.y.push(out_cols.iter().map(|&c| num(c)).collect::<Result<_, _>>()?);
             m.t.push(t);
@@ -199,7 +190,8 @@ impl ObservedData {
             if let Some(f) = row_fills {
                 fills.push(f);
             }
-        }
+            Ok(())
+        })?;
         if m.t.is_empty() {
             return Err(IdentError::NoSamples { file });
         }

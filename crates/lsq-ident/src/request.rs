@@ -27,6 +27,13 @@ pub enum Source {
         /// Its name in messages.
         name: String,
     },
+    /// Named columns of numbers (data only; row k stands for line k + 2 in messages).
+    Columns {
+        /// The columns: name and values, all of one length.
+        columns: Vec<(String, Vec<f64>)>,
+        /// Their name in messages.
+        name: String,
+    },
 }
 
 impl Source {
@@ -34,14 +41,22 @@ impl Source {
     pub fn name(&self) -> String {
         match self {
             Self::Path(p) => p.display().to_string(),
-            Self::Text { name, .. } => name.clone(),
+            Self::Text { name, .. } | Self::Columns { name, .. } => name.clone(),
         }
+    }
+
+    /// The columns as names and slices.
+    fn slices(columns: &[(String, Vec<f64>)]) -> Vec<(&str, &[f64])> {
+        columns.iter().map(|(n, c)| (n.as_str(), c.as_slice())).collect()
     }
 
     fn schedule(&self, capacity: f64) -> Result<Schedule, IdentError> {
         Ok(match self {
             Self::Path(p) => Schedule::from_csv_path(p, capacity)?,
             Self::Text { text, name } => Schedule::from_csv_str(text, capacity, name)?,
+            Self::Columns { name, .. } => {
+                return Err(IdentError::Request(format!("{name}: a schedule is read from a file or CSV text")));
+            }
         })
     }
 
@@ -49,6 +64,7 @@ impl Source {
         match self {
             Self::Path(p) => ObservedData::from_csv_path(p, outputs),
             Self::Text { text, name } => ObservedData::from_csv_str(text, name, outputs),
+            Self::Columns { columns, name } => ObservedData::from_columns(&Self::slices(columns), name, outputs),
         }
     }
 
@@ -56,6 +72,7 @@ impl Source {
         match self {
             Self::Path(p) => Measurements::from_csv_path(p),
             Self::Text { text, name } => Measurements::from_csv_str(text, name),
+            Self::Columns { columns, name } => Measurements::from_columns(&Self::slices(columns), name),
         }
     }
 }

@@ -8,7 +8,7 @@ import warnings
 from typing import Any, Iterable, Mapping
 
 from . import _native
-from ._convert import arrays, columns, is_path, write_atomic
+from ._convert import arrays, is_path, write_atomic
 from ._model import Schedule, Vehicle
 
 #: The outputs observed by `fisher` (and fitted by `identify`) in this version.
@@ -199,7 +199,7 @@ def identify(
     experiments = []
     for k, (s, d) in enumerate(zip(schedules, datas)):
         what = f"data[{k + 1}]" if several else "data"
-        path, cols = (os.fspath(d), None) if is_path(d) else (None, columns(d, what))
+        path, cols = (os.fspath(d), None) if is_path(d) else (None, arrays(d, what))
         experiments.append((_schedule(s)._arg, path, cols))
     fills = None
     if initial_fills is not None:

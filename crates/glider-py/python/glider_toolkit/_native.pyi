@@ -47,7 +47,7 @@ def design_config_from_path(path: str) -> tuple[str, str]:
     """Reads and validates a design.toml: (text, source)."""
 def identify(
     vehicle: tuple[str, str],
-    experiments: list[tuple[tuple[str, str], str | None, list[tuple[str, list[float]]] | None]],
+    experiments: list[tuple[tuple[str, str], str | None, list[tuple[str, NDArray[np.float64]]] | None]],
     options: dict[str, Any],
 ) -> dict[str, Any]:
     """`glider identify --json` (`report`), its warnings and the fitted vehicle file (`fitted`)."""
