@@ -1,7 +1,7 @@
 //! `design`: the optimal input by dynamic programming and gradient refinement, and the
 //! conventional baseline (`glider design`), with the configuration file's keys overridable.
 use crate::run::{initial_state_of, sensors};
-use crate::vehicle::{VehicleText, load_vehicle};
+use crate::vehicle::VehicleData;
 use crate::{Done, bad, detached, read_file, to_json, value, within};
 use dp_optimizer::{DesignConfig, DesignReport, Observation, design_observed};
 use glider_model::Parameter;
@@ -46,7 +46,7 @@ fn config(text: Option<(String, String)>, overrides: &str) -> Done<DesignConfig>
 #[pyo3(signature = (vehicle, config_file, overrides, outputs, noise, initial_state, initial_depth, estimate))]
 pub(crate) fn design(
     py: Python<'_>,
-    vehicle: VehicleText,
+    vehicle: VehicleData,
     config_file: Option<(String, String)>,
     overrides: String,
     outputs: String,
@@ -56,7 +56,7 @@ pub(crate) fn design(
     estimate: Vec<String>,
 ) -> PyResult<Py<PyAny>> {
     detached(py, move || {
-        let file = load_vehicle(&vehicle)?;
+        let file = vehicle.file;
         let cfg = config(config_file, &overrides)?;
         let set: OutputSet = outputs.parse().map_err(|e| within(&format!("outputs {outputs}"), e))?;
         let sensors = if set.is_report() && noise.is_none() { None } else { Some(sensors(&outputs, noise)?) };

@@ -2,7 +2,7 @@
 //! error, one or several experiments: the keywords map onto the library's `IdentifyRequest`,
 //! the one `glider identify` runs, and the result is its report (`glider identify --json`).
 use crate::errors::keywords;
-use crate::vehicle::{ScheduleText, VehicleText, load_vehicle};
+use crate::vehicle::{ScheduleText, VehicleData};
 use crate::{Done, Failure, bad, detached, one_line, value, within};
 use glider_model::Parameter;
 use lsq_ident::{
@@ -49,7 +49,7 @@ type Experiment<'py> = (ScheduleText, Option<String>, Option<Vec<(String, PyRead
 #[pyfunction]
 pub(crate) fn identify(
     py: Python<'_>,
-    vehicle: VehicleText,
+    vehicle: VehicleData,
     experiments: Vec<Experiment<'_>>,
     options: Options,
 ) -> PyResult<Py<PyAny>> {
@@ -78,7 +78,7 @@ pub(crate) fn identify(
     }
     detached(py, move || {
         let request = request(&options, inputs)?;
-        let file = load_vehicle(&vehicle)?;
+        let file = vehicle.file;
         let mut warnings = Vec::new();
         let fit = match options.solver.as_str() {
             "faer" => run(&request, &file, &FaerSvd::new(), &mut warnings),

@@ -1,6 +1,7 @@
 //! The native half of the Python package `glider_toolkit`: one function per command of the
-//! `glider` tool, taking the vehicle and the schedule as their file text (and the name that
-//! messages give them) and returning the command's JSON report as Python objects: dicts, with
+//! `glider` tool, taking the vehicle as a [`vehicle::VehicleData`] (the validated vehicle
+//! file, parsed once when the Python `Vehicle` is made), the schedule as its CSV text (and the
+//! name that messages give it), data as float64 numpy arrays, and returning the command's JSON report as Python objects: dicts, with
 //! numpy arrays for the lists of numbers. The Python half (`python/glider_toolkit`) turns
 //! arguments into these calls.
 //!
@@ -123,7 +124,7 @@ fn numeric(a: &[Value]) -> Option<(Vec<u8>, &'static str, Vec<usize>)> {
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(vehicle::vehicle_from_path, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle::vehicle_report, m)?)?;
-    m.add_function(wrap_pyfunction!(vehicle::vehicle_sections, m)?)?;
+    m.add_class::<vehicle::VehicleData>()?;
     m.add_function(wrap_pyfunction!(vehicle::vehicle_set, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle::vehicle_canonical, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle::schedule_from_path, m)?)?;

@@ -1,6 +1,6 @@
 //! `steady`, `simulate` and `fisher`: the steady glide, a run under a schedule and the Fisher
 //! information of a schedule, from the exact steady glide as the CLI starts them.
-use crate::vehicle::{ScheduleText, VehicleText, load_schedule, load_vehicle};
+use crate::vehicle::{ScheduleText, VehicleData, load_schedule};
 use crate::{Done, bad, detached, to_json, to_py, value, within};
 use ballast_actuator::FillTrajectory;
 use glider_model::integrate::{Dop853, Dopri5, Integrator, Rk4};
@@ -18,12 +18,12 @@ use sensitivity::{Experiment, ExperimentSpec, FisherReport, InitialCondition, In
 #[pyo3(signature = (vehicle, glide_angle_deg, speed=None, excess_mass=None))]
 pub(crate) fn steady(
     py: Python<'_>,
-    vehicle: VehicleText,
+    vehicle: VehicleData,
     glide_angle_deg: f64,
     speed: Option<f64>,
     excess_mass: Option<f64>,
 ) -> PyResult<Py<PyAny>> {
-    let file = load_vehicle(&vehicle)?;
+    let file = vehicle.file;
     let spec = match (speed, excess_mass) {
         (Some(v), None) => GlideSpec::Speed(v),
         (None, Some(m)) => GlideSpec::ExcessMass(m),
@@ -58,7 +58,7 @@ fn positive_duration(duration: f64) -> Done<()> {
 #[pyo3(signature = (vehicle, schedule, duration, dt, model, integrator, step, rtol, atol, glide_angle_deg, speed, rp2, heading_deg))]
 pub(crate) fn simulate(
     py: Python<'_>,
-    vehicle: VehicleText,
+    vehicle: VehicleData,
     schedule: Option<ScheduleText>,
     duration: f64,
     dt: f64,
@@ -75,7 +75,7 @@ pub(crate) fn simulate(
     let model = model.to_string();
     let integrator = integrator.to_string();
     detached(py, move || {
-        let file = load_vehicle(&vehicle)?;
+        let file = vehicle.file;
         let engines = file.require_engines().map_err(value)?;
         let (glide, fills0) = initial_glide(&file, glide_angle_deg, speed)?;
         let fills = match &schedule {
@@ -193,14 +193,14 @@ pub(crate) struct FisherOptions {
 #[pyfunction]
 pub(crate) fn fisher(
     py: Python<'_>,
-    vehicle: VehicleText,
+    vehicle: VehicleData,
     schedule: ScheduleText,
     duration: f64,
     options: FisherOptions,
 ) -> PyResult<Py<PyAny>> {
     let o = options;
     detached(py, move || {
-        let file = load_vehicle(&vehicle)?;
+        let file = vehicle.file;
         let engines = file.require_engines().map_err(value)?;
         let (glide, fills0) = initial_glide(&file, o.glide_angle_deg, o.speed)?;
         let sched = load_schedule(&schedule, engines.capacity)?;

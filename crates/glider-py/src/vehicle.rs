@@ -6,30 +6,40 @@ use glider_model::VehicleFile;
 use pyo3::prelude::*;
 use std::cell::RefCell;
 
-/// A vehicle as Python holds it: (TOML text, source name).
-pub(crate) type VehicleText = (String, String);
+/// A vehicle as Python holds it: the validated vehicle file, parsed once when the Python
+/// `Vehicle` is made (or changed), passed to every call without being read again.
+#[pyclass(frozen, from_py_object, module = "glider_toolkit._native")]
+#[derive(Debug, Clone)]
+pub(crate) struct VehicleData {
+    /// The vehicle file.
+    pub(crate) file: VehicleFile,
+}
+
+#[pymethods]
+impl VehicleData {
+    /// Parses and validates TOML text; `source` names it in messages.
+    #[new]
+    fn new(text: &str, source: &str) -> PyResult<Self> {
+        Ok(Self { file: VehicleFile::from_toml_str(text, source).map_err(value)? })
+    }
+
+    /// The sections (`vehicle`, `hydrodynamics`, `ballast`, `six_dof`) as dicts.
+    fn sections(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        Ok(to_py(py, &to_json(&self.file)?)?.unbind())
+    }
+}
 /// A schedule as Python holds it: (CSV text, source name).
 pub(crate) type ScheduleText = (String, String);
 
 thread_local! {
-    // The last vehicle and schedule each thread parsed: a loop over calls with the same
-    // objects (a benchmark, a sweep of durations) parses each once.
-    static LAST_VEHICLE: RefCell<Option<(VehicleText, VehicleFile)>> = const { RefCell::new(None) };
+    // The last schedule each thread parsed: a loop over calls with the same schedule (a
+    // benchmark, a sweep of durations) parses it once.
     static LAST_SCHEDULE: RefCell<Option<(ScheduleText, u64, Schedule)>> = const { RefCell::new(None) };
 }
 
-/// Parses and validates a vehicle.
-pub(crate) fn load_vehicle(v: &VehicleText) -> Done<VehicleFile> {
-    LAST_VEHICLE.with(|last| {
-        if let Some((key, file)) = &*last.borrow()
-            && key == v
-        {
-            return Ok(file.clone());
-        }
-        let file = VehicleFile::from_toml_str(&v.0, &v.1).map_err(value)?;
-        *last.borrow_mut() = Some((v.clone(), file.clone()));
-        Ok(file)
-    })
+/// Parses and validates a vehicle's TOML text.
+fn parse(text: &str, source: &str) -> Done<VehicleFile> {
+    VehicleFile::from_toml_str(text, source).map_err(value)
 }
 
 /// Parses a schedule and checks its commands against the engine capacity (kg).
@@ -49,36 +59,29 @@ pub(crate) fn load_schedule(s: &ScheduleText, capacity: f64) -> Done<Schedule> {
 
 /// Reads and validates a vehicle file: its text and its name.
 #[pyfunction]
-pub(crate) fn vehicle_from_path(path: &str) -> PyResult<VehicleText> {
+pub(crate) fn vehicle_from_path(path: &str) -> PyResult<(String, String)> {
     let (_, text) = read_file(path, VehicleFile::from_path)?;
     Ok((text, path.to_string()))
 }
 
 /// The report's glider: its canonical text and its name.
 #[pyfunction]
-pub(crate) fn vehicle_report() -> VehicleText {
+pub(crate) fn vehicle_report() -> (String, String) {
     let f = VehicleFile::report();
     (f.to_toml_string(), f.source)
-}
-
-/// The sections of a vehicle (`vehicle`, `hydrodynamics`, `ballast`, `six_dof`) as dicts.
-#[pyfunction]
-pub(crate) fn vehicle_sections(py: Python<'_>, text: &str, source: &str) -> PyResult<Py<PyAny>> {
-    let sections = to_json(&load_vehicle(&(text.into(), source.into()))?)?;
-    Ok(to_py(py, &sections)?.unbind())
 }
 
 /// The canonical TOML text of a vehicle (every key, in the documented order).
 #[pyfunction]
 pub(crate) fn vehicle_canonical(text: &str, source: &str) -> PyResult<String> {
-    Ok(load_vehicle(&(text.into(), source.into()))?.to_toml_string())
+    Ok(parse(text, source)?.to_toml_string())
 }
 
 /// The vehicle with the parameter `name` (a key of any section) set to `value`, validated as a
 /// file would be; returns the new canonical text.
 #[pyfunction]
 pub(crate) fn vehicle_set(text: &str, source: &str, name: &str, value: f64) -> PyResult<String> {
-    let file = load_vehicle(&(text.into(), source.into()))?;
+    let file = parse(text, source)?;
     let mut table = toml::Table::try_from(&file).map_err(crate::value)?;
     let section = ["vehicle", "hydrodynamics", "ballast", "six_dof"]
         .into_iter()
@@ -91,7 +94,7 @@ pub(crate) fn vehicle_set(text: &str, source: &str, name: &str, value: f64) -> P
     };
     section.insert(name.to_string(), toml::Value::Float(value));
     let new = toml::to_string(&table).map_err(crate::value)?;
-    Ok(load_vehicle(&(new, source.into()))?.to_toml_string())
+    Ok(parse(&new, source)?.to_toml_string())
 }
 
 /// Reads a schedule file (commands checked against the capacity when the schedule is used

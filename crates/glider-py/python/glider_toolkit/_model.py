@@ -20,14 +20,17 @@ class Vehicle:
     bad file gets. Vehicles pickle (for Dask) as their TOML text.
     """
 
-    __slots__ = ("_text", "_source", "_sections")
+    __slots__ = ("_text", "_source", "_sections", "_data")
 
     def __init__(self, text: str, source: str = "<vehicle>") -> None:
         """A vehicle from TOML text; `source` names it in messages."""
         self._set_state(text, source)
 
     def _set_state(self, text: str, source: str) -> None:
-        sections = _native.vehicle_sections(text, source)
+        # Parsed and validated once; every call takes the parsed vehicle.
+        data = _native.VehicleData(text, source)
+        sections = data.sections()
+        object.__setattr__(self, "_data", data)
         object.__setattr__(self, "_text", text)
         object.__setattr__(self, "_source", source)
         object.__setattr__(self, "_sections", sections)
@@ -101,8 +104,8 @@ class Vehicle:
         return (Vehicle, (self._text, self._source))
 
     @property
-    def _arg(self) -> tuple[str, str]:
-        return (self._text, self._source)
+    def _arg(self) -> "_native.VehicleData":
+        return self._data
 
 
 class Schedule:

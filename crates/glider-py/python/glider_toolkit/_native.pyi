@@ -9,6 +9,11 @@ from numpy.typing import NDArray
 class NotIdentifiableError(ValueError):
     coefficients: list[str]
 
+class VehicleData:
+    """A validated vehicle file, parsed once."""
+    def __init__(self, text: str, source: str) -> None: ...
+    def sections(self) -> dict[str, Any]: ...
+
 class FileFormatError(ValueError):
     path: str
     line: int | None
@@ -18,8 +23,6 @@ def vehicle_from_path(path: str) -> tuple[str, str]:
     """Reads and validates a vehicle file: (text, source)."""
 def vehicle_report() -> tuple[str, str]:
     """The report's glider: (canonical text, source)."""
-def vehicle_sections(text: str, source: str) -> dict[str, Any]:
-    """The validated sections of a vehicle as JSON."""
 def vehicle_set(text: str, source: str, name: str, value: float) -> str:
     """The vehicle with one parameter set, validated: its canonical text."""
 def vehicle_canonical(text: str, source: str) -> str:
@@ -28,25 +31,25 @@ def schedule_from_path(path: str) -> tuple[str, str]:
     """Reads a schedule CSV: (text, source)."""
 def schedule_rows(text: str, source: str, capacity: float | None = None) -> dict[str, Any]:
     """The validated stages of a schedule as JSON columns."""
-def steady(vehicle: tuple[str, str], glide_angle_deg: float, speed: float | None = None, excess_mass: float | None = None) -> dict[str, Any]:
+def steady(vehicle: VehicleData, glide_angle_deg: float, speed: float | None = None, excess_mass: float | None = None) -> dict[str, Any]:
     """`glider steady --json`."""
 def simulate(
-    vehicle: tuple[str, str], schedule: tuple[str, str] | None, duration: float, dt: float, model: str,
+    vehicle: VehicleData, schedule: tuple[str, str] | None, duration: float, dt: float, model: str,
     integrator: str, step: float | None, rtol: float, atol: float, glide_angle_deg: float, speed: float,
     rp2: float, heading_deg: float,
 ) -> list[tuple[str, Any]]:
     """The trajectory as (column, array) pairs in the order of the CSV header."""
-def fisher(vehicle: tuple[str, str], schedule: tuple[str, str], duration: float, options: dict[str, Any]) -> dict[str, Any]:
+def fisher(vehicle: VehicleData, schedule: tuple[str, str], duration: float, options: dict[str, Any]) -> dict[str, Any]:
     """`glider fisher --json`."""
 def design(
-    vehicle: tuple[str, str], config_file: tuple[str, str] | None, overrides: str, outputs: str,
+    vehicle: VehicleData, config_file: tuple[str, str] | None, overrides: str, outputs: str,
     noise: list[float] | None, initial_state: str, initial_depth: float | None, estimate: list[str],
 ) -> dict[str, Any]:
     """`glider design --json` (without timings), with each schedule also as CSV text."""
 def design_config_from_path(path: str) -> tuple[str, str]:
     """Reads and validates a design.toml: (text, source)."""
 def identify(
-    vehicle: tuple[str, str],
+    vehicle: VehicleData,
     experiments: list[tuple[tuple[str, str], str | None, list[tuple[str, NDArray[np.float64]]] | None]],
     options: dict[str, Any],
 ) -> dict[str, Any]:
