@@ -1,5 +1,5 @@
 //! The native half of the Python package `glider_toolkit`: one function per command of the
-//! `glider` tool, taking the vehicle as a [`vehicle::VehicleData`] (the validated vehicle
+//! `glider` tool, taking the vehicle as a `VehicleData` (the validated vehicle
 //! file, parsed once when the Python `Vehicle` is made), the schedule as its CSV text (and the
 //! name that messages give it), data as float64 numpy arrays, and returning the command's JSON report as Python objects: dicts, with
 //! numpy arrays for the lists of numbers. The Python half (`python/glider_toolkit`) turns
