@@ -2,7 +2,7 @@
 //! error, one or several experiments: the keywords map onto the library's `IdentifyRequest`,
 //! the one `glider identify` runs, and the result is its report (`glider identify --json`).
 use crate::errors::keywords;
-use crate::vehicle::{ScheduleText, VehicleData};
+use crate::vehicle::{ScheduleData, VehicleData};
 use crate::{Done, Failure, bad, detached, one_line, value, within};
 use glider_model::Parameter;
 use lsq_ident::{
@@ -41,7 +41,7 @@ pub(crate) struct Options {
 
 /// One experiment as Python passes it: the schedule, and the data as a path or as columns
 /// (float64 numpy arrays).
-type Experiment<'py> = (ScheduleText, Option<String>, Option<Vec<(String, PyReadonlyArray1<'py, f64>)>>);
+type Experiment<'py> = (ScheduleData, Option<String>, Option<Vec<(String, PyReadonlyArray1<'py, f64>)>>);
 
 /// Identifies the coefficients from the experiments; returns the report, the warnings (as the
 /// CLI prints them on stderr) and the vehicle file with the estimates (TOML text, as
@@ -73,7 +73,7 @@ pub(crate) fn identify(
             }
             _ => return Err(bad(format!("{name}: give the data as a path or as columns")).into()),
         };
-        let schedule = Source::Text { text: schedule.0.clone(), name: schedule.1.clone() };
+        let schedule = Source::Text { text: schedule.text.clone(), name: schedule.source.clone() };
         inputs.push(ExperimentInput { schedule, data });
     }
     detached(py, move || {

@@ -1,7 +1,7 @@
 //! The native half of the Python package `glider_toolkit`: one function per command of the
 //! `glider` tool, taking the vehicle as a `VehicleData` (the validated vehicle
-//! file, parsed once when the Python `Vehicle` is made), the schedule as its CSV text (and the
-//! name that messages give it), data as float64 numpy arrays, and returning the command's JSON report as Python objects: dicts, with
+//! file, parsed once when the Python `Vehicle` is made), the schedule as a `ScheduleData` (its
+//! validated stages), data as float64 numpy arrays, and returning the command's JSON report as Python objects: dicts, with
 //! numpy arrays for the lists of numbers. The Python half (`python/glider_toolkit`) turns
 //! arguments into these calls.
 //!
@@ -128,7 +128,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(vehicle::vehicle_set, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle::vehicle_canonical, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle::schedule_from_path, m)?)?;
-    m.add_function(wrap_pyfunction!(vehicle::schedule_rows, m)?)?;
+    m.add_class::<vehicle::ScheduleData>()?;
     m.add_function(wrap_pyfunction!(run::steady, m)?)?;
     m.add_function(wrap_pyfunction!(run::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(run::fisher, m)?)?;

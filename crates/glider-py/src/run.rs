@@ -1,6 +1,6 @@
 //! `steady`, `simulate` and `fisher`: the steady glide, a run under a schedule and the Fisher
 //! information of a schedule, from the exact steady glide as the CLI starts them.
-use crate::vehicle::{ScheduleText, VehicleData, load_schedule};
+use crate::vehicle::{ScheduleData, VehicleData};
 use crate::{Done, bad, detached, to_json, to_py, value, within};
 use ballast_actuator::FillTrajectory;
 use glider_model::integrate::{Dop853, Dopri5, Integrator, Rk4};
@@ -59,7 +59,7 @@ fn positive_duration(duration: f64) -> Done<()> {
 pub(crate) fn simulate(
     py: Python<'_>,
     vehicle: VehicleData,
-    schedule: Option<ScheduleText>,
+    schedule: Option<ScheduleData>,
     duration: f64,
     dt: f64,
     model: &str,
@@ -79,7 +79,7 @@ pub(crate) fn simulate(
         let engines = file.require_engines().map_err(value)?;
         let (glide, fills0) = initial_glide(&file, glide_angle_deg, speed)?;
         let fills = match &schedule {
-            Some(s) => FillTrajectory::new(&load_schedule(s, engines.capacity)?, fills0, duration)
+            Some(s) => FillTrajectory::new(&s.at_capacity(engines.capacity)?, fills0, duration)
                 .map_err(|e| within("duration", e))?,
             None => {
                 positive_duration(duration)?;
@@ -194,7 +194,7 @@ pub(crate) struct FisherOptions {
 pub(crate) fn fisher(
     py: Python<'_>,
     vehicle: VehicleData,
-    schedule: ScheduleText,
+    schedule: ScheduleData,
     duration: f64,
     options: FisherOptions,
 ) -> PyResult<Py<PyAny>> {
@@ -203,7 +203,7 @@ pub(crate) fn fisher(
         let file = vehicle.file;
         let engines = file.require_engines().map_err(value)?;
         let (glide, fills0) = initial_glide(&file, o.glide_angle_deg, o.speed)?;
-        let sched = load_schedule(&schedule, engines.capacity)?;
+        let sched = schedule.at_capacity(engines.capacity)?;
         let sensors = sensors(&o.outputs, o.noise)?;
         let initial = initial_state_of(&o.initial_state)?;
         if let Some(d) = o.initial_depth.filter(|d| !d.is_finite()) {

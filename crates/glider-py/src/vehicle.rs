@@ -1,10 +1,10 @@
-//! The vehicle file and the input schedule as the Python classes hold them: the file's text
-//! and the name messages give it, validated by the library readers on every use.
+//! The vehicle file and the input schedule as the Python classes hold them: the library types,
+//! parsed and validated once when the Python object is made ([`VehicleData`],
+//! [`ScheduleData`]), passed to every call without being read again.
 use crate::{Done, bad, read_file, to_json, to_py, value};
 use ballast_actuator::Schedule;
 use glider_model::VehicleFile;
 use pyo3::prelude::*;
-use std::cell::RefCell;
 
 /// A vehicle as Python holds it: the validated vehicle file, parsed once when the Python
 /// `Vehicle` is made (or changed), passed to every call without being read again.
@@ -28,33 +28,48 @@ impl VehicleData {
         Ok(to_py(py, &to_json(&self.file)?)?.unbind())
     }
 }
-/// A schedule as Python holds it: (CSV text, source name).
-pub(crate) type ScheduleText = (String, String);
+/// A schedule as Python holds it: the validated stages (commands checked against an engine
+/// capacity when the schedule is used with a vehicle), its CSV text and its name.
+#[pyclass(frozen, from_py_object, module = "glider_toolkit._native")]
+#[derive(Debug, Clone)]
+pub(crate) struct ScheduleData {
+    /// The CSV text.
+    pub(crate) text: String,
+    /// The name messages give it.
+    pub(crate) source: String,
+    /// The stages, validated without a capacity.
+    schedule: Schedule,
+}
 
-thread_local! {
-    // The last schedule each thread parsed: a loop over calls with the same schedule (a
-    // benchmark, a sweep of durations) parses it once.
-    static LAST_SCHEDULE: RefCell<Option<(ScheduleText, u64, Schedule)>> = const { RefCell::new(None) };
+#[pymethods]
+impl ScheduleData {
+    /// Parses and validates CSV text (any capacity); `source` names it in messages.
+    #[new]
+    fn new(text: String, source: String) -> PyResult<Self> {
+        let schedule = Schedule::from_csv_str(&text, f64::INFINITY, &source).map_err(value)?;
+        Ok(Self { text, source, schedule })
+    }
+
+    /// The stages as columns `t_start_s, fore_cmd_kg, aft_cmd_kg, max_rate_kg_per_s`
+    /// (commands checked against `capacity` (kg), when given).
+    #[pyo3(signature = (capacity=None))]
+    fn rows(&self, py: Python<'_>, capacity: Option<f64>) -> PyResult<Py<PyAny>> {
+        let s = self.at_capacity(capacity.unwrap_or(f64::INFINITY))?;
+        Ok(to_py(py, &schedule_json(&s))?.unbind())
+    }
+}
+
+impl ScheduleData {
+    /// The schedule with its commands checked against the engine capacity (kg): the message
+    /// names the line of the CSV, as the file reader's does.
+    pub(crate) fn at_capacity(&self, capacity: f64) -> Done<Schedule> {
+        Schedule::new(self.schedule.stages().to_vec(), capacity, &self.source).map_err(value)
+    }
 }
 
 /// Parses and validates a vehicle's TOML text.
 fn parse(text: &str, source: &str) -> Done<VehicleFile> {
     VehicleFile::from_toml_str(text, source).map_err(value)
-}
-
-/// Parses a schedule and checks its commands against the engine capacity (kg).
-pub(crate) fn load_schedule(s: &ScheduleText, capacity: f64) -> Done<Schedule> {
-    LAST_SCHEDULE.with(|last| {
-        if let Some((key, cap, sched)) = &*last.borrow()
-            && key == s
-            && *cap == capacity.to_bits()
-        {
-            return Ok(sched.clone());
-        }
-        let sched = Schedule::from_csv_str(&s.0, capacity, &s.1).map_err(value)?;
-        *last.borrow_mut() = Some((s.clone(), capacity.to_bits(), sched.clone()));
-        Ok(sched)
-    })
 }
 
 /// Reads and validates a vehicle file: its text and its name.
@@ -100,18 +115,9 @@ pub(crate) fn vehicle_set(text: &str, source: &str, name: &str, value: f64) -> P
 /// Reads a schedule file (commands checked against the capacity when the schedule is used
 /// with a vehicle): its text and its name.
 #[pyfunction]
-pub(crate) fn schedule_from_path(path: &str) -> PyResult<ScheduleText> {
+pub(crate) fn schedule_from_path(path: &str) -> PyResult<(String, String)> {
     let (_, text) = read_file(path, |p| Schedule::from_csv_path(p, f64::INFINITY))?;
     Ok((text, path.to_string()))
-}
-
-/// The stages of a schedule as columns `t_start_s, fore_cmd_kg, aft_cmd_kg,
-/// max_rate_kg_per_s` (commands checked against `capacity` (kg), when given).
-#[pyfunction]
-#[pyo3(signature = (text, source, capacity=None))]
-pub(crate) fn schedule_rows(py: Python<'_>, text: &str, source: &str, capacity: Option<f64>) -> PyResult<Py<PyAny>> {
-    let s = load_schedule(&(text.into(), source.into()), capacity.unwrap_or(f64::INFINITY))?;
-    Ok(to_py(py, &schedule_json(&s))?.unbind())
 }
 
 /// A schedule as JSON columns.

@@ -118,7 +118,7 @@ class Schedule:
     the first stage.
     """
 
-    __slots__ = ("_text", "_source", "_rows")
+    __slots__ = ("_text", "_source", "_rows", "_data")
 
     def __init__(
         self,
@@ -139,7 +139,10 @@ class Schedule:
         self._set_state("\n".join(lines) + "\n", "schedule")
 
     def _set_state(self, text: str, source: str) -> None:
-        rows = _native.schedule_rows(text, source)
+        # Parsed and validated once; every call takes the parsed stages.
+        data = _native.ScheduleData(text, source)
+        rows = data.rows()
+        object.__setattr__(self, "_data", data)
         object.__setattr__(self, "_text", text)
         object.__setattr__(self, "_source", source)
         object.__setattr__(self, "_rows", {k: np.asarray(v, dtype=np.float64) for k, v in rows.items()})
@@ -207,5 +210,5 @@ class Schedule:
         return (Schedule._from_text, (self._text, self._source))
 
     @property
-    def _arg(self) -> tuple[str, str]:
-        return (self._text, self._source)
+    def _arg(self) -> "_native.ScheduleData":
+        return self._data

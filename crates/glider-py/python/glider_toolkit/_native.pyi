@@ -14,6 +14,11 @@ class VehicleData:
     def __init__(self, text: str, source: str) -> None: ...
     def sections(self) -> dict[str, Any]: ...
 
+class ScheduleData:
+    """A validated schedule (its stages, CSV text and name), parsed once."""
+    def __init__(self, text: str, source: str) -> None: ...
+    def rows(self, capacity: float | None = None) -> dict[str, NDArray[np.float64]]: ...
+
 class FileFormatError(ValueError):
     path: str
     line: int | None
@@ -29,17 +34,15 @@ def vehicle_canonical(text: str, source: str) -> str:
     """The canonical TOML text of a vehicle."""
 def schedule_from_path(path: str) -> tuple[str, str]:
     """Reads a schedule CSV: (text, source)."""
-def schedule_rows(text: str, source: str, capacity: float | None = None) -> dict[str, Any]:
-    """The validated stages of a schedule as JSON columns."""
 def steady(vehicle: VehicleData, glide_angle_deg: float, speed: float | None = None, excess_mass: float | None = None) -> dict[str, Any]:
     """`glider steady --json`."""
 def simulate(
-    vehicle: VehicleData, schedule: tuple[str, str] | None, duration: float, dt: float, model: str,
+    vehicle: VehicleData, schedule: ScheduleData | None, duration: float, dt: float, model: str,
     integrator: str, step: float | None, rtol: float, atol: float, glide_angle_deg: float, speed: float,
     rp2: float, heading_deg: float,
 ) -> list[tuple[str, Any]]:
     """The trajectory as (column, array) pairs in the order of the CSV header."""
-def fisher(vehicle: VehicleData, schedule: tuple[str, str], duration: float, options: dict[str, Any]) -> dict[str, Any]:
+def fisher(vehicle: VehicleData, schedule: ScheduleData, duration: float, options: dict[str, Any]) -> dict[str, Any]:
     """`glider fisher --json`."""
 def design(
     vehicle: VehicleData, config_file: tuple[str, str] | None, overrides: str, outputs: str,
@@ -50,7 +53,7 @@ def design_config_from_path(path: str) -> tuple[str, str]:
     """Reads and validates a design.toml: (text, source)."""
 def identify(
     vehicle: VehicleData,
-    experiments: list[tuple[tuple[str, str], str | None, list[tuple[str, NDArray[np.float64]]] | None]],
+    experiments: list[tuple[ScheduleData, str | None, list[tuple[str, NDArray[np.float64]]] | None]],
     options: dict[str, Any],
 ) -> dict[str, Any]:
     """`glider identify --json` (`report`), its warnings and the fitted vehicle file (`fitted`)."""
