@@ -10,7 +10,10 @@ use glider_model::integrate::Dop853;
 use glider_model::steady::{steady_glide, twin_fills};
 use glider_model::{GlideSpec, ModelError, SteadyGlide};
 use nalgebra::{DMatrix, SVector};
-use sensitivity::{Checkpoint, DesignCriterion, Experiment, FisherInfo, InitialState, NoiseModel};
+use sensitivity::{
+    Checkpoint, DesignCriterion, Experiment, ExperimentSpec, FisherInfo, InitialCondition, InitialState, NoiseModel,
+    Parameter,
+};
 
 /// Everything fixed during a design: vehicle, initial glide, experiments at both tolerances,
 /// the criterion and the constraints.
@@ -70,22 +73,29 @@ impl DesignProblem {
         let mirror = steady_glide(&file.vehicle, &file.hydrodynamics, -xi, GlideSpec::Speed(e.speed))
             .map_err(|err| angle_error(err, "the mirrored glide of the conventional baseline"))?;
         let climb = twin_fills(&file.vehicle, &engines, &mirror)?;
-        let mut base = Experiment::from_file(file)?
-            .with_noise(NoiseModel::new(e.noise)?)
-            .with_sample_interval(e.sample_interval_s)?
-            .with_monitor_interval(Some(cfg.constraints.monitor_interval_s))?
-            .with_depth0_known(obs.initial_depth.is_some());
-        if let Some(p) = &obs.parameters {
-            base = base.with_parameters(p)?;
-        }
-        if let Some(sensors) = &obs.sensors {
-            base = base.with_sensors(sensors.clone())?;
-        }
-        // A trim start of the design is known by its glide angle and speed (those of the
-        // configuration): the fills that hold it follow the coefficients, as in `glider fisher
-        // --initial-state trim` without --initial-fills.
-        let glide_known = (obs.initial == InitialState::Trim).then_some((xi, e.speed));
-        let base = base.with_initial_state(obs.initial)?.with_trim_glide(glide_known)?;
+        // The design's experiment: the observation's sensors and parameters, the
+        // configuration's sampling, and its start. A trim start of the design is known by its
+        // glide angle and speed (those of the configuration): the fills that hold it follow the
+        // coefficients, as in `glider fisher --initial-state trim` without --initial-fills.
+        let mut y0 = glide.twin_state();
+        y0[1] = obs.initial_depth.unwrap_or(0.0);
+        let spec = ExperimentSpec {
+            sensors: match &obs.sensors {
+                Some(s) => s.clone(),
+                None => NoiseModel::new(e.noise)?.into(),
+            },
+            parameters: obs.parameters.clone().unwrap_or_else(|| Parameter::SIX.to_vec()),
+            sample_interval: Some(e.sample_interval_s),
+            initial_depth: obs.initial_depth,
+            initial: match obs.initial {
+                InitialState::Known => InitialCondition::Known { y0, fills: trim },
+                InitialState::Trim => InitialCondition::TrimAtGlide { xi, speed: e.speed },
+                InitialState::Estimate => InitialCondition::Estimate { y0, fills: trim },
+            },
+        };
+        let base = Experiment::from_file(file)?
+            .with_spec(&spec)?
+            .with_monitor_interval(Some(cfg.constraints.monitor_interval_s))?;
         let search = base.clone().with_integrator(Dop853::new(cfg.search.search_rtol, cfg.search.search_rtol * 0.1)?);
         let exact = base.with_integrator(Dop853::new(cfg.search.final_rtol, cfg.search.final_rtol * 0.1)?);
         let criterion = Criterion::of(&cfg.search.criterion)?;
