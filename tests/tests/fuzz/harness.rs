@@ -13,8 +13,12 @@ use std::time::{Duration, Instant};
 
 /// Seconds of mutated cases per target by default.
 pub const DEFAULT_SECONDS: f64 = 2.5;
-/// The longest a single case may take before it counts as a hang.
-pub const CASE_LIMIT: Duration = Duration::from_secs(20);
+/// The longest a single case may take before it counts as a hang. A hang detector, not a
+/// timing test: each target bounds the work of a case by its sizes (the design target's grid,
+/// beam, iterations and durations; the integrators' step limits), which the slowest case of
+/// the seeded run does in a few seconds on an idle machine; 300 s leaves room for a loaded,
+/// slower one (a case once took more than 20 s while another build shared the two cores).
+pub const CASE_LIMIT: Duration = Duration::from_secs(300);
 /// The most cases per target (a fast target stops here before its time is up).
 pub const MAX_CASES: usize = 4000;
 
