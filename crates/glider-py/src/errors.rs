@@ -128,13 +128,24 @@ impl From<Failure> for PyErr {
     }
 }
 
+/// The first `Some` that `f` gives for `e` or one of its causes, outermost first.
+fn find_cause<T>(e: &(dyn Error + 'static), f: impl Fn(&(dyn Error + 'static)) -> Option<T>) -> Option<T> {
+    let mut cause = Some(e);
+    while let Some(c) = cause {
+        if let Some(found) = f(c) {
+            return Some(found);
+        }
+        cause = c.source();
+    }
+    None
+}
+
 /// The coefficients that cannot be separately identified, if `e` (or a cause of it) says so.
 fn not_identifiable(e: &(dyn Error + 'static)) -> Option<Vec<String>> {
     use glider_flight::FlightError;
     use lsq_ident::{IdentError, LsqError};
     use sensitivity::SensitivityError;
-    let mut cause = Some(e);
-    while let Some(c) = cause {
+    find_cause(e, |c| {
         let involved = match (c.downcast_ref(), c.downcast_ref(), c.downcast_ref(), c.downcast_ref()) {
             (Some(FlightError::NotIdentifiable { involved, .. }), ..)
             | (_, Some(LsqError::RankDeficient { involved, .. }), ..)
@@ -143,12 +154,8 @@ fn not_identifiable(e: &(dyn Error + 'static)) -> Option<Vec<String>> {
             | (_, _, _, Some(IdentError::Sensitivity(SensitivityError::Singular { involved, .. }))) => Some(involved),
             _ => None,
         };
-        if let Some(names) = involved {
-            return Some(names.clone());
-        }
-        cause = c.source();
-    }
-    None
+        involved.cloned()
+    })
 }
 
 /// The line a TOML parser's message names (`... at line 3, column 5`), if any.
@@ -164,9 +171,8 @@ fn file_format(e: &(dyn Error + 'static)) -> Option<FileAt> {
     use glider_model::ModelError;
     use lsq_ident::IdentError;
     let at = |path: &str, line: Option<usize>| Some(FileAt { path: path.to_string(), line, offset: None });
-    let mut cause = Some(e);
-    while let Some(c) = cause {
-        let found = if let Some(e) = c.downcast_ref::<IdentError>() {
+    find_cause(e, |c| {
+        if let Some(e) = c.downcast_ref::<IdentError>() {
             match e {
                 IdentError::Line { file, line, .. } => at(file, Some(*line)),
                 IdentError::MissingColumn { file, .. } => at(file, Some(1)),
@@ -192,13 +198,8 @@ fn file_format(e: &(dyn Error + 'static)) -> Option<FileAt> {
             at(file, toml_line(message))
         } else {
             None
-        };
-        if found.is_some() {
-            return found;
         }
-        cause = c.source();
-    }
-    None
+    })
 }
 
 /// The result type of the native functions before they reach Python.

@@ -161,8 +161,17 @@ impl InitialRequest {
     /// A known start from the row and the options, the steady glide of the vehicle file's
     /// coefficients for what they leave out.
     pub fn known(&self, glider: &Glider, data: &ObservedData) -> Result<KnownStart, IdentError> {
+        self.known_with(glider, data, self.fills_of(data)?)
+    }
+
+    /// [`InitialRequest::known`] with the fills already taken from the row or the options.
+    fn known_with(
+        &self,
+        glider: &Glider,
+        data: &ObservedData,
+        fills: Option<(f64, f64)>,
+    ) -> Result<KnownStart, IdentError> {
         let row = data.initial;
-        let fills = self.fills_of(data)?;
         if let Some(y) = row.and_then(|r| r.full_state()) {
             let fills = fills.expect("a full row has the fills");
             return Ok(KnownStart { y0: y, fills, from_glide: Vec::new(), full_row: true });
@@ -214,7 +223,8 @@ impl InitialRequest {
         let fills = self.fills_of(data)?;
         let (mut y0, fills0, source, condition, warning) = match (state, fills) {
             (InitialState::Known, _) => {
-                let KnownStart { y0: y, fills: f, from_glide: missing, full_row } = self.known(glider, data)?;
+                let KnownStart { y0: y, fills: f, from_glide: missing, full_row } =
+                    self.known_with(glider, data, fills)?;
                 let (source, warning) = match (full_row, missing.is_empty()) {
                     (true, _) => (StartSource::DataRow, None),
                     (false, true) => (StartSource::DataRowAndFlags, None),

@@ -35,12 +35,6 @@ def _numeric_columns(data: Any, what: str) -> list[tuple[str, np.ndarray]]:
     return out
 
 
-def columns(data: Any, what: str = "data") -> list[tuple[str, list[float]]]:
-    """The numeric columns of `data` (a DataFrame, a dict of arrays, a structured array) as
-    lists of floats."""
-    return [(name, arr.tolist()) for name, arr in _numeric_columns(data, what)]
-
-
 def arrays(data: Any, what: str = "data") -> list[tuple[str, np.ndarray]]:
     """The numeric columns of `data` (a DataFrame, a dict of arrays or lists, a structured
     array) as contiguous float64 arrays, which the native module reads in place (an array that
