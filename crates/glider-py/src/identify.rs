@@ -73,7 +73,7 @@ pub(crate) fn identify(
             }
             _ => return Err(bad(format!("{name}: give the data as a path or as columns")).into()),
         };
-        let schedule = Source::Text { text: schedule.text.clone(), name: schedule.source.clone() };
+        let schedule = schedule.as_input();
         inputs.push(ExperimentInput { schedule, data });
     }
     detached(py, move || {

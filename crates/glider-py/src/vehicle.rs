@@ -29,14 +29,13 @@ impl VehicleData {
     }
 }
 /// A schedule as Python holds it: the validated stages (commands checked against an engine
-/// capacity when the schedule is used with a vehicle), its CSV text and its name.
+/// capacity when the schedule is used with a vehicle) and its name (the Python `Schedule`
+/// keeps the text, for pickling).
 #[pyclass(frozen, from_py_object, module = "glider_toolkit._native")]
 #[derive(Debug, Clone)]
 pub(crate) struct ScheduleData {
-    /// The CSV text.
-    pub(crate) text: String,
     /// The name messages give it.
-    pub(crate) source: String,
+    source: String,
     /// The stages, validated without a capacity.
     schedule: Schedule,
 }
@@ -45,9 +44,9 @@ pub(crate) struct ScheduleData {
 impl ScheduleData {
     /// Parses and validates CSV text (any capacity); `source` names it in messages.
     #[new]
-    fn new(text: String, source: String) -> PyResult<Self> {
-        let schedule = Schedule::from_csv_str(&text, f64::INFINITY, &source).map_err(value)?;
-        Ok(Self { text, source, schedule })
+    fn new(text: &str, source: String) -> PyResult<Self> {
+        let schedule = Schedule::from_csv_str(text, f64::INFINITY, &source).map_err(value)?;
+        Ok(Self { source, schedule })
     }
 
     /// The stages as columns `t_start_s, fore_cmd_kg, aft_cmd_kg, max_rate_kg_per_s`
@@ -64,6 +63,11 @@ impl ScheduleData {
     /// names the line of the CSV, as the file reader's does.
     pub(crate) fn at_capacity(&self, capacity: f64) -> Done<Schedule> {
         Schedule::new(self.schedule.stages().to_vec(), capacity, &self.source).map_err(value)
+    }
+
+    /// The schedule as identification reads it: the stages, checked against the capacity there.
+    pub(crate) fn as_input(&self) -> lsq_ident::Source {
+        lsq_ident::Source::Stages { schedule: self.schedule.clone(), name: self.source.clone() }
     }
 }
 

@@ -11,7 +11,7 @@ use crate::{
 };
 use ballast_actuator::{FillTrajectory, Schedule, TwinEngines};
 use glider_model::trim::{trim_at_fills, trim_at_glide};
-use glider_model::{OutputSet, Parameter, QuadraticHydro, TwinEngineGlider, VehicleFile};
+use glider_model::{OutputSet, Parameter, TwinEngineGlider, VehicleFile};
 use sensitivity::{InitialState, Sensors};
 use std::path::PathBuf;
 
@@ -24,6 +24,14 @@ pub enum Source {
     Text {
         /// The CSV text.
         text: String,
+        /// Its name in messages.
+        name: String,
+    },
+    /// A schedule already read and validated (with any capacity): its commands are checked
+    /// against the engines' capacity when it is used (schedules only).
+    Stages {
+        /// The schedule.
+        schedule: Schedule,
         /// Its name in messages.
         name: String,
     },
@@ -41,7 +49,7 @@ impl Source {
     pub fn name(&self) -> String {
         match self {
             Self::Path(p) => p.display().to_string(),
-            Self::Text { name, .. } | Self::Columns { name, .. } => name.clone(),
+            Self::Text { name, .. } | Self::Stages { name, .. } | Self::Columns { name, .. } => name.clone(),
         }
     }
 
@@ -54,8 +62,9 @@ impl Source {
         Ok(match self {
             Self::Path(p) => Schedule::from_csv_path(p, capacity)?,
             Self::Text { text, name } => Schedule::from_csv_str(text, capacity, name)?,
+            Self::Stages { schedule, name } => Schedule::new(schedule.stages().to_vec(), capacity, name)?,
             Self::Columns { name, .. } => {
-                return Err(IdentError::Request(format!("{name}: a schedule is read from a file or CSV text")));
+                return Err(IdentError::Request(format!("{name}: a schedule is read from a file, CSV text or stages")));
             }
         })
     }
@@ -65,6 +74,9 @@ impl Source {
             Self::Path(p) => ObservedData::from_csv_path(p, outputs),
             Self::Text { text, name } => ObservedData::from_csv_str(text, name, outputs),
             Self::Columns { columns, name } => ObservedData::from_columns(&Self::slices(columns), name, outputs),
+            Self::Stages { name, .. } => {
+                Err(IdentError::Request(format!("{name}: data are read from a file, CSV text or columns")))
+            }
         }
     }
 
@@ -73,6 +85,9 @@ impl Source {
             Self::Path(p) => Measurements::from_csv_path(p),
             Self::Text { text, name } => Measurements::from_csv_str(text, name),
             Self::Columns { columns, name } => Measurements::from_columns(&Self::slices(columns), name),
+            Self::Stages { name, .. } => {
+                Err(IdentError::Request(format!("{name}: data are read from a file, CSV text or columns")))
+            }
         }
     }
 }
@@ -198,12 +213,7 @@ impl IdentifyRequest {
         }
         let source = starts[0].0;
         let experiments = starts.iter().map(|(s, y, f)| InitialReport::new(s.describe(), y, *f)).collect();
-        let mut fitted = file.clone();
-        for (name, x) in id.names.iter().zip(&id.estimate) {
-            if let Ok(p) = name.parse::<Parameter>() {
-                *p.slot(&mut fitted.vehicle, &mut fitted.hydrodynamics) = *x;
-            }
-        }
+        let mut fitted = with_estimates(file, &id);
         // The standard errors go with the estimates (the colored-residual ones, which hold for
         // correlated residuals), so that a redesign at the estimate can use them as a prior.
         let se = id.names.iter().zip(&id.std_error_corrected).filter(|(n, _)| n.parse::<Parameter>().is_ok());
@@ -400,7 +410,10 @@ impl IdentifyRequest {
             }
         }
         let id = oe.identify_observed(&experiments, solver)?;
-        let at = glider_at(file, engines, &id);
+        let at = {
+            let f = with_estimates(file, &id);
+            TwinEngineGlider { vehicle: f.vehicle, engines, hydro: f.hydrodynamics }
+        };
         let several = experiments.len() > 1;
         let mut initial = Vec::new();
         for (e, ((p, data), start)) in experiments.iter().zip(&starts).enumerate() {
@@ -448,13 +461,14 @@ impl IdentifyRequest {
     }
 }
 
-/// The glider at the estimate: the vehicle file with the estimated parameters in place.
-fn glider_at(file: &VehicleFile, engines: TwinEngines, id: &Identification) -> TwinEngineGlider<f64, QuadraticHydro> {
-    let (mut vehicle, mut hydro) = (file.vehicle, file.hydrodynamics);
+/// The vehicle file with the estimated parameters in place (the initial-state unknowns are
+/// not parameters of the file).
+fn with_estimates(file: &VehicleFile, id: &Identification) -> VehicleFile {
+    let mut fitted = file.clone();
     for (n, x) in id.names.iter().zip(&id.estimate) {
         if let Ok(p) = n.parse::<Parameter>() {
-            *p.slot(&mut vehicle, &mut hydro) = *x;
+            *p.slot(&mut fitted.vehicle, &mut fitted.hydrodynamics) = *x;
         }
     }
-    TwinEngineGlider { vehicle, engines, hydro }
+    fitted
 }
