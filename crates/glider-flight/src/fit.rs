@@ -17,9 +17,9 @@
 //! parameters ([`FlightError::NotIdentifiable`]).
 use super::FlightError;
 use super::config::{FitConfig, check_config};
-use super::flight_model::SteadySlocum;
+use super::flight_model::{FlightModel, SteadySlocum};
 use super::log::FlightLog;
-use super::model::{FlightParam, FlightParams, steady_flight};
+use super::model::{FlightInput, FlightParam, FlightParams, steady_flight};
 use super::problem::{Problem, identifiability, levenberg_marquardt_fit};
 use super::profiles::Segment;
 use super::result::{AdcpComparison, CORRELATION_LIMIT, FlightFit, SegmentEstimate};
@@ -33,10 +33,39 @@ pub const CONDITION_WARNING: f64 = 1e6;
 /// glider's vertical speed is 0.05-0.3 m/s; the CTD's pressure noise gives a few mm/s).
 pub const MOVING_SPEED: f64 = 0.02;
 
-/// Calibrates the flight model on `log` with `solver` for every linear step.
+/// Calibrates the steady flight model on `log` with `solver` for every linear step.
 pub fn calibrate<S: LeastSquares>(log: &FlightLog, config: &FitConfig, solver: &S) -> Result<FlightFit, FlightError> {
-    fit(log, config, None, solver)
+    fit(&SteadySlocum, log, config, None, solver)
 }
+
+/// Calibrates `model` (the steady or the dynamic Slocum model, or any model of the same
+/// constants and inputs) on `log`.
+pub fn calibrate_with<M: SlocumModel, S: LeastSquares>(
+    model: &M,
+    log: &FlightLog,
+    config: &FitConfig,
+    solver: &S,
+) -> Result<FlightFit, FlightError> {
+    fit(model, log, config, None, solver)
+}
+
+/// [`calibrate_segments`] for any model of the Slocum's constants and inputs.
+pub fn calibrate_segments_with<M: SlocumModel, S: LeastSquares>(
+    model: &M,
+    log: &FlightLog,
+    config: &FitConfig,
+    param: FlightParam,
+    segments: &[Segment],
+    solver: &S,
+) -> Result<FlightFit, FlightError> {
+    fit(model, log, config, Some((param, segments)), solver)
+}
+
+/// A flight model of the Slocum's constants ([`FlightParams`]) and sample inputs
+/// ([`FlightInput`]): what [`calibrate_with`] fits.
+pub trait SlocumModel: FlightModel<Param = FlightParam, Params = FlightParams, Input = FlightInput> + Copy {}
+
+impl<M: FlightModel<Param = FlightParam, Params = FlightParams, Input = FlightInput> + Copy> SlocumModel for M {}
 
 /// Calibrates with `param` fitted separately on each of `segments` (sample ranges of `log`) and
 /// the constants of `config.fit` shared; samples outside every segment are not fitted. A sample
@@ -48,10 +77,11 @@ pub fn calibrate_segments<S: LeastSquares>(
     segments: &[Segment],
     solver: &S,
 ) -> Result<FlightFit, FlightError> {
-    fit(log, config, Some((param, segments)), solver)
+    fit(&SteadySlocum, log, config, Some((param, segments)), solver)
 }
 
-fn fit<S: LeastSquares>(
+fn fit<M: SlocumModel, S: LeastSquares>(
+    model: &M,
     log: &FlightLog,
     config: &FitConfig,
     per: Option<(FlightParam, &[Segment])>,
@@ -116,10 +146,14 @@ fn fit<S: LeastSquares>(
         (None, Some(_)) => return Err(FlightError::NoAdcp),
         _ => Vec::new(),
     };
+    let outside = per.map_or(0, |(_, s)| s.len());
     let problem = Problem {
-        model: SteadySlocum,
-        inputs: window.iter().map(|&i| log.input(i)).collect(),
+        model: *model,
+        time_s: &log.time_s,
+        inputs: (0..log.len()).map(|i| log.input(i)).collect(),
         w_obs: window.iter().map(|&i| w_all[i]).collect(),
+        set_of: (0..log.len()).map(|i| segment_of_sample.get(i).copied().flatten().unwrap_or(outside)).collect(),
+        window: window.clone(),
         segment,
         per: per.map(|(q, s)| (q, s.len())),
         adcp,
@@ -136,10 +170,15 @@ fn fit<S: LeastSquares>(
     let names: Vec<&str> = labels.iter().map(String::as_str).collect();
     // Approach on the continued model (stalled samples keep a gradient), finish on the physical
     // one (gliderflight's cost: U = w = 0 where there is no steady flight).
-    let (x1, it1) = levenberg_marquardt_fit(&problem, solver, &names, x0, true, config.max_iterations)?;
+    let (x1, it1) = if model.has_continuation() {
+        levenberg_marquardt_fit(&problem, solver, &names, x0, true, config.max_iterations)?
+    } else {
+        (x0, 0)
+    };
     let (x, it2) = levenberg_marquardt_fit(&problem, solver, &names, x1, false, config.max_iterations)?;
     let ps = problem.params_at(&x)?;
-    let (r, j) = problem.residuals(&ps, true, false);
+    let (r, j) = problem.residuals(&ps, true, false)?;
+    let flights = problem.flights(&ps, false, false)?;
     let cost = r.norm_squared();
     // Covariance from the Jacobian at the optimum (this solve also performs the rank test).
     let final_step = solver.solve(&j, &(-&r), &names).map_err(|e| identifiability(e, unknowns))?;
@@ -157,10 +196,9 @@ fn fit<S: LeastSquares>(
             }
         }
     }
-    let m = problem.inputs.len();
+    let m = problem.window.len();
     let w_sq: f64 = r.rows(0, m).norm_squared();
-    let samples_without_flight =
-        problem.inputs.iter().zip(&problem.segment).filter(|(x, s)| !steady_flight(&ps[**s], x).flies).count();
+    let samples_without_flight = flights.iter().filter(|f| !f.flight.flies).count();
     let mut params = ps[0];
     let (mut per_segment, mut segment_params) = (None, Vec::new());
     if let Some((q, segments)) = per {
@@ -220,8 +258,8 @@ fn fit<S: LeastSquares>(
         segment_params,
         segment_of_sample,
     };
-    let adcp = compare_adcp(log, |i| fit.params_for(i), &window);
-    fit.adcp = adcp;
+    let speeds: Vec<f64> = flights.iter().map(|f| f.flight.speed).collect();
+    fit.adcp = adcp_comparison(log, &window, &speeds);
     Ok(fit)
 }
 
@@ -240,9 +278,14 @@ pub fn compare_adcp<'a>(
     params: impl Fn(usize) -> &'a FlightParams,
     samples: &[usize],
 ) -> Option<AdcpComparison> {
+    let speeds: Vec<f64> = samples.iter().map(|&i| steady_flight(params(i), &log.input(i)).speed).collect();
+    adcp_comparison(log, samples, &speeds)
+}
+
+/// Modelled (`speeds[k]` at `samples[k]`) minus ADCP speed over the samples with an ADCP value.
+pub(crate) fn adcp_comparison(log: &FlightLog, samples: &[usize], speeds: &[f64]) -> Option<AdcpComparison> {
     let u = log.u_adcp_m_s.as_ref()?;
-    let diffs: Vec<f64> =
-        samples.iter().filter_map(|&i| u[i].map(|v| steady_flight(params(i), &log.input(i)).speed - v)).collect();
+    let diffs: Vec<f64> = samples.iter().zip(speeds).filter_map(|(&i, s)| u[i].map(|v| s - v)).collect();
     if diffs.is_empty() {
         return None;
     }

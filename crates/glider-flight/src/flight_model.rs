@@ -1,11 +1,14 @@
 //! The seam between a vehicle's flight model and everything that fits, traces or reports it.
 //!
-//! A [`FlightModel`] is per sample: from what one sample of a log gives (pitch, density,
-//! pressure, pump volume, ...) to the speed through water U, the angle of attack alpha and the
-//! vertical speed w, with the exact derivatives of w and U in any of its fittable parameters.
-//! The calibration ([`crate::calibrate`]) assembles its residuals and Jacobian from these
-//! alone, so a second vehicle is a second implementation, not a branch in the fit. The steady
-//! Slocum model of Merckelbach et al. (2019) is [`SteadySlocum`].
+//! A [`FlightModel`] flies a log: from what its samples give (pitch, density, pressure, pump
+//! volume, ...) to the speed through water U, the angle of attack alpha and the vertical speed
+//! w at the samples asked for, with the exact derivatives of w and U in any of its fittable
+//! parameters ([`FlightModel::flights`]). A steady model needs only one sample at a time
+//! ([`FlightModel::flight`]; `flights` then calls it per sample); a dynamic one integrates
+//! along the log and replaces `flights`. The calibration ([`crate::calibrate_with`])
+//! assembles its residuals and Jacobian from these alone, so a second vehicle is a second
+//! implementation, not a branch in the fit. The steady Slocum model of Merckelbach et al.
+//! (2019) is [`SteadySlocum`], their dynamic one (gliderflight's) [`DynamicSlocum`](crate::DynamicSlocum).
 use crate::FlightError;
 use crate::model::{FlightInput, FlightParam, FlightParams, SteadyFlight, flight_with_gradient_ext};
 use std::fmt;
@@ -21,7 +24,21 @@ pub struct SampleFlight {
     pub du: Vec<f64>,
 }
 
-/// A per-sample flight model with its parameter set and constants.
+/// A log as a flight model flies it: every sample's time and input, and the constants each
+/// sample flies with (`sets[set_of[i]]` for sample `i`).
+#[derive(Debug, Clone, Copy)]
+pub struct Series<'a, I, P> {
+    /// Sample times (s), strictly increasing.
+    pub time_s: &'a [f64],
+    /// What each sample gives the model.
+    pub inputs: &'a [I],
+    /// The sets of constants.
+    pub sets: &'a [P],
+    /// The set of every sample.
+    pub set_of: &'a [usize],
+}
+
+/// A flight model with its parameter set and constants.
 pub trait FlightModel {
     /// A named parameter of the model.
     type Param: Copy + PartialEq + fmt::Display;
@@ -44,6 +61,46 @@ pub trait FlightModel {
     /// its pitch keeps a residual that depends smoothly on the parameters (for approaching an
     /// optimum; the physical model has none there).
     fn flight(&self, p: &Self::Params, x: &Self::Input, wrt: &[Self::Param], continuation: bool) -> SampleFlight;
+
+    /// The flight at the samples `at` (increasing indices) of `series`, with the derivatives of
+    /// w and U in `wrt` followed, with `per = Some((q, k))`, by those in the value of `q` of
+    /// each of the first `k` sets (a set from `k` on carries no fitted value of its own): each
+    /// [`SampleFlight`] then holds `wrt.len() + k` derivatives. The default flies each sample
+    /// on its own with [`flight`](Self::flight) (a steady model); a dynamic model integrates
+    /// along the log, and a set's value then also moves the samples after the set's own.
+    fn flights(
+        &self,
+        series: &Series<'_, Self::Input, Self::Params>,
+        at: &[usize],
+        wrt: &[Self::Param],
+        per: Option<(Self::Param, usize)>,
+        continuation: bool,
+    ) -> Result<Vec<SampleFlight>, FlightError> {
+        let n = wrt.len();
+        let mut all = wrt.to_vec();
+        all.extend(per.map(|(q, _)| q));
+        Ok(at
+            .iter()
+            .map(|&i| {
+                let set = series.set_of[i];
+                let f = self.flight(&series.sets[set], &series.inputs[i], &all, continuation);
+                let Some((_, k)) = per else { return f };
+                let (mut dw, mut du) = (vec![0.0; n + k], vec![0.0; n + k]);
+                dw[..n].copy_from_slice(&f.dw[..n]);
+                du[..n].copy_from_slice(&f.du[..n]);
+                if set < k {
+                    (dw[n + set], du[n + set]) = (f.dw[n], f.du[n]);
+                }
+                SampleFlight { flight: f.flight, dw, du }
+            })
+            .collect())
+    }
+
+    /// Whether the model has a continuation (stalled samples keeping a gradient) that a fit
+    /// should approach the optimum on before finishing on the physical model.
+    fn has_continuation(&self) -> bool {
+        true
+    }
 }
 
 /// The steady-state Slocum model of Merckelbach et al. (2019), section 2, with gliderflight

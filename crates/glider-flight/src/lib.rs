@@ -37,6 +37,7 @@ mod calibration;
 pub mod clean;
 mod columns;
 mod config;
+pub mod dynamic;
 mod fit;
 mod flight_model;
 mod k_form;
@@ -50,8 +51,12 @@ mod trace;
 
 pub use calibration::{Calibration, CalibrationError};
 pub use config::FitConfig;
-pub use fit::{CONDITION_WARNING, MOVING_SPEED, calibrate, calibrate_segments, compare_adcp};
-pub use flight_model::{FlightModel, SampleFlight, SteadySlocum};
+pub use dynamic::DynamicSlocum;
+pub use fit::{
+    CONDITION_WARNING, MOVING_SPEED, SlocumModel, calibrate, calibrate_segments, calibrate_segments_with,
+    calibrate_with, compare_adcp,
+};
+pub use flight_model::{FlightModel, SampleFlight, Series, SteadySlocum};
 pub use k_form::KForm;
 pub use log::{ADCP_COLUMN, ClockStep, ColumnMap, FlightLog, LogError, LogReport, REQUIRED_COLUMNS};
 pub use model::{FlightInput, FlightParam, FlightParams, SteadyFlight};
@@ -164,6 +169,14 @@ pub enum FlightError {
     /// A linear least-squares step failed.
     #[error("least-squares step: {0}")]
     Lsq(Box<LsqError>),
+    /// The integration of a dynamic model failed.
+    #[error("the flight's integration stopped at t = {time_s} s: {reason}")]
+    Integration {
+        /// Time reached (s).
+        time_s: f64,
+        /// Why.
+        reason: String,
+    },
     /// Levenberg-Marquardt did not converge.
     #[error("no convergence after {iterations} iterations (cost {cost:e})")]
     NoConvergence {

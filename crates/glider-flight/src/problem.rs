@@ -14,23 +14,31 @@
 //! (accepted or not) or an accepted step lowers the cost by at most 1e-15 of it. Every trial,
 //! accepted or rejected, counts against the iteration limit.
 use super::FlightError;
-use crate::flight_model::FlightModel;
+use crate::flight_model::{FlightModel, Series};
 use lsq_solver::{Budget, LeastSquares, LmSettings, LsqError, Residuals, Trial, levenberg_marquardt};
 use nalgebra::{DMatrix, DVector};
 
-/// The window samples and what the residuals need of them.
+/// The log, the fitted samples and what the residuals need of them.
 pub(super) struct Problem<'a, M: FlightModel> {
     /// The flight model.
     pub model: M,
-    /// Inputs of the fitted samples.
+    /// Times of every log sample (s).
+    pub time_s: &'a [f64],
+    /// Inputs of every log sample.
     pub inputs: Vec<M::Input>,
+    /// The fitted samples (indices into `inputs`, increasing).
+    pub window: Vec<usize>,
     /// dh/dt of the fitted samples (m/s).
     pub w_obs: Vec<f64>,
+    /// The set of constants of every log sample: its segment, or, for samples outside every
+    /// segment, the set after the segments' (the shared constants with the per-segment
+    /// constant at its starting value). All 0 without segments.
+    pub set_of: Vec<usize>,
     /// Segment of each fitted sample (all 0 without segments).
     pub segment: Vec<usize>,
     /// The per-segment constant and the number of segments.
     pub per: Option<(M::Param, usize)>,
-    /// (index into `inputs`, ADCP speed (m/s)).
+    /// (index into the fitted samples, ADCP speed (m/s)).
     pub adcp: Vec<(usize, f64)>,
     /// Weight of the ADCP rows.
     pub adcp_weight: f64,
@@ -46,7 +54,8 @@ impl<M: FlightModel> Problem<'_, M> {
         self.fit.len() + self.per.as_ref().map_or(0, |(_, s)| *s)
     }
 
-    /// The constants of every segment at `x` (one set without segments).
+    /// The constants of every segment at `x`, then the set of the samples outside every
+    /// segment (one set without segments).
     pub fn params_at(&self, x: &[f64]) -> Result<Vec<M::Params>, FlightError> {
         let n = self.fit.len();
         let mut base = self.initial;
@@ -55,55 +64,63 @@ impl<M: FlightModel> Problem<'_, M> {
         }
         match self.per {
             None => Ok(vec![base]),
-            Some((q, s)) => (0..s)
-                .map(|k| {
-                    let mut p = base;
-                    self.model.set(&mut p, q, x[n + k])?;
-                    Ok(p)
-                })
-                .collect(),
+            Some((q, s)) => {
+                let mut sets = (0..s)
+                    .map(|k| {
+                        let mut p = base;
+                        self.model.set(&mut p, q, x[n + k])?;
+                        Ok(p)
+                    })
+                    .collect::<Result<Vec<_>, FlightError>>()?;
+                sets.push(base);
+                Ok(sets)
+            }
         }
     }
 
+    /// The model's flight at the fitted samples with the sets `ps`, with derivatives if asked.
+    pub fn flights(
+        &self,
+        ps: &[M::Params],
+        jac: bool,
+        continuation: bool,
+    ) -> Result<Vec<crate::SampleFlight>, FlightError> {
+        let series = Series { time_s: self.time_s, inputs: &self.inputs, sets: ps, set_of: &self.set_of };
+        let (wrt, per): (&[M::Param], _) = if jac { (self.fit, self.per) } else { (&[], None) };
+        self.model.flights(&series, &self.window, wrt, per, continuation)
+    }
+
     /// Residuals and, if asked, their Jacobian.
-    pub fn residuals(&self, ps: &[M::Params], jac: bool, continuation: bool) -> (DVector<f64>, DMatrix<f64>) {
-        let (m, n) = (self.inputs.len(), self.fit.len());
+    pub fn residuals(
+        &self,
+        ps: &[M::Params],
+        jac: bool,
+        continuation: bool,
+    ) -> Result<(DVector<f64>, DMatrix<f64>), FlightError> {
+        let m = self.window.len();
         let cols = self.unknowns();
         let rows = m + self.adcp.len();
         let mut r = DVector::zeros(rows);
         let mut j = DMatrix::zeros(if jac { rows } else { 0 }, cols);
-        let mut wrt: Vec<M::Param> = if jac { self.fit.to_vec() } else { Vec::new() };
-        if let (true, Some((q, _))) = (jac, self.per) {
-            wrt.push(q);
-        }
-        let mut speeds = vec![0.0; m];
-        let mut du_all = DMatrix::zeros(if jac { m } else { 0 }, cols);
-        for (i, x) in self.inputs.iter().enumerate() {
-            let s = self.segment[i];
-            let f = self.model.flight(&ps[s], x, &wrt, continuation);
+        let flights = self.flights(ps, jac, continuation)?;
+        for (i, f) in flights.iter().enumerate() {
             r[i] = f.flight.w - self.w_obs[i];
-            speeds[i] = f.flight.speed;
             if jac {
-                for k in 0..n {
-                    j[(i, k)] = f.dw[k];
-                    du_all[(i, k)] = f.du[k];
-                }
-                if self.per.is_some() {
-                    j[(i, n + s)] = f.dw[n];
-                    du_all[(i, n + s)] = f.du[n];
+                for (k, d) in f.dw.iter().enumerate() {
+                    j[(i, k)] = *d;
                 }
             }
         }
         let sw = self.adcp_weight.sqrt();
         for (row, &(i, u)) in self.adcp.iter().enumerate() {
-            r[m + row] = sw * (speeds[i] - u);
+            r[m + row] = sw * (flights[i].flight.speed - u);
             if jac {
-                for k in 0..cols {
-                    j[(m + row, k)] = sw * du_all[(i, k)];
+                for (k, d) in flights[i].du.iter().enumerate() {
+                    j[(m + row, k)] = sw * d;
                 }
             }
         }
-        (r, j)
+        Ok((r, j))
     }
 }
 
@@ -127,13 +144,13 @@ impl<M: FlightModel> Residuals for Stage<'_, '_, M> {
     type Error = FlightError;
 
     fn system(&mut self, _: &[f64], (ps, _): &Self::Eval) -> Result<(DMatrix<f64>, DVector<f64>), FlightError> {
-        let (r, j) = self.problem.residuals(ps, true, self.continuation);
+        let (r, j) = self.problem.residuals(ps, true, self.continuation)?;
         Ok((j, -r))
     }
 
     fn evaluate(&mut self, x: &[f64]) -> Option<Self::Eval> {
         let ps = self.problem.params_at(x).ok()?;
-        let (r, _) = self.problem.residuals(&ps, false, self.continuation);
+        let (r, _) = self.problem.residuals(&ps, false, self.continuation).ok()?;
         Some((ps, r))
     }
 
@@ -166,7 +183,7 @@ pub(super) fn levenberg_marquardt_fit<M: FlightModel, S: LeastSquares>(
     max_iterations: usize,
 ) -> Result<(Vec<f64>, usize), FlightError> {
     let ps = problem.params_at(&x)?;
-    let (r, _) = problem.residuals(&ps, false, continuation);
+    let (r, _) = problem.residuals(&ps, false, continuation)?;
     let mut stage = Stage { problem, continuation, fitted: names.len() };
     let settings = LmSettings { budget: Budget::Trials(max_iterations), column_floor: Some(1e-300) };
     let out = levenberg_marquardt(&mut stage, solver, names, x, (ps, r), &settings)?;

@@ -2,7 +2,8 @@
 //! a calibration, and the vertical water velocity it implies (observed dh/dt minus modelled w,
 //! Merckelbach et al. 2019, section 4), as a table for figures and for the `--out` CSV.
 use super::log::FlightLog;
-use super::model::{FlightParams, steady_flight};
+use super::model::{FlightInput, FlightParams, SteadyFlight, steady_flight};
+use crate::{FlightError, FlightFit, Series, SlocumModel};
 use std::fmt::Write;
 
 /// The CSV header of [`FlightTrace::to_csv`].
@@ -43,15 +44,45 @@ impl FlightTrace {
             Self { time_s: log.time_s.clone(), w_observed: log.observed_vertical_speed(rho0), ..Self::default() };
         for i in 0..log.len() {
             let x = log.input(i);
-            let f = steady_flight(params(i), &x);
-            tr.pitch.push(x.pitch);
-            tr.alpha.push(f.alpha);
-            tr.speed.push(f.speed);
-            tr.horizontal_speed.push(f.speed * (x.pitch + f.alpha).cos());
-            tr.w_model.push(f.w);
-            tr.in_window.push((min_depth..=max_depth).contains(&log.depth_m(i)));
+            tr.push(&x, &steady_flight(params(i), &x), (min_depth..=max_depth).contains(&log.depth_m(i)));
         }
         tr
+    }
+
+    /// The flight of `model` along `log` with the constants of the calibration `fit` (per
+    /// segment where it has segments, its mean constants elsewhere), as [`new`](Self::new)
+    /// gives it for the steady model.
+    pub fn flown<M: SlocumModel>(
+        model: &M,
+        log: &FlightLog,
+        fit: &FlightFit,
+        rho0: f64,
+        (min_depth, max_depth): (f64, f64),
+    ) -> Result<Self, FlightError> {
+        let mut sets = fit.segment_params.clone();
+        let outside = sets.len();
+        sets.push(fit.params);
+        let set_of: Vec<usize> =
+            (0..log.len()).map(|i| fit.segment_of_sample.get(i).copied().flatten().unwrap_or(outside)).collect();
+        let inputs: Vec<FlightInput> = (0..log.len()).map(|i| log.input(i)).collect();
+        let series = Series { time_s: &log.time_s, inputs: &inputs, sets: &sets, set_of: &set_of };
+        let all: Vec<usize> = (0..log.len()).collect();
+        let flights = model.flights(&series, &all, &[], None, false)?;
+        let mut tr =
+            Self { time_s: log.time_s.clone(), w_observed: log.observed_vertical_speed(rho0), ..Self::default() };
+        for (i, (x, f)) in inputs.iter().zip(&flights).enumerate() {
+            tr.push(x, &f.flight, (min_depth..=max_depth).contains(&log.depth_m(i)));
+        }
+        Ok(tr)
+    }
+
+    fn push(&mut self, x: &FlightInput, f: &SteadyFlight, in_window: bool) {
+        self.pitch.push(x.pitch);
+        self.alpha.push(f.alpha);
+        self.speed.push(f.speed);
+        self.horizontal_speed.push(f.speed * (x.pitch + f.alpha).cos());
+        self.w_model.push(f.w);
+        self.in_window.push(in_window);
     }
 
     /// Vertical water velocity w_observed - w_model (m/s) of sample `i` (NaN where dh/dt is).

@@ -7,10 +7,11 @@
 use crate::common::{Outputs, print_json};
 use crate::plot::{Format, flight_figure, segment_figure};
 use anyhow::{Context, Result, bail};
+use glider_flight::dynamic::{AddedMass, Integration};
 use glider_flight::profiles::{ProfileKind, ProfileRule, Segment, detect_profiles, period_segments, yo_segments};
 use glider_flight::{
-    Calibration, ColumnMap, FitConfig, FlightFit, FlightLog, FlightParam, FlightParams, FlightReport, FlightTrace,
-    KForm, LogReport, calibrate, calibrate_segments,
+    Calibration, ColumnMap, DynamicSlocum, FitConfig, FlightFit, FlightLog, FlightParam, FlightParams, FlightReport,
+    FlightTrace, KForm, LogReport, SlocumModel, SteadySlocum, calibrate_segments_with, calibrate_with,
 };
 use lsq_solver::NalgebraSvd;
 use serde_json::{Map, Value, json};
@@ -32,6 +33,8 @@ pub struct Args {
     columns: ColumnsArg,
     #[command(flatten)]
     dbd: DbdArg,
+    #[command(flatten)]
+    model: ModelArgs,
     /// Parameters to fit (comma separated; any of cd0, cd1, ah, mg, vg, epsilon).
     #[arg(long, value_name = "LIST", default_value = "cd0,mg")]
     fit: String,
@@ -90,6 +93,75 @@ pub struct Args {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
+}
+
+/// `--model` and the dynamic model's settings.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ModelArgs {
+    /// The flight model: `steady` (the steady state of every sample) or `dynamic` (the
+    /// glider's and its added masses accelerated by the forces, forced by the logged pitch,
+    /// pump, density and pressure and integrated along the log: gliderflight's
+    /// DynamicCalibrate).
+    #[arg(long, value_name = "steady|dynamic", default_value = "steady")]
+    model: String,
+    /// With --model dynamic: added mass along the hull, as a fraction of the glider's mass.
+    #[arg(long, value_name = "K", default_value_t = 0.2)]
+    k1: f64,
+    /// With --model dynamic: added mass across the hull, as a fraction of the glider's mass.
+    #[arg(long, value_name = "K", default_value_t = 0.92)]
+    k2: f64,
+    /// With --model dynamic: integrate by RK4 with steps of at most this many seconds
+    /// (default: the adaptive Dormand-Prince 5(4) integrator, tolerances 1e-8 relative and
+    /// 1e-10 m/s).
+    #[arg(long, value_name = "S")]
+    dt: Option<f64>,
+    /// With --model dynamic: depth (m, pressure in dbar) above which the glider is held at
+    /// rest.
+    #[arg(long, value_name = "M", default_value_t = 0.5)]
+    surface_depth: f64,
+}
+
+/// The model of `--model`, its settings checked.
+pub enum Model {
+    /// The steady-state model.
+    Steady,
+    /// The forced dynamic model.
+    Dynamic(DynamicSlocum),
+}
+
+impl ModelArgs {
+    /// The chosen model; a dynamic setting with the steady model is an error.
+    pub fn model(&self) -> Result<Model> {
+        match self.model.trim() {
+            "steady" => {
+                let defaults = ModelArgs { model: String::new(), k1: 0.2, k2: 0.92, dt: None, surface_depth: 0.5 };
+                for (flag, given, default) in [
+                    ("--k1", self.k1, defaults.k1),
+                    ("--k2", self.k2, defaults.k2),
+                    ("--surface-depth", self.surface_depth, defaults.surface_depth),
+                    ("--dt", self.dt.unwrap_or(f64::NAN), f64::NAN),
+                ] {
+                    if given.to_bits() != default.to_bits() {
+                        bail!("{flag} is a setting of the dynamic model: add --model dynamic");
+                    }
+                }
+                Ok(Model::Steady)
+            }
+            "dynamic" => {
+                let integration = match self.dt {
+                    Some(dt) => Integration::Rk4 { dt },
+                    None => Integration::default(),
+                };
+                let m = DynamicSlocum {
+                    added_mass: AddedMass { k1: self.k1, k2: self.k2 },
+                    integration,
+                    surface_depth_m: self.surface_depth,
+                };
+                Ok(Model::Dynamic(m.checked().context("--model dynamic")?))
+            }
+            other => bail!("--model {other}: expected steady or dynamic"),
+        }
+    }
 }
 
 /// `--columns`: the log's column names when they are not the canonical ones.
@@ -272,7 +344,7 @@ pub fn run(a: Args) -> Result<()> {
     // Every number and every output path is checked before the log is read or a file written.
     let figure_format = a.figure.as_ref().map(|p| Format::of("--figure", p)).transpose()?;
     let segment_format = a.segment_figure.as_ref().map(|p| Format::of("--segment-figure", p)).transpose()?;
-    let mut outputs = Outputs::plan(&[
+    let outputs = Outputs::plan(&[
         ("--toml-out", a.toml_out.as_ref()),
         ("--out", a.out.as_ref()),
         ("--figure", a.figure.as_ref()),
@@ -333,10 +405,29 @@ pub fn run(a: Args) -> Result<()> {
         adcp_weight: a.adcp_weight,
         max_iterations: 200,
     };
-    let (log, report, name) = source_log(&a)?;
+    let formats = (figure_format, segment_format);
+    match a.model.model()? {
+        Model::Steady => fit_and_write(&SteadySlocum, &a, config, per, per_param, outputs, formats, (k_m0, k_m)),
+        Model::Dynamic(m) => fit_and_write(&m, &a, config, per, per_param, outputs, formats, (k_m0, k_m)),
+    }
+}
+
+/// The fit of `model` and everything it writes.
+#[allow(clippy::too_many_arguments)]
+fn fit_and_write<M: SlocumModel>(
+    model: &M,
+    a: &Args,
+    config: FitConfig,
+    per: Option<Per>,
+    per_param: FlightParam,
+    mut outputs: Outputs,
+    (figure_format, segment_format): (Option<Format>, Option<Format>),
+    (k_m0, k_m): (f64, f64),
+) -> Result<()> {
+    let (log, report, name) = source_log(a)?;
     let mut profiles_found = None;
     let result = match &per {
-        None => calibrate(&log, &config, &NalgebraSvd::new()),
+        None => calibrate_with(model, &log, &config, &NalgebraSvd::new()),
         Some(per) => {
             let segments: Vec<Segment> = match per {
                 Per::Profile(rule) => {
@@ -347,12 +438,13 @@ pub fn run(a: Args) -> Result<()> {
                 }
                 Per::Hours(h) => period_segments(&log, *h),
             };
-            calibrate_segments(&log, &config, per_param, &segments, &NalgebraSvd::new())
+            calibrate_segments_with(model, &log, &config, per_param, &segments, &NalgebraSvd::new())
         }
     }
     .with_context(|| name.clone())?;
     let k = KForm::from_params(&result.params, a.rho0);
-    let trace = FlightTrace::new(&log, |i| result.params_for(i), a.rho0, (a.min_depth, a.max_depth));
+    let trace =
+        FlightTrace::flown(model, &log, &result, a.rho0, (a.min_depth, a.max_depth)).with_context(|| name.clone())?;
     if a.toml_out.is_some() {
         let origin = std::env::args().skip(1).collect::<Vec<_>>().join(" ").replace(['\n', '\r'], " ");
         let calibration =
@@ -384,7 +476,7 @@ pub fn run(a: Args) -> Result<()> {
     if a.json {
         return print_json(&fit_json(&result, &k, &report, profiles_found)?);
     }
-    print_table(&name, &a, &result, &k, &report)
+    print_table(&name, a, &result, &k, &report)
 }
 
 fn fit_json(
