@@ -218,3 +218,57 @@ fn a_log_at_constant_depth_is_a_one_line_error() {
     assert!(e.contains("no vertical motion in the depth window"), "{e}");
     let _ = std::fs::remove_file(flat);
 }
+
+/// `--model dynamic`: its settings are refused without it and out of range with it, each in
+/// one line naming the flag; a dynamic calibration file applied by `flight-model` to the log it
+/// came from gives the flight of `flight-fit --out` byte for byte (the file carries the model).
+#[test]
+fn the_dynamic_model_through_the_cli() {
+    let data = comet();
+    for (args, expected) in [
+        (vec!["--k1", "0.3"], "--k1 is a setting of the dynamic model: add --model dynamic"),
+        (vec!["--dt", "0.5"], "--dt is a setting of the dynamic model: add --model dynamic"),
+        (vec!["--model", "dynamic", "--dt", "0"], "dt = 0: must be in (0, 600] s"),
+        (vec!["--model", "dynamic", "--k2", "-1"], "k2 = -1: must be >= 0"),
+        (vec!["--model", "fast"], "--model fast: expected steady or dynamic"),
+    ] {
+        let mut a = vec!["flight-fit", "--data", &data];
+        a.extend(args);
+        let o = glider(&a);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && err.contains(expected) && err.trim().lines().count() == 1, "{a:?}: {err}");
+    }
+    let dir = std::env::temp_dir().join(format!("flight-dynamic-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (toml, fit_csv, model_csv) = (dir.join("fit.toml"), dir.join("fit.csv"), dir.join("model.csv"));
+    let o = glider(&[
+        "flight-fit",
+        "--data",
+        &data,
+        "--model",
+        "dynamic",
+        "--dt",
+        "0.5",
+        "--set",
+        "ah=3.8,cd1=10.5",
+        "--toml-out",
+        toml.to_str().unwrap(),
+        "--out",
+        fit_csv.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&toml).unwrap();
+    assert!(text.contains("model = \"dynamic\"") && text.contains("dt_s = 0.5"), "{text}");
+    let o = glider(&[
+        "flight-model",
+        "--params",
+        toml.to_str().unwrap(),
+        "--data",
+        &data,
+        "--out",
+        model_csv.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read(&fit_csv).unwrap(), std::fs::read(&model_csv).unwrap());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

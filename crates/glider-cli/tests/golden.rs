@@ -615,6 +615,24 @@ fn flight_fit_and_model() {
         &["other-flight.csv=flight-fit-json/flight.csv"],
     );
     s.run(
+        "flight-fit-dynamic-json",
+        &[
+            "flight-fit",
+            "--data",
+            COMET,
+            "--model",
+            "dynamic",
+            "--set",
+            "ah=3.8,cd1=10.5",
+            "--initial",
+            "mg=70,vg=0.0697211155,cd0=0.15",
+            "--json",
+            "--toml-out",
+            "dynamic-fit.toml",
+        ],
+        &["dynamic-fit.toml"],
+    );
+    s.run(
         "flight-fit-per-profile-json",
         &["flight-fit", "--data", COMET, "--fit", "cd0", "--per", "profile", "--set", "ah=3.8,cd1=10.5", "--json"],
         &[],

@@ -1,8 +1,12 @@
 //! A calibration as a file: the `[flight_model]` TOML section that `glider flight-fit
 //! --toml-out` writes beside the `[hydrodynamics]` K form, and that `glider flight-model
 //! --params` reads back to apply the calibration to another log. Every constant of the model is
-//! in it (no default is assumed on reading), with the reference density and the depth window.
+//! in it (no default is assumed on reading), with the reference density, the depth window and
+//! the model (`model = "steady"`, or `"dynamic"` with its `k1`, `k2`, `surface_depth_m` and,
+//! for RK4, `dt_s`; a file without `model` is the steady model).
 use super::model::{FlightParam, FlightParams};
+use crate::SlocumFlight;
+use crate::dynamic::{AddedMass, DynamicSlocum, Integration};
 use serde::Deserialize;
 use std::fmt::Write;
 use thiserror::Error;
@@ -43,6 +47,8 @@ pub struct Calibration {
     pub min_depth: f64,
     /// Deep end of the window (m).
     pub max_depth: f64,
+    /// The model the constants were fitted with.
+    pub model: SlocumFlight,
 }
 
 #[derive(Deserialize)]
@@ -67,6 +73,11 @@ struct Section {
     rho0: f64,
     min_depth_m: f64,
     max_depth_m: f64,
+    model: Option<String>,
+    k1: Option<f64>,
+    k2: Option<f64>,
+    surface_depth_m: Option<f64>,
+    dt_s: Option<f64>,
 }
 
 impl Calibration {
@@ -102,6 +113,19 @@ impl Calibration {
             ("max_depth_m", self.max_depth),
         ] {
             let _ = writeln!(s, "{key} = {v:?}");
+        }
+        let _ = writeln!(s, "model = \"{}\"", self.model.name());
+        if let SlocumFlight::Dynamic(m) = &self.model {
+            let _ = writeln!(s, "k1 = {:?}\nk2 = {:?}", m.added_mass.k1, m.added_mass.k2);
+            let _ = writeln!(s, "surface_depth_m = {:?}", m.surface_depth_m);
+            match m.integration {
+                Integration::Rk4 { dt } => {
+                    let _ = writeln!(s, "dt_s = {dt:?}");
+                }
+                Integration::Adaptive { .. } => {
+                    let _ = writeln!(s, "# no dt_s: the adaptive integrator");
+                }
+            }
         }
         s
     }
@@ -155,7 +179,30 @@ impl Calibration {
         if !(f.min_depth_m.is_finite() && f.max_depth_m.is_finite() && f.min_depth_m < f.max_depth_m) {
             return Err(range("max_depth_m", f.max_depth_m, "finite and above min_depth_m"));
         }
-        Ok(Self { params, rho0: f.rho0, min_depth: f.min_depth_m, max_depth: f.max_depth_m })
+        let dynamic_keys = [("k1", f.k1), ("k2", f.k2), ("surface_depth_m", f.surface_depth_m), ("dt_s", f.dt_s)];
+        let model = match f.model.as_deref().unwrap_or("steady") {
+            "steady" => {
+                if let Some((key, _)) = dynamic_keys.iter().find(|(_, v)| v.is_some()) {
+                    return Err(parse(format!("[flight_model] {key} is a key of model = \"dynamic\"")));
+                }
+                SlocumFlight::Steady
+            }
+            "dynamic" => {
+                let need = |key: &str, v: Option<f64>| {
+                    v.ok_or_else(|| parse(format!("[flight_model] model = \"dynamic\" needs `{key}`")))
+                };
+                let m = DynamicSlocum {
+                    added_mass: AddedMass { k1: need("k1", f.k1)?, k2: need("k2", f.k2)? },
+                    integration: f.dt_s.map_or(Integration::default(), |dt| Integration::Rk4 { dt }),
+                    surface_depth_m: need("surface_depth_m", f.surface_depth_m)?,
+                };
+                SlocumFlight::Dynamic(m.checked().map_err(|e| parse(format!("[flight_model] {e}")))?)
+            }
+            other => {
+                return Err(parse(format!("[flight_model] model = \"{other}\": expected \"steady\" or \"dynamic\"")));
+            }
+        };
+        Ok(Self { params, rho0: f.rho0, min_depth: f.min_depth_m, max_depth: f.max_depth_m, model })
     }
 }
 
@@ -168,15 +215,20 @@ mod tests {
         for cd1 in [None, Some(10.5)] {
             let params =
                 FlightParams { cd0: 0.1 + 0.2, cd1, mg: 70.10280387, vg: 70.0 / 1004.0, ..FlightParams::default() };
-            let c = Calibration { params, rho0: 1004.0, min_depth: 10.0, max_depth: 35.0 };
-            let text = format!("[hydrodynamics]\nk_l = 1.0\n\n{}", c.to_toml_section());
-            assert_eq!(Calibration::from_toml_str(&text, "c.toml").unwrap(), c);
+            let dynamic = DynamicSlocum { surface_depth_m: 0.1 + 0.2, ..DynamicSlocum::default() };
+            let rk4 = DynamicSlocum { integration: Integration::Rk4 { dt: 0.25 }, ..dynamic };
+            for model in [SlocumFlight::Steady, SlocumFlight::Dynamic(dynamic), SlocumFlight::Dynamic(rk4)] {
+                let c = Calibration { params, rho0: 1004.0, min_depth: 10.0, max_depth: 35.0, model };
+                let text = format!("[hydrodynamics]\nk_l = 1.0\n\n{}", c.to_toml_section());
+                assert_eq!(Calibration::from_toml_str(&text, "c.toml").unwrap(), c);
+            }
         }
     }
 
     #[test]
     fn bad_sections_name_the_key() {
-        let c = Calibration { params: FlightParams::default(), rho0: 1004.0, min_depth: 10.0, max_depth: 35.0 };
+        let model = SlocumFlight::Steady;
+        let c = Calibration { params: FlightParams::default(), rho0: 1004.0, min_depth: 10.0, max_depth: 35.0, model };
         let text = c.to_toml_section().replace("mg = 70.0", "mg = -1.0");
         let e = Calibration::from_toml_str(&text, "c.toml").unwrap_err().to_string();
         assert_eq!(e, "c.toml: [flight_model] mg = -1: must be > 0 and finite");
@@ -185,5 +237,24 @@ mod tests {
         let text = c.to_toml_section().replace("ah = 3.8\n", "");
         let e = Calibration::from_toml_str(&text, "c.toml").unwrap_err().to_string();
         assert!(e.contains("missing field `ah`"), "{e}");
+        // A file without `model` (written before the key existed) is the steady model.
+        let text = c.to_toml_section().replace("model = \"steady\"\n", "");
+        assert_eq!(Calibration::from_toml_str(&text, "c.toml").unwrap().model, SlocumFlight::Steady);
+        for (text, expected) in [
+            (c.to_toml_section().replace("model = \"steady\"", "model = \"fast\""), "model = \"fast\": expected"),
+            (c.to_toml_section() + "k1 = 0.2\n", "k1 is a key of model = \"dynamic\""),
+            (
+                c.to_toml_section().replace("\"steady\"", "\"dynamic\"") + "k1 = 0.2\nsurface_depth_m = 0.5\n",
+                "needs `k2`",
+            ),
+            (
+                c.to_toml_section().replace("\"steady\"", "\"dynamic\"")
+                    + "k1 = -0.2\nk2 = 0.9\nsurface_depth_m = 0.5\n",
+                "k1 = -0.2: must be >= 0",
+            ),
+        ] {
+            let e = Calibration::from_toml_str(&text, "c.toml").unwrap_err().to_string();
+            assert!(e.starts_with("c.toml: ") && e.contains(expected), "{e}");
+        }
     }
 }

@@ -259,7 +259,7 @@ fn fit<M: SlocumModel, S: LeastSquares>(
         segment_of_sample,
     };
     let speeds: Vec<f64> = flights.iter().map(|f| f.flight.speed).collect();
-    fit.adcp = adcp_comparison(log, &window, &speeds);
+    fit.adcp = adcp_difference(log, &window, &speeds);
     Ok(fit)
 }
 
@@ -279,11 +279,12 @@ pub fn compare_adcp<'a>(
     samples: &[usize],
 ) -> Option<AdcpComparison> {
     let speeds: Vec<f64> = samples.iter().map(|&i| steady_flight(params(i), &log.input(i)).speed).collect();
-    adcp_comparison(log, samples, &speeds)
+    adcp_difference(log, samples, &speeds)
 }
 
-/// Modelled (`speeds[k]` at `samples[k]`) minus ADCP speed over the samples with an ADCP value.
-pub(crate) fn adcp_comparison(log: &FlightLog, samples: &[usize], speeds: &[f64]) -> Option<AdcpComparison> {
+/// Modelled (`speeds[k]` at `samples[k]`) minus ADCP speed over the samples with an ADCP value
+/// (`None` without any).
+pub fn adcp_difference(log: &FlightLog, samples: &[usize], speeds: &[f64]) -> Option<AdcpComparison> {
     let u = log.u_adcp_m_s.as_ref()?;
     let diffs: Vec<f64> = samples.iter().zip(speeds).filter_map(|(&i, s)| u[i].map(|v| s - v)).collect();
     if diffs.is_empty() {

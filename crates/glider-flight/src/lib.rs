@@ -34,6 +34,7 @@
 //! assert!((w[1] + 100.0 / (1004.0 * 9.81)).abs() < 1e-12); // 100 Pa/s down
 //! ```
 mod calibration;
+mod choice;
 pub mod clean;
 mod columns;
 mod config;
@@ -50,11 +51,12 @@ mod result;
 mod trace;
 
 pub use calibration::{Calibration, CalibrationError};
+pub use choice::SlocumFlight;
 pub use config::FitConfig;
 pub use dynamic::DynamicSlocum;
 pub use fit::{
-    CONDITION_WARNING, MOVING_SPEED, SlocumModel, calibrate, calibrate_segments, calibrate_segments_with,
-    calibrate_with, compare_adcp,
+    CONDITION_WARNING, MOVING_SPEED, SlocumModel, adcp_difference, calibrate, calibrate_segments,
+    calibrate_segments_with, calibrate_with, compare_adcp,
 };
 pub use flight_model::{FlightModel, SampleFlight, Series, SteadySlocum};
 pub use k_form::KForm;

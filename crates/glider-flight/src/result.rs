@@ -90,6 +90,19 @@ impl FlightFit {
         pairs.chain(self.warnings.iter().cloned()).collect()
     }
 
+    /// The sets of constants of the calibration and the set of every one of `samples` log
+    /// samples: one set per segment and, last, [`params`](Self::params) for the samples
+    /// outside every segment (only that one without segments), as [`params_for`](Self::params_for)
+    /// assigns them.
+    pub fn sets(&self, samples: usize) -> (Vec<FlightParams>, Vec<usize>) {
+        let mut sets = self.segment_params.clone();
+        let outside = sets.len();
+        sets.push(self.params);
+        let set_of =
+            (0..samples).map(|i| self.segment_of_sample.get(i).copied().flatten().unwrap_or(outside)).collect();
+        (sets, set_of)
+    }
+
     /// The constants that apply to log sample `i` (its segment's, or [`params`](Self::params)).
     pub fn params_for(&self, i: usize) -> &FlightParams {
         match self.segment_of_sample.get(i) {

@@ -1,9 +1,11 @@
-//! The flight along the whole mission: the steady model evaluated on every sample of a log with
+//! The flight along the whole mission: a flight model flown along every sample of a log with
 //! a calibration, and the vertical water velocity it implies (observed dh/dt minus modelled w,
 //! Merckelbach et al. 2019, section 4), as a table for figures and for the `--out` CSV.
 use super::log::FlightLog;
 use super::model::{FlightInput, FlightParams, SteadyFlight, steady_flight};
-use crate::{FlightError, FlightFit, Series, SlocumModel};
+#[cfg(doc)]
+use crate::FlightFit;
+use crate::{FlightError, Series, SlocumModel};
 use std::fmt::Write;
 
 /// The CSV header of [`FlightTrace::to_csv`].
@@ -49,23 +51,18 @@ impl FlightTrace {
         tr
     }
 
-    /// The flight of `model` along `log` with the constants of the calibration `fit` (per
-    /// segment where it has segments, its mean constants elsewhere), as [`new`](Self::new)
-    /// gives it for the steady model.
+    /// The flight of `model` along `log`, sample `i` with the constants `sets[set_of[i]]`
+    /// ([`FlightFit::sets`] gives those of a calibration), as [`new`](Self::new) gives it for
+    /// the steady model.
     pub fn flown<M: SlocumModel>(
         model: &M,
         log: &FlightLog,
-        fit: &FlightFit,
+        (sets, set_of): (&[FlightParams], &[usize]),
         rho0: f64,
         (min_depth, max_depth): (f64, f64),
     ) -> Result<Self, FlightError> {
-        let mut sets = fit.segment_params.clone();
-        let outside = sets.len();
-        sets.push(fit.params);
-        let set_of: Vec<usize> =
-            (0..log.len()).map(|i| fit.segment_of_sample.get(i).copied().flatten().unwrap_or(outside)).collect();
         let inputs: Vec<FlightInput> = (0..log.len()).map(|i| log.input(i)).collect();
-        let series = Series { time_s: &log.time_s, inputs: &inputs, sets: &sets, set_of: &set_of };
+        let series = Series { time_s: &log.time_s, inputs: &inputs, sets, set_of };
         let all: Vec<usize> = (0..log.len()).collect();
         let flights = model.flights(&series, &all, &[], None, false)?;
         let mut tr =

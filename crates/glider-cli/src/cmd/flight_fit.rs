@@ -11,7 +11,7 @@ use glider_flight::dynamic::{AddedMass, Integration};
 use glider_flight::profiles::{ProfileKind, ProfileRule, Segment, detect_profiles, period_segments, yo_segments};
 use glider_flight::{
     Calibration, ColumnMap, DynamicSlocum, FitConfig, FlightFit, FlightLog, FlightParam, FlightParams, FlightReport,
-    FlightTrace, KForm, LogReport, SlocumModel, SteadySlocum, calibrate_segments_with, calibrate_with,
+    FlightTrace, KForm, LogReport, SlocumFlight, calibrate_segments_with, calibrate_with,
 };
 use lsq_solver::NalgebraSvd;
 use serde_json::{Map, Value, json};
@@ -121,17 +121,9 @@ pub struct ModelArgs {
     surface_depth: f64,
 }
 
-/// The model of `--model`, its settings checked.
-pub enum Model {
-    /// The steady-state model.
-    Steady,
-    /// The forced dynamic model.
-    Dynamic(DynamicSlocum),
-}
-
 impl ModelArgs {
     /// The chosen model; a dynamic setting with the steady model is an error.
-    pub fn model(&self) -> Result<Model> {
+    pub fn model(&self) -> Result<SlocumFlight> {
         match self.model.trim() {
             "steady" => {
                 let defaults = ModelArgs { model: String::new(), k1: 0.2, k2: 0.92, dt: None, surface_depth: 0.5 };
@@ -145,7 +137,7 @@ impl ModelArgs {
                         bail!("{flag} is a setting of the dynamic model: add --model dynamic");
                     }
                 }
-                Ok(Model::Steady)
+                Ok(SlocumFlight::Steady)
             }
             "dynamic" => {
                 let integration = match self.dt {
@@ -157,7 +149,7 @@ impl ModelArgs {
                     integration,
                     surface_depth_m: self.surface_depth,
                 };
-                Ok(Model::Dynamic(m.checked().context("--model dynamic")?))
+                Ok(SlocumFlight::Dynamic(m.checked().context("--model dynamic")?))
             }
             other => bail!("--model {other}: expected steady or dynamic"),
         }
@@ -406,16 +398,14 @@ pub fn run(a: Args) -> Result<()> {
         max_iterations: 200,
     };
     let formats = (figure_format, segment_format);
-    match a.model.model()? {
-        Model::Steady => fit_and_write(&SteadySlocum, &a, config, per, per_param, outputs, formats, (k_m0, k_m)),
-        Model::Dynamic(m) => fit_and_write(&m, &a, config, per, per_param, outputs, formats, (k_m0, k_m)),
-    }
+    let model = a.model.model()?;
+    fit_and_write(&model, &a, config, per, per_param, outputs, formats, (k_m0, k_m))
 }
 
 /// The fit of `model` and everything it writes.
 #[allow(clippy::too_many_arguments)]
-fn fit_and_write<M: SlocumModel>(
-    model: &M,
+fn fit_and_write(
+    model: &SlocumFlight,
     a: &Args,
     config: FitConfig,
     per: Option<Per>,
@@ -443,12 +433,18 @@ fn fit_and_write<M: SlocumModel>(
     }
     .with_context(|| name.clone())?;
     let k = KForm::from_params(&result.params, a.rho0);
-    let trace =
-        FlightTrace::flown(model, &log, &result, a.rho0, (a.min_depth, a.max_depth)).with_context(|| name.clone())?;
+    let (sets, set_of) = result.sets(log.len());
+    let trace = FlightTrace::flown(model, &log, (&sets, &set_of), a.rho0, (a.min_depth, a.max_depth))
+        .with_context(|| name.clone())?;
     if a.toml_out.is_some() {
         let origin = std::env::args().skip(1).collect::<Vec<_>>().join(" ").replace(['\n', '\r'], " ");
-        let calibration =
-            Calibration { params: result.params, rho0: a.rho0, min_depth: a.min_depth, max_depth: a.max_depth };
+        let calibration = Calibration {
+            params: result.params,
+            rho0: a.rho0,
+            min_depth: a.min_depth,
+            max_depth: a.max_depth,
+            model: *model,
+        };
         let text =
             format!("{}\n{}", k.to_toml_section(k_m0, k_m, &format!("glider {origin}")), calibration.to_toml_section());
         outputs.put("--toml-out", text.into_bytes());

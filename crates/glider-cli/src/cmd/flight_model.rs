@@ -5,7 +5,7 @@ use super::flight_fit::{ColumnsArg, read_log, report_json, report_lines};
 use crate::common::{Outputs, print_json};
 use crate::plot::{Format, flight_figure};
 use anyhow::{Context, Result};
-use glider_flight::{Calibration, FlightTrace, compare_adcp};
+use glider_flight::{Calibration, FlightTrace, adcp_difference};
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -15,7 +15,8 @@ use std::path::PathBuf;
     after_help = "Example:\n  glider flight-fit --data first.csv --toml-out fit.toml\n  glider flight-model --params fit.toml --data second.csv --out flight.csv"
 )]
 pub struct Args {
-    /// The calibration: a TOML file with the (flight_model) section of `flight-fit --toml-out`.
+    /// The calibration: a TOML file with the (flight_model) section of `flight-fit --toml-out`
+    /// (its `model` key chooses the steady or the dynamic model).
     #[arg(long, value_name = "fit.toml")]
     params: PathBuf,
     /// Flight log (the CSV of `flight-fit --data`).
@@ -42,10 +43,19 @@ pub fn run(a: Args) -> Result<()> {
     let text = std::fs::read_to_string(&a.params).with_context(|| format!("{shown}: cannot read"))?;
     let c = Calibration::from_toml_str(&text, &shown)?;
     let (log, report) = read_log(&a.data, &a.columns)?;
-    let tr = FlightTrace::new(&log, |_| &c.params, c.rho0, (c.min_depth, c.max_depth));
+    let set_of = vec![0; log.len()];
+    let tr = FlightTrace::flown(
+        &c.model,
+        &log,
+        (std::slice::from_ref(&c.params), &set_of),
+        c.rho0,
+        (c.min_depth, c.max_depth),
+    )
+    .with_context(|| a.data.display().to_string())?;
     let window: Vec<usize> = (0..log.len()).filter(|&i| tr.in_window[i] && tr.w_observed[i].is_finite()).collect();
     let rms = (window.iter().map(|&i| tr.w_water(i).powi(2)).sum::<f64>() / window.len().max(1) as f64).sqrt();
-    let adcp = compare_adcp(&log, |_| &c.params, &window);
+    let speeds: Vec<f64> = window.iter().map(|&i| tr.speed[i]).collect();
+    let adcp = adcp_difference(&log, &window, &speeds);
     if a.out.is_some() {
         outputs.put("--out", tr.to_csv().into_bytes());
     }
