@@ -51,7 +51,7 @@ mod result;
 mod trace;
 
 pub use calibration::{Calibration, CalibrationError};
-pub use choice::SlocumFlight;
+pub use choice::{ChoiceError, DynamicSettings, SlocumFlight};
 pub use config::FitConfig;
 pub use dynamic::DynamicSlocum;
 pub use fit::{

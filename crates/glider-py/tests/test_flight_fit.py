@@ -58,3 +58,26 @@ def test_reference_fit_of_the_published_example(fit):
     assert fit["fitted"]["mg"] == pytest.approx(70.103, abs=1e-3)
     assert fit["rms_vertical_speed"] == pytest.approx(0.039, abs=5e-4)
     assert fit["adcp"]["rms"] == pytest.approx(0.028, abs=5e-4)
+
+
+def test_the_dynamic_model_equals_the_cli():
+    # model="dynamic" is `glider flight-fit --model dynamic`, bit for bit, with RK4 and with
+    # the adaptive integrator; its trace is the dynamic flight (the CLI's --out).
+    for extra, flags in (({}, []), ({"dt": 0.5, "k1": 0.25}, ["--dt", "0.5", "--k1", "0.25"])):
+        fit = gt.flight_fit(str(COMET), model="dynamic", **extra, **COMET_REFERENCE)
+        cli = glider_json("flight-fit", "--data", str(COMET), "--model", "dynamic", *flags, *COMET_FLAGS)
+        for key in ("fitted", "std_error", "parameters", "rms_vertical_speed", "adcp", "iterations"):
+            assert fit[key] == cli[key], (extra, key)
+    tr = fit["trace"]
+    m = tr["in_window"] & np.isfinite(tr["w_observed"])
+    rms = np.sqrt(np.mean((tr["w_model"][m] - tr["w_observed"][m]) ** 2))
+    assert rms == pytest.approx(fit["rms_vertical_speed"], rel=1e-9)
+
+
+def test_dynamic_settings_are_checked():
+    with pytest.raises(ValueError, match="k1 is a setting of the dynamic model"):
+        gt.flight_fit(str(COMET), k1=0.3, **COMET_REFERENCE)
+    with pytest.raises(ValueError, match=r"dt = 0: must be in \(0, 600\] s"):
+        gt.flight_fit(str(COMET), model="dynamic", dt=0.0, **COMET_REFERENCE)
+    with pytest.raises(ValueError, match="expected \"steady\" or \"dynamic\""):
+        gt.flight_fit(str(COMET), model="fast", **COMET_REFERENCE)

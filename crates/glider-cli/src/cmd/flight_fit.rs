@@ -7,11 +7,10 @@
 use crate::common::{Outputs, print_json};
 use crate::plot::{Format, flight_figure, segment_figure};
 use anyhow::{Context, Result, bail};
-use glider_flight::dynamic::{AddedMass, Integration};
 use glider_flight::profiles::{ProfileKind, ProfileRule, Segment, detect_profiles, period_segments, yo_segments};
 use glider_flight::{
-    Calibration, ColumnMap, DynamicSlocum, FitConfig, FlightFit, FlightLog, FlightParam, FlightParams, FlightReport,
-    FlightTrace, KForm, LogReport, SlocumFlight, calibrate_segments_with, calibrate_with,
+    Calibration, ChoiceError, ColumnMap, DynamicSettings, FitConfig, FlightFit, FlightLog, FlightParam, FlightParams,
+    FlightReport, FlightTrace, KForm, LogReport, SlocumFlight, calibrate_segments_with, calibrate_with,
 };
 use lsq_solver::NalgebraSvd;
 use serde_json::{Map, Value, json};
@@ -104,55 +103,37 @@ pub struct ModelArgs {
     /// DynamicCalibrate).
     #[arg(long, value_name = "steady|dynamic", default_value = "steady")]
     model: String,
-    /// With --model dynamic: added mass along the hull, as a fraction of the glider's mass.
-    #[arg(long, value_name = "K", default_value_t = 0.2)]
-    k1: f64,
-    /// With --model dynamic: added mass across the hull, as a fraction of the glider's mass.
-    #[arg(long, value_name = "K", default_value_t = 0.92)]
-    k2: f64,
+    /// With --model dynamic: added mass along the hull, as a fraction of the glider's mass
+    /// (default 0.2).
+    #[arg(long, value_name = "K")]
+    k1: Option<f64>,
+    /// With --model dynamic: added mass across the hull, as a fraction of the glider's mass
+    /// (default 0.92).
+    #[arg(long, value_name = "K")]
+    k2: Option<f64>,
     /// With --model dynamic: integrate by RK4 with steps of at most this many seconds
-    /// (default: the adaptive Dormand-Prince 5(4) integrator, tolerances 1e-8 relative and
-    /// 1e-10 m/s).
+    /// (default: the adaptive Dormand-Prince 5(4) integrator, tolerances 1e-6 relative and
+    /// 1e-8 m/s).
     #[arg(long, value_name = "S")]
     dt: Option<f64>,
     /// With --model dynamic: depth (m, pressure in dbar) above which the glider is held at
-    /// rest.
-    #[arg(long, value_name = "M", default_value_t = 0.5)]
-    surface_depth: f64,
+    /// rest (default 0.5).
+    #[arg(long, value_name = "M")]
+    surface_depth: Option<f64>,
 }
 
 impl ModelArgs {
-    /// The chosen model; a dynamic setting with the steady model is an error.
+    /// The chosen model, its settings checked; a dynamic setting with the steady model is an
+    /// error.
     pub fn model(&self) -> Result<SlocumFlight> {
-        match self.model.trim() {
-            "steady" => {
-                let defaults = ModelArgs { model: String::new(), k1: 0.2, k2: 0.92, dt: None, surface_depth: 0.5 };
-                for (flag, given, default) in [
-                    ("--k1", self.k1, defaults.k1),
-                    ("--k2", self.k2, defaults.k2),
-                    ("--surface-depth", self.surface_depth, defaults.surface_depth),
-                    ("--dt", self.dt.unwrap_or(f64::NAN), f64::NAN),
-                ] {
-                    if given.to_bits() != default.to_bits() {
-                        bail!("{flag} is a setting of the dynamic model: add --model dynamic");
-                    }
-                }
-                Ok(SlocumFlight::Steady)
+        let settings = DynamicSettings { k1: self.k1, k2: self.k2, dt: self.dt, surface_depth: self.surface_depth };
+        SlocumFlight::choose(&self.model, settings).map_err(|e| match e {
+            ChoiceError::Unknown(m) => anyhow::anyhow!("--model {m}: expected steady or dynamic"),
+            ChoiceError::SteadySetting(s) => {
+                anyhow::anyhow!("--{} is a setting of the dynamic model: add --model dynamic", s.replace('_', "-"))
             }
-            "dynamic" => {
-                let integration = match self.dt {
-                    Some(dt) => Integration::Rk4 { dt },
-                    None => Integration::default(),
-                };
-                let m = DynamicSlocum {
-                    added_mass: AddedMass { k1: self.k1, k2: self.k2 },
-                    integration,
-                    surface_depth_m: self.surface_depth,
-                };
-                Ok(SlocumFlight::Dynamic(m.checked().context("--model dynamic")?))
-            }
-            other => bail!("--model {other}: expected steady or dynamic"),
-        }
+            ChoiceError::Invalid(e) => anyhow::Error::new(e).context("--model dynamic"),
+        })
     }
 }
 

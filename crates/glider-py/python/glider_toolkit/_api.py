@@ -225,6 +225,10 @@ def identify(
     return done["report"]
 
 
+def _opt_float(x: float | None) -> float | None:
+    return None if x is None else float(x)
+
+
 def _assignments(what: str, values: Mapping[str, float] | None) -> list[tuple[str, float]]:
     if values is None:
         return []
@@ -244,21 +248,30 @@ def flight_fit(
     *,
     adcp_weight: float | None = None,
     max_iterations: int = 200,
+    model: str = "steady",
+    k1: float | None = None,
+    k2: float | None = None,
+    dt: float | None = None,
+    surface_depth: float | None = None,
 ) -> dict:
-    """Steady-state flight-model calibration of a glider log (``glider flight-fit --json``;
-    Merckelbach et al. 2019): `data` is a CSV path, a DataFrame or a dict of arrays with
-    time_s, pressure_bar, pitch_rad, buoyancy_change_cc, density_kg_m3 (u_adcp_m_s optional,
-    NaN where missing; the columns go to the native module as float64 arrays, read in place,
-    with no text in between). Keys fitted, std_error, correlation, rms_vertical_speed,
-    samples_used, parameters, k_l0, k_l, k_d0, k_d, adcp, identifiability, and ``trace``: the
-    model along the log (time_s, w_observed, w_model, speed, in_window) as arrays."""
+    """Flight-model calibration of a glider log (``glider flight-fit --json``; Merckelbach et
+    al. 2019): `data` is a CSV path, a DataFrame or a dict of arrays with time_s,
+    pressure_bar, pitch_rad, buoyancy_change_cc, density_kg_m3 (u_adcp_m_s optional, NaN where
+    missing; the columns go to the native module as float64 arrays, read in place, with no
+    text in between). ``model="dynamic"`` fits the forced dynamic model (``--model dynamic``)
+    with its settings `k1` (0.2), `k2` (0.92), `dt` (RK4's step in s; default the adaptive
+    integrator) and `surface_depth` (0.5 m). Keys fitted, std_error, correlation,
+    rms_vertical_speed, samples_used, parameters, k_l0, k_l, k_d0, k_d, adcp, identifiability,
+    and ``trace``: the model along the log (time_s, w_observed, w_model, speed, in_window) as
+    arrays."""
     if isinstance(fit, str):
         fit = fit.split(",")
     path, cols = (os.fspath(data), None) if is_path(data) else (None, arrays(data))
     return _native.flight_fit(
         path, cols, [str(f) for f in fit], float(min_depth), float(max_depth), float(rho0),
         _assignments("set", set), _assignments("initial", initial),
-        None if adcp_weight is None else float(adcp_weight), int(max_iterations),
+        _opt_float(adcp_weight), int(max_iterations),
+        str(model), _opt_float(k1), _opt_float(k2), _opt_float(dt), _opt_float(surface_depth),
     )
 
 
