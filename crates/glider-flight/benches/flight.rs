@@ -1,10 +1,15 @@
 //! The comet calibration (published gliderflight reference settings): read the log, fit
 //! C_d0 and m_g; and the per-dive fit (C_d0 shared, V_g for each of the 18 dives).
-//! gliderflight 1.2.1 takes about 0.5-0.7 s for the single fit in Python. And the log alone: the
-//! CSV parsed, and the same numbers taken in as columns.
+//! gliderflight 1.2.1 takes about 0.5-0.7 s for the single fit in Python. The same fits of the
+//! forced dynamic model (adaptive integrator; RK4 at 0.5 s). And the log alone: the CSV
+//! parsed, and the same numbers taken in as columns.
 use criterion::{Criterion, criterion_group, criterion_main};
+use glider_flight::dynamic::Integration;
 use glider_flight::profiles::{ProfileRule, detect_profiles, yo_segments};
-use glider_flight::{FitConfig, FlightLog, FlightParam, calibrate, calibrate_segments};
+use glider_flight::{
+    DynamicSlocum, FitConfig, FlightLog, FlightParam, calibrate, calibrate_segments, calibrate_segments_with,
+    calibrate_with,
+};
 use lsq_solver::NalgebraSvd;
 use std::hint::black_box;
 
@@ -29,6 +34,24 @@ fn comet(c: &mut Criterion) {
             calibrate_segments(&log, &per_dive, FlightParam::Vg, &segments, &NalgebraSvd::new()).expect("fits")
         })
     });
+    let mut dynamic = c.benchmark_group("dynamic");
+    dynamic.sample_size(10);
+    let adaptive = DynamicSlocum::default();
+    let rk4 = DynamicSlocum { integration: Integration::Rk4 { dt: 0.5 }, ..adaptive };
+    dynamic.bench_function("flight_fit_comet_dynamic", |b| {
+        b.iter(|| calibrate_with(&adaptive, black_box(&log), &config, &NalgebraSvd::new()).expect("fits"))
+    });
+    dynamic.bench_function("flight_fit_comet_dynamic_rk4", |b| {
+        b.iter(|| calibrate_with(&rk4, black_box(&log), &config, &NalgebraSvd::new()).expect("fits"))
+    });
+    dynamic.bench_function("flight_fit_comet_dynamic_per_dive", |b| {
+        b.iter(|| {
+            let segments = yo_segments(&detect_profiles(black_box(&log), &ProfileRule::default()));
+            calibrate_segments_with(&adaptive, &log, &per_dive, FlightParam::Vg, &segments, &NalgebraSvd::new())
+                .expect("fits")
+        })
+    });
+    dynamic.finish();
 }
 
 /// The comet log taken in alone: the CSV text parsed, and the same numbers as columns

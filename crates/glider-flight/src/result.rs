@@ -53,7 +53,8 @@ pub struct FlightFit {
     pub rms_vertical_speed: f64,
     /// Samples in the depth window (and, per segment, in a segment).
     pub samples_used: usize,
-    /// Window samples where the model has no steady flight at the optimum (U = w = 0).
+    /// Window samples where the model does not fly at the optimum (U = w = 0): no steady
+    /// flight (the steady model), at rest (the dynamic model).
     pub samples_without_flight: usize,
     /// Window samples diving (pitch < 0, dh/dt < -[`MOVING_SPEED`](crate::MOVING_SPEED)) and climbing.
     pub dives_and_climbs: (usize, usize),

@@ -62,11 +62,14 @@ pub(crate) fn flight_fit(
     // meanwhile); the fit runs detached.
     let given = columns.as_deref().map(columns_log);
     detached(py, move || {
-        let model = SlocumFlight::choose(&model, DynamicSettings { k1, k2, dt, surface_depth }).map_err(|e| match e {
-            ChoiceError::Unknown(m) => bad(format!("model {m:?}: expected \"steady\" or \"dynamic\"")),
-            ChoiceError::SteadySetting(s) => bad(format!("{s} is a setting of the dynamic model: add model=\"dynamic\"")),
-            ChoiceError::Invalid(e) => value(e),
-        })?;
+        let model =
+            SlocumFlight::choose(&model, DynamicSettings { k1, k2, dt, surface_depth }).map_err(|e| match e {
+                ChoiceError::Unknown(m) => bad(format!("model {m:?}: expected \"steady\" or \"dynamic\"")),
+                ChoiceError::SteadySetting(s) => {
+                    bad(format!("{s} is a setting of the dynamic model: add model=\"dynamic\""))
+                }
+                ChoiceError::Invalid(e) => value(e),
+            })?;
         let (log, source) = match (&path, given) {
             (Some(p), None) => (read_file(p, FlightLog::from_path)?.0, p.clone()),
             (None, Some(log)) => (log?, "data".to_string()),

@@ -50,8 +50,12 @@ pub(super) struct Interval<'a> {
     pub m: AddedMass,
     /// Inputs at the two ends and their times.
     pub ends: (&'a FlightInput, &'a FlightInput),
-    /// (t_a, t_b).
-    pub span: (f64, f64),
+    /// Its length t_b - t_a (s). The integration runs in the time since t_a: a log's times
+    /// are seconds since 1970 (about 1.5e9, resolved to 2.4e-7 s), and steps added to them
+    /// would carry that rounding into the inputs' interpolation.
+    pub length: f64,
+    /// t_a (s), for messages.
+    pub start: f64,
     /// (column, parameter) of every forced sensitivity column.
     pub forcing: &'a [(usize, FlightParam)],
     /// Sensitivity columns.
@@ -61,10 +65,10 @@ pub(super) struct Interval<'a> {
 }
 
 impl Interval<'_> {
-    /// The inputs at time `t` (linear between the ends).
+    /// The inputs at time `t` after the interval's start (linear between the ends).
     fn input(&self, t: f64) -> FlightInput {
         let (a, b) = self.ends;
-        let s = (t - self.span.0) / (self.span.1 - self.span.0);
+        let s = t / self.length;
         let lerp = |x: f64, y: f64| x + s * (y - x);
         FlightInput {
             pitch: lerp(a.pitch, b.pitch),
@@ -150,13 +154,13 @@ impl Stepper {
     }
 
     fn rk4(&mut self, iv: &Interval<'_>, y: &mut [f64], dt: f64) -> Result<(), FlightError> {
-        let (a, b) = iv.span;
+        let (a, b) = (0.0, iv.length);
         let n = ((b - a) / dt).ceil().max(1.0) as usize;
         let h = (b - a) / n as f64;
         let len = y.len();
         for step in 0..n {
             let t = a + step as f64 * h;
-            self.count(t)?;
+            self.count(iv.start + t)?;
             let [k1, k2, k3, k4, ..] = &mut self.k[..] else { unreachable!() };
             iv.rhs(t, y, k1);
             for i in 0..len {
@@ -179,7 +183,7 @@ impl Stepper {
     }
 
     fn dopri5(&mut self, iv: &Interval<'_>, y: &mut [f64], rtol: f64, atol: f64) -> Result<(), FlightError> {
-        let (a, b) = iv.span;
+        let (a, b) = (0.0, iv.length);
         let len = y.len();
         let mut t = a;
         // The controller's step, carried from interval to interval; the step taken is cut to
@@ -192,7 +196,7 @@ impl Stepper {
         while t < b {
             let last = t + proposal >= b - 1e-12 * (b - a);
             let h = if last { b - t } else { proposal };
-            self.count(t)?;
+            self.count(iv.start + t)?;
             if !first_known {
                 iv.rhs(t, y, &mut self.k[0]);
             }
@@ -226,7 +230,7 @@ impl Stepper {
                 proposal = h * factor;
                 if proposal <= 1e-12 * (b - a).max(1.0) {
                     return Err(FlightError::Integration {
-                        time_s: t,
+                        time_s: iv.start + t,
                         reason: format!("the step size fell to {proposal:e} s"),
                     });
                 }

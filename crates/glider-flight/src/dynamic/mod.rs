@@ -111,6 +111,7 @@ impl FlightModel for DynamicSlocum {
         per: Option<(FlightParam, usize)>,
         _continuation: bool,
     ) -> Result<Vec<SampleFlight>, FlightError> {
+        self.checked()?;
         let n = wrt.len();
         let k = per.map_or(0, |(_, k)| k);
         let columns = n + k;
@@ -152,7 +153,8 @@ impl FlightModel for DynamicSlocum {
                 key: set,
                 m: self.added_mass,
                 ends: (&inputs[i], &inputs[i + 1]),
-                span: (series.time_s[i], series.time_s[i + 1]),
+                length: series.time_s[i + 1] - series.time_s[i],
+                start: series.time_s[i],
                 forcing: &forcing,
                 columns,
             };
