@@ -272,3 +272,51 @@ fn the_dynamic_model_through_the_cli() {
     assert_eq!(std::fs::read(&fit_csv).unwrap(), std::fs::read(&model_csv).unwrap());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// On the comet raw files (`--dbd`, the log made by the recipe of `glider flight-log`) the
+/// forced dynamic fit agrees with gliderflight 1.2.1's DynamicCalibrate on the same log within
+/// its optimiser's tolerance (Nelder-Mead, xtol 1e-2 on C_d0 / 0.15 and m_g / 65).
+#[test]
+fn the_dynamic_fit_of_the_raw_files_agrees_with_gliderflight() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let reference = root.join("crates/glider-flight/tests/data/comet-2016-174/reference/dynamic-reference.json");
+    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(reference).unwrap()).unwrap();
+    let dbd = root.join("tests/data/comet-2016-174/dbd");
+    let mut files: Vec<String> = std::fs::read_dir(&dbd)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "dbd" || x == "ebd"))
+        .map(|p| p.display().to_string())
+        .collect();
+    files.sort();
+    let cache = dbd.join("cache").display().to_string();
+    let mut args = vec!["flight-fit", "--dbd"];
+    args.extend(files.iter().map(String::as_str));
+    args.extend([
+        "--cache-dir",
+        &cache,
+        "--lon",
+        "15",
+        "--lat",
+        "54",
+        "--pitch-scale",
+        "0.86",
+        "--pitch-offset",
+        "-0.004",
+        "--model",
+        "dynamic",
+        "--set",
+        "ah=3.8,cd1=10.5",
+        "--initial",
+        "mg=70,vg=0.0697211155,cd0=0.15",
+        "--json",
+    ]);
+    let o = glider(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let gf = &r["gliderflight"]["raw"];
+    for (name, scale) in [("cd0", 0.15), ("mg", 65.0)] {
+        let (ours, theirs) = (v["fitted"][name].as_f64().unwrap(), gf[name].as_f64().unwrap());
+        assert!((ours - theirs).abs() <= 0.01 * scale, "{name}: {ours} vs gliderflight {theirs}");
+    }
+}

@@ -46,6 +46,7 @@ mod log;
 pub mod model;
 mod problem;
 pub mod profiles;
+mod static_pitch;
 mod report;
 mod result;
 mod trace;
@@ -66,6 +67,7 @@ pub use report::{
     ALL_PARAMS, AdcpReport, CorrelationReport, DivesAndClimbs, FlightReport, PerSegmentReport, SegmentReport,
 };
 pub use result::{AdcpComparison, CORRELATION_LIMIT, FlightFit, SegmentEstimate};
+pub use static_pitch::{StaticPitch, fit_static_pitch};
 pub use trace::{FlightTrace, TRACE_HEADER};
 
 use lsq_solver::LsqError;
