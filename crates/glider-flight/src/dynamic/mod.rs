@@ -1,8 +1,8 @@
 //! The forced dynamic Slocum model of Merckelbach et al. (2019), section 3, as gliderflight
 //! 1.2.1's `DynamicGliderModel` states it: the steady model's buoyancy, lift and drag, with the
-//! glider's and its added masses accelerated by their imbalance ([`forces`]), forced by the
+//! glider's and its added masses accelerated by their imbalance (`forces`), forced by the
 //! *logged* pitch, pump volume, density and pressure (linear between samples), integrated
-//! along the whole log with exact sensitivities ([`integrate`]).
+//! along the whole log with exact sensitivities (`integrate`).
 //!
 //! * Start: at the first sample the glider flies the steady flight of its inputs (the model's
 //!   own equilibrium, [`crate::model`]), or rests if that sample is at the surface or the
