@@ -51,7 +51,7 @@ enum Command {
     /// their sensors as CSV.
     Dbd(cmd::dbd::Args),
     /// The flight-fit input log made from Slocum binary files (CTD samples, pitch, engine,
-    /// TEOS-10 in-situ density).
+    /// TEOS-10 in-situ density, and the pitch battery's position where the files log it).
     FlightLog(cmd::flight_log::Args),
     /// Identify the hydrodynamic coefficients from measured (Omega2, v1, v3): the report's
     /// equation error (biased under noise) or output error (maximum likelihood), with

@@ -71,11 +71,12 @@ fn flight_log_reproduces_the_comet_csv() {
         data().join("../../../crates/glider-flight/tests/data/comet-2016-174/comet-2016-174.csv"),
     )
     .unwrap();
-    // The reference has a sixth column (ADCP speed, not from these files); the first five
-    // agree to the last bit (required: 1e-9 relative, density 1e-3 kg/m^3).
+    // The reference has a sixth column (ADCP speed, not from these files), ours the battery
+    // position (m_battpos, which the reference does not carry); the first five agree to the
+    // last bit (required: 1e-9 relative, density 1e-3 kg/m^3).
     let numbers = |l: &str| l.split(',').take(5).map(|x| x.parse::<f64>().unwrap()).collect::<Vec<f64>>();
     let (mut got, mut expected) = (ours.lines(), reference.lines());
-    assert_eq!(got.next(), Some("time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3"));
+    assert_eq!(got.next(), Some("time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3,battery_position_m"));
     assert!(expected.next().unwrap().starts_with("time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3,"));
     let (got, expected): (Vec<&str>, Vec<&str>) = (got.collect(), expected.collect());
     assert_eq!(got.len(), expected.len());

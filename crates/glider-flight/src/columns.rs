@@ -146,7 +146,7 @@ mod tests {
         assert_eq!(
             error(&[good[0], good[1], good[3], good[4]]),
             "data: missing column `pitch_rad` (need time_s, pressure_bar, pitch_rad, buoyancy_change_cc, \
-             density_kg_m3; u_adcp_m_s optional)"
+             density_kg_m3; u_adcp_m_s, battery_position_m optional)"
         );
         assert!(error(&[]).starts_with("data: missing column `time_s`"));
 
@@ -168,5 +168,40 @@ mod tests {
         let negative = [0.3, -0.1, 0.3, 0.3];
         let with_adcp = [good[0], good[1], good[2], good[3], good[4], ("u_adcp_m_s", &negative[..])];
         assert_eq!(error(&with_adcp), "data: row 1, column `u_adcp_m_s`: `-0.1` must be a speed >= 0 m/s or empty");
+        let far = [0.01, 0.02, 0.6, 0.03];
+        let with_battery = [good[0], good[1], good[2], good[3], good[4], ("battery_position_m", &far[..])];
+        assert_eq!(
+            error(&with_battery),
+            "data: row 2, column `battery_position_m`: `0.6` is a battery position outside -0.5..=0.5 m"
+        );
+        let inf = [0.01, f64::NEG_INFINITY, 0.02, 0.03];
+        let with_battery = [good[0], good[1], good[2], good[3], good[4], ("battery_position_m", &inf[..])];
+        assert_eq!(error(&with_battery), "data: row 1, column `battery_position_m`: `-inf` is not finite");
+    }
+
+    /// The battery column as numbers: the CSV reader's log from the same numbers, a NaN leaving
+    /// its sample out and counted.
+    #[test]
+    fn the_battery_column_as_in_the_csv_reader() {
+        let t = [1.0, 2.0, 3.0, 4.0, 5.0];
+        let (p, pitch, dv, rho) = ([0.1; 5], [-0.4; 5], [-200.0; 5], [1005.0; 5]);
+        let b = [0.0016093570748770803, f64::NAN, -0.0254, 0.5, -0.5];
+        let columns = [
+            ("battery_position_m", &b[..]),
+            ("time_s", &t[..]),
+            ("pressure_bar", &p[..]),
+            ("pitch_rad", &pitch[..]),
+            ("buoyancy_change_cc", &dv[..]),
+            ("density_kg_m3", &rho[..]),
+        ];
+        let log = FlightLog::from_columns(&columns, "data").unwrap();
+        assert_eq!(log.time_s, [1.0, 3.0, 4.0, 5.0]);
+        assert_eq!(bits(log.battery_position_m.as_ref().unwrap()), bits(&[b[0], b[2], b[3], b[4]]));
+        let mut text = columns.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(",");
+        for i in 0..5 {
+            text += &format!("\n{}", columns.iter().map(|(_, c)| format!("{:?}", c[i])).collect::<Vec<_>>().join(","));
+        }
+        assert_eq!(FlightLog::from_csv_str(&text, "data").unwrap(), log);
+        assert_eq!(FlightLog::from_columns(&columns[1..], "data").unwrap().battery_position_m, None);
     }
 }

@@ -61,7 +61,10 @@ pub use fit::{
 };
 pub use flight_model::{FlightModel, SampleFlight, Series, SteadySlocum};
 pub use k_form::KForm;
-pub use log::{ADCP_COLUMN, ClockStep, ColumnMap, FlightLog, LogError, LogReport, REQUIRED_COLUMNS};
+pub use log::{
+    ADCP_COLUMN, BATTERY_COLUMN, BATTERY_RANGE_M, ClockStep, ColumnMap, FlightLog, LogError, LogReport,
+    REQUIRED_COLUMNS,
+};
 pub use model::{FlightInput, FlightParam, FlightParams, SteadyFlight};
 pub use report::{
     ALL_PARAMS, AdcpReport, CorrelationReport, DivesAndClimbs, FlightReport, PerSegmentReport, SegmentReport,

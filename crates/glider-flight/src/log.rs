@@ -1,13 +1,16 @@
 //! A glider flight log (CSV): `time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3`,
-//! optional `u_adcp_m_s` (cells may be empty), extra columns allowed, any column order; and the
-//! observed vertical speed from pressure by central differences.
+//! optional `u_adcp_m_s` (cells may be empty) and `battery_position_m` (the pitch battery's
+//! position, m, positive forward, as `glider flight-log` writes it from `m_battpos`), extra
+//! columns allowed, any column order; and the observed vertical speed from pressure by central
+//! differences.
 //!
 //! The reader is made for files as they come off real missions ([`FlightLog::read`]): headers
 //! may be quoted and the file may start with a UTF-8 byte-order mark; a sample with an empty or
-//! `NaN` cell in a required column is left out and counted, not fatal; repeated time stamps and
-//! clock steps backwards are removed and reported ([`super::clean`]); the columns may carry the
-//! glider's own sensor names through a [`ColumnMap`]. Anything else that is not a finite number
-//! in range is an error naming the file, the line and the column.
+//! `NaN` cell in a required column, or in the battery column when there is one, is left out and
+//! counted, not fatal; repeated time stamps and clock steps backwards are removed and reported
+//! ([`super::clean`]); the columns may carry the glider's own sensor names through a
+//! [`ColumnMap`]. Anything else that is not a finite number in range is an error naming the
+//! file, the line and the column.
 //! The checks of a row and the assembly of the log (`Assembler`) are shared with the reader
 //! of columns of numbers (`columns.rs`).
 use super::clean::{TimeEvent, monotonic_samples};
@@ -20,6 +23,12 @@ use thiserror::Error;
 pub const REQUIRED_COLUMNS: [&str; 5] = ["time_s", "pressure_bar", "pitch_rad", "buoyancy_change_cc", "density_kg_m3"];
 /// The optional column of measured speed through water.
 pub const ADCP_COLUMN: &str = "u_adcp_m_s";
+/// The optional column of the pitch battery's position (m, positive forward).
+pub const BATTERY_COLUMN: &str = "battery_position_m";
+/// The battery positions accepted `[m]`: a Slocum's pitch battery travels a few centimetres
+/// (comet: 1.6 to 36.7 mm forward), so a value beyond half a metre is a wrong unit (inches,
+/// millimetres) or a wrong column.
+pub const BATTERY_RANGE_M: std::ops::RangeInclusive<f64> = -0.5..=0.5;
 
 /// Why a log cannot be read. Lines are 1-based and count the header.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -35,7 +44,8 @@ pub enum LogError {
     /// A required column is absent from the header.
     #[error(
         "{source_name}: line 1: missing column `{column}` (need time_s, pressure_bar, pitch_rad, \
-         buoyancy_change_cc, density_kg_m3; u_adcp_m_s optional; --columns maps other names)"
+         buoyancy_change_cc, density_kg_m3; u_adcp_m_s, battery_position_m optional; --columns maps \
+         other names)"
     )]
     MissingColumn {
         /// File name.
@@ -78,7 +88,7 @@ pub enum LogError {
     /// A required column is absent from the columns given as numbers ([`FlightLog::from_columns`]).
     #[error(
         "{source_name}: missing column `{column}` (need time_s, pressure_bar, pitch_rad, \
-         buoyancy_change_cc, density_kg_m3; u_adcp_m_s optional)"
+         buoyancy_change_cc, density_kg_m3; u_adcp_m_s, battery_position_m optional)"
     )]
     MissingArray {
         /// What the columns are called in messages.
@@ -126,19 +136,23 @@ pub struct ColumnMap {
 }
 
 impl ColumnMap {
-    /// Parses `name=column,...`; `name` is one of [`REQUIRED_COLUMNS`] or [`ADCP_COLUMN`].
+    /// Parses `name=column,...`; `name` is one of [`REQUIRED_COLUMNS`], [`ADCP_COLUMN`] or
+    /// [`BATTERY_COLUMN`].
     pub fn parse(text: &str) -> Result<Self, LogError> {
         let mut pairs: Vec<(&'static str, String)> = Vec::new();
         for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
             let bad = |reason: String| LogError::BadMapping { item: item.to_string(), reason };
             let (name, column) = item.split_once('=').ok_or_else(|| bad("not name=column".into()))?;
             let (name, column) = (name.trim(), column.trim());
-            let canonical = REQUIRED_COLUMNS.iter().chain([&ADCP_COLUMN]).find(|c| **c == name).ok_or_else(|| {
-                bad(format!(
-                    "`{name}` is not a log column (one of time_s, pressure_bar, pitch_rad, \
-                     buoyancy_change_cc, density_kg_m3, u_adcp_m_s)"
-                ))
-            })?;
+            let canonical =
+                REQUIRED_COLUMNS.iter().chain([&ADCP_COLUMN, &BATTERY_COLUMN]).find(|c| **c == name).ok_or_else(
+                    || {
+                        bad(format!(
+                            "`{name}` is not a log column (one of time_s, pressure_bar, pitch_rad, \
+                             buoyancy_change_cc, density_kg_m3, u_adcp_m_s, battery_position_m)"
+                        ))
+                    },
+                )?;
             if column.is_empty() {
                 return Err(bad("the column name is empty".into()));
             }
@@ -168,7 +182,9 @@ pub struct LogReport {
     /// Samples kept.
     pub samples: usize,
     /// Samples left out because a required cell was empty or NaN, per column (file names),
-    /// in the order of [`REQUIRED_COLUMNS`]; a sample is counted once, under its first such column.
+    /// in the order of [`REQUIRED_COLUMNS`], then [`BATTERY_COLUMN`] when the log has it (an
+    /// empty or NaN battery cell leaves its sample out too); a sample is counted once, under its
+    /// first such column.
     pub missing: Vec<(String, usize)>,
     /// Samples left out because their time stamp repeats the previous sample's.
     pub duplicate_times: usize,
@@ -212,6 +228,9 @@ pub struct FlightLog {
     /// Measured speed through water (m/s) where available (`None` for an empty cell); `None`
     /// altogether when the column is absent.
     pub u_adcp_m_s: Option<Vec<Option<f64>>>,
+    /// Position of the pitch battery (m, positive forward; in [`BATTERY_RANGE_M`]) at every
+    /// sample (a sample without one is left out); `None` when the column is absent.
+    pub battery_position_m: Option<Vec<f64>>,
 }
 
 /// Whether a cell holds no value (empty or NaN in any case).
@@ -231,6 +250,8 @@ pub(crate) struct Layout {
     required: [usize; 5],
     /// The ADCP column, if there is one.
     adcp: Option<usize>,
+    /// The battery column, if there is one.
+    battery: Option<usize>,
 }
 
 impl Layout {
@@ -244,7 +265,11 @@ impl Layout {
             let name = columns.file_name(c);
             required[k] = find(name).ok_or_else(|| name.to_string())?;
         }
-        Ok(Self { required, adcp: find(columns.file_name(ADCP_COLUMN)) })
+        Ok(Self {
+            required,
+            adcp: find(columns.file_name(ADCP_COLUMN)),
+            battery: find(columns.file_name(BATTERY_COLUMN)),
+        })
     }
 }
 
@@ -281,20 +306,30 @@ pub(crate) struct Assembler {
 impl Assembler {
     /// An empty log for the columns of `layout` in `header`.
     pub(crate) fn new<S: AsRef<str>>(layout: Layout, header: &[S]) -> Self {
-        let missing = layout.required.iter().map(|&k| (header[k].as_ref().to_string(), 0)).collect();
-        let log = FlightLog { u_adcp_m_s: layout.adcp.map(|_| Vec::new()), ..Default::default() };
+        let missing =
+            layout.required.iter().chain(&layout.battery).map(|&k| (header[k].as_ref().to_string(), 0)).collect();
+        let log = FlightLog {
+            u_adcp_m_s: layout.adcp.map(|_| Vec::new()),
+            battery_position_m: layout.battery.map(|_| Vec::new()),
+            ..Default::default()
+        };
         Self { layout, log, report: LogReport { missing, ..LogReport::default() }, positions: Vec::new() }
     }
 
     /// Adds the row at `position` whose header column `col` holds `cell(col)`: left out and
-    /// counted when a required cell has no value, an error when a value is not a number, not
-    /// finite or out of range (an ADCP cell may have no value).
+    /// counted when a required or battery cell has no value, an error when a value is not a
+    /// number, not finite or out of range (an ADCP cell may have no value).
     pub(crate) fn push(&mut self, position: usize, cell: impl Fn(usize) -> Cell) -> Result<(), Rejected> {
         let idx = self.layout.required;
         self.report.rows += 1;
         let cells = idx.map(&cell);
+        let battery = self.layout.battery.map(|col| (col, cell(col)));
         if let Some(k) = cells.iter().position(|c| matches!(c, Cell::Missing)) {
             self.report.missing[k].1 += 1;
+            return Ok(());
+        }
+        if let Some((_, Cell::Missing)) = battery {
+            self.report.missing[idx.len()].1 += 1;
             return Ok(());
         }
         let mut v = [0.0; 5];
@@ -313,6 +348,17 @@ impl Assembler {
         if !(rho > 0.0) {
             return Err(Rejected { col: idx[4], expected: "must be > 0 kg/m^3" });
         }
+        let battery = match battery {
+            None => None,
+            Some((col, c)) => Some(match c {
+                Cell::Number(x) if !x.is_finite() => return Err(Rejected { col, expected: "is not finite" }),
+                Cell::Number(x) if BATTERY_RANGE_M.contains(&x) => x,
+                Cell::Number(_) => {
+                    return Err(Rejected { col, expected: "is a battery position outside -0.5..=0.5 m" });
+                }
+                Cell::Missing | Cell::NotANumber => return Err(Rejected { col, expected: "is not a number" }),
+            }),
+        };
         if let (Some(col), Some(u)) = (self.layout.adcp, self.log.u_adcp_m_s.as_mut()) {
             let bad = |expected| Rejected { col, expected };
             u.push(match cell(col) {
@@ -329,6 +375,9 @@ impl Assembler {
         log.pitch_rad.push(pitch);
         log.buoyancy_change_cc.push(dv);
         log.density_kg_m3.push(rho);
+        if let (Some(b), Some(x)) = (log.battery_position_m.as_mut(), battery) {
+            b.push(x);
+        }
         Ok(())
     }
 
@@ -432,6 +481,9 @@ impl FlightLog {
         filter(&mut self.density_kg_m3, keep);
         if let Some(u) = self.u_adcp_m_s.as_mut() {
             filter(u, keep);
+        }
+        if let Some(b) = self.battery_position_m.as_mut() {
+            filter(b, keep);
         }
     }
 

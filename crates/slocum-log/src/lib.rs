@@ -11,7 +11,10 @@
 //!    a sensor's time span, as numpy's `interp` does); rows whose timestamp is not > 0 left
 //!    out;
 //! 3. `pitch_rad = scale m_pitch + offset` (a tilt-sensor correction, identity by default);
-//! 4. density by TEOS-10 ([`seawater::insitu_density_slocum`]) at the given position.
+//! 4. density by TEOS-10 ([`seawater::insitu_density_slocum`]) at the given position;
+//! 5. when the files log the pitch battery's position `m_battpos` (inches, positive forward),
+//!    it is interpolated onto the CTD cycles as the engine is, and written in metres
+//!    (`battery_position_m = 0.0254 m_battpos`); files that do not log it give no such column.
 use seawater::SeawaterError;
 use slocum_dbd::{DbdError, Mission, Outside, ReadOptions, interpolate};
 use std::fmt::Write;
@@ -30,6 +33,10 @@ pub const PITCH: &str = "m_pitch";
 /// Engine sensors, in the order they are tried: the shallow glider's buoyancy pump, the deep
 /// glider's oil volume (cc).
 pub const ENGINES: [&str; 2] = ["m_ballast_pumped", "m_de_oil_vol"];
+/// Position of the pitch battery (inches, positive forward), read when the files log it.
+pub const BATTERY: &str = "m_battpos";
+/// Metres per inch, converting [`BATTERY`] into `battery_position_m`.
+pub const METRES_PER_INCH: f64 = 0.0254;
 
 /// What can go wrong making the log.
 #[derive(Debug, thiserror::Error)]
@@ -107,6 +114,9 @@ pub struct FlightLogTable {
     pub buoyancy_change_cc: Vec<f64>,
     /// In-situ density (kg/m^3).
     pub density_kg_m3: Vec<f64>,
+    /// Position of the pitch battery (m, positive forward: `0.0254 m_battpos`); `None` when the
+    /// files do not log [`BATTERY`] (no file writes it, or it has no value).
+    pub battery_position_m: Option<Vec<f64>>,
     /// The engine sensor used.
     pub engine: String,
     /// CTD cycles left out because their timestamp was not > 0.
@@ -119,13 +129,16 @@ pub struct FlightLogTable {
 
 impl FlightLogTable {
     /// The log as CSV with the columns `glider flight-fit` reads:
-    /// `time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3`, each number the
-    /// shortest decimal that reads back to the same double.
+    /// `time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3`, then
+    /// `battery_position_m` when the log has it; each number the shortest decimal that reads
+    /// back to the same double.
     pub fn to_csv(&self) -> String {
-        let mut s = String::with_capacity(self.time_s.len() * 96);
-        s.push_str("time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3\n");
+        let battery = self.battery_position_m.as_deref();
+        let mut s = String::with_capacity(self.time_s.len() * if battery.is_some() { 120 } else { 96 });
+        s.push_str("time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3");
+        s.push_str(if battery.is_some() { ",battery_position_m\n" } else { "\n" });
         for i in 0..self.time_s.len() {
-            let _ = writeln!(
+            let _ = write!(
                 s,
                 "{:?},{:?},{:?},{:?},{:?}",
                 self.time_s[i],
@@ -134,6 +147,10 @@ impl FlightLogTable {
                 self.buoyancy_change_cc[i],
                 self.density_kg_m3[i]
             );
+            let _ = match battery {
+                Some(b) => writeln!(s, ",{:?}", b[i]),
+                None => writeln!(s),
+            };
         }
         s
     }
@@ -152,13 +169,19 @@ pub fn build_log(files: &[PathBuf], options: &LogOptions) -> Result<FlightLogTab
         }
     }
     let mut m = Mission::open(files, options.read.clone())?;
-    // One pass over the files: the CTD, the pitch and the engine candidates together.
+    // One pass over the files: the CTD, the pitch, the engine candidates and the battery
+    // (last, when logged) together.
     let mut names = vec![CTD_TIME, PRESSURE, CONDUCTIVITY, TEMPERATURE, PITCH];
     match &options.engine {
         Some(e) => names.push(e.as_str()),
         None => names.extend(ENGINES.iter().filter(|e| m.source(e).is_some())),
     }
+    let logs_battery = m.source(BATTERY).is_some();
+    if logs_battery {
+        names.push(BATTERY);
+    }
     let mut s = m.series(&names)?;
+    let battery = if logs_battery { s.pop().filter(|b| !b.value.is_empty()) } else { None };
     let engine = match &options.engine {
         Some(e) => e.clone(),
         None => choose_engine(&s[5..])?,
@@ -174,6 +197,8 @@ pub fn build_log(files: &[PathBuf], options: &LogOptions) -> Result<FlightLogTab
     let at: Vec<f64> = keep.iter().map(|&i| base.time[i]).collect();
     let column = |k: usize| interpolate(&s[k].time, &s[k].value, &at, Outside::Hold);
     let (p, c, t, pitch, engine_cc) = (column(1), column(2), column(3), column(4), column(5));
+    let battery_position_m = battery
+        .map(|b| interpolate(&b.time, &b.value, &at, Outside::Hold).into_iter().map(|x| METRES_PER_INCH * x).collect());
     let mut density = Vec::with_capacity(at.len());
     for i in 0..at.len() {
         let rho = seawater::insitu_density_slocum(c[i], t[i], p[i], options.lon, options.lat)
@@ -186,6 +211,7 @@ pub fn build_log(files: &[PathBuf], options: &LogOptions) -> Result<FlightLogTab
         pitch_rad: pitch.iter().map(|&x| options.pitch_scale * x + options.pitch_offset).collect(),
         buoyancy_change_cc: engine_cc,
         density_kg_m3: density,
+        battery_position_m,
         engine,
         dropped_no_timestamp: base.value.len() - keep.len(),
         skipped_files: m.skipped().iter().map(|e| e.to_string()).collect(),

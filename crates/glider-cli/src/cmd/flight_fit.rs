@@ -24,8 +24,8 @@ use std::path::{Path, PathBuf};
 )]
 pub struct Args {
     /// Flight log (CSV: time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3, optional
-    /// u_adcp_m_s; extra columns allowed; quoted headers and a UTF-8 byte-order mark are fine;
-    /// samples with empty or NaN cells are left out and counted).
+    /// u_adcp_m_s and battery_position_m (m); extra columns allowed; quoted headers and a UTF-8
+    /// byte-order mark are fine; samples with empty or NaN cells are left out and counted).
     #[arg(long, value_name = "log.csv", required_unless_present = "dbd")]
     data: Option<PathBuf>,
     #[command(flatten)]
@@ -141,7 +141,8 @@ impl ModelArgs {
 #[derive(Debug, Clone, clap::Args)]
 pub struct ColumnsArg {
     /// Column names of the log when they differ from the canonical ones (name=column, comma
-    /// separated; the names are those of the required columns and u_adcp_m_s), e.g.
+    /// separated; the names are those of the required columns, u_adcp_m_s and
+    /// battery_position_m), e.g.
     /// time_s=sci_m_present_time,pressure_bar=sci_water_pressure,pitch_rad=m_pitch
     #[arg(long, value_name = "MAP")]
     columns: Option<String>,
