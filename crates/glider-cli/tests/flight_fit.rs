@@ -320,3 +320,51 @@ fn the_dynamic_fit_of_the_raw_files_agrees_with_gliderflight() {
         assert!((ours - theirs).abs() <= 0.01 * scale, "{name}: {ours} vs gliderflight {theirs}");
     }
 }
+
+/// The static pitch relation of glidertrim, tan(pitch) = T1 V_b + T2 x_b + T3 (+ T4 p), on the
+/// samples with |pitch| > 11 deg of the log `glider flight-log` makes from the comet raw files
+/// (with its `battery_position_m`): the coefficients and the rms pitch misfit equal numpy's
+/// `lstsq` on the same CSV (an independent solver), to 1e-9 relative.
+#[test]
+fn the_static_pitch_relation_of_the_comet_log() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let dbd = root.join("tests/data/comet-2016-174/dbd");
+    let mut files: Vec<String> = std::fs::read_dir(&dbd)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "dbd" || x == "ebd"))
+        .map(|p| p.display().to_string())
+        .collect();
+    files.sort();
+    let out = std::env::temp_dir().join(format!("comet-battery-{}.csv", std::process::id()));
+    let cache = dbd.join("cache").display().to_string();
+    let mut args = vec!["flight-log"];
+    args.extend(files.iter().map(String::as_str));
+    let out_s = out.display().to_string();
+    args.extend(["--cache-dir", &cache, "--lon", "15", "--lat", "54", "--pitch-scale", "0.86", "--pitch-offset"]);
+    args.extend(["-0.004", "--out", &out_s]);
+    let o = glider(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let log = glider_flight::FlightLog::from_path(&out).unwrap();
+    std::fs::remove_file(&out).unwrap();
+    let x_b = log.battery_position_m.as_ref().expect("the flight files carry m_battpos");
+    let v_b: Vec<f64> = log.buoyancy_change_cc.iter().map(|c| c * 1e-6).collect();
+    // numpy 2.4.6: np.linalg.lstsq on the samples with |pitch| > 11 deg of the same CSV.
+    for (with_p, expected, rms_deg) in [
+        (false, &[1450.4824161590059, -19.156180549736153, 0.10378547117511872][..], 2.091916366391976),
+        (
+            true,
+            &[1455.4092942906439, -18.877258445029092, 0.09384258213760255, 0.004013796800535374][..],
+            2.086713709226421,
+        ),
+    ] {
+        let f =
+            glider_flight::fit_static_pitch(&log.pitch_rad, &v_b, x_b, &log.pressure_bar, 11f64.to_radians(), with_p)
+                .expect("fits");
+        assert_eq!(f.samples, 10_550);
+        for (c, e) in f.coefficients.iter().zip(expected) {
+            assert!((c - e).abs() <= 1e-9 * e.abs(), "{c} vs numpy {e}");
+        }
+        assert!((f.rms_rad.to_degrees() - rms_deg).abs() <= 1e-9 * rms_deg, "{}", f.rms_rad.to_degrees());
+    }
+}

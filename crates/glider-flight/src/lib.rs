@@ -46,9 +46,9 @@ mod log;
 pub mod model;
 mod problem;
 pub mod profiles;
-mod static_pitch;
 mod report;
 mod result;
+mod static_pitch;
 mod trace;
 
 pub use calibration::{Calibration, CalibrationError};

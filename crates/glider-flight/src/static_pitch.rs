@@ -67,10 +67,8 @@ pub fn fit_static_pitch(
     let x = svd.solve(&b, 0.0).ok()?;
     let coefficients: Vec<f64> = x.iter().copied().collect();
     let fit = StaticPitch { coefficients, rms_rad: 0.0, samples: rows.len() };
-    let sq: f64 = rows
-        .iter()
-        .map(|&i| (fit.pitch(v_b_m3[i], battery_m[i], pressure_bar[i]) - pitch_rad[i]).powi(2))
-        .sum();
+    let sq: f64 =
+        rows.iter().map(|&i| (fit.pitch(v_b_m3[i], battery_m[i], pressure_bar[i]) - pitch_rad[i]).powi(2)).sum();
     Some(StaticPitch { rms_rad: (sq / rows.len() as f64).sqrt(), ..fit })
 }
 
