@@ -119,6 +119,18 @@ impl FlightModel for DynamicSlocum {
         let mut out = Vec::with_capacity(at.len());
         let Some(&end) = at.last() else { return Ok(out) };
         let inputs = series.inputs;
+        if let Integration::Rk4 { dt } = self.integration {
+            // RK4's work is known before it starts: refuse a step that would exceed the budget.
+            let steps: f64 = (0..end).map(|i| ((series.time_s[i + 1] - series.time_s[i]) / dt).ceil().max(1.0)).sum();
+            if steps > MAX_STEPS as f64 {
+                return Err(FlightError::Integration {
+                    time_s: series.time_s[0],
+                    reason: format!(
+                        "RK4 at dt = {dt} s needs {steps:.3e} steps along this log (at most {MAX_STEPS}): give a larger dt"
+                    ),
+                });
+            }
+        }
         let set0 = series.set_of[0];
         if !self.at_surface(&inputs[0]) {
             self.steady_start(&series.sets[set0], &inputs[0], wrt, per.filter(|_| set0 < k), set0, &mut y);

@@ -213,3 +213,26 @@ fn settings_are_checked() {
         }
     }
 }
+
+/// RK4's step budget is checked before the first step: a step of 1e-4 s along 700 s of log
+/// (6.99 million steps) is refused at the start, naming the step and the count.
+#[test]
+fn rk4_beyond_the_step_budget_is_refused_before_it_starts() {
+    let (t, x) = synthetic();
+    let m = DynamicSlocum { integration: Integration::Rk4 { dt: 1e-4 }, ..DynamicSlocum::default() };
+    let p = params();
+    let set_of = vec![0; t.len()];
+    let series = Series { time_s: &t, inputs: &x, sets: std::slice::from_ref(&p), set_of: &set_of };
+    let at: Vec<usize> = (0..t.len()).collect();
+    match m.flights(&series, &at, &[], None, false) {
+        // Refused at the log's first time: before any step (the running count would stop later).
+        Err(FlightError::Integration { reason, time_s }) => {
+            assert!(
+                reason.contains("RK4 at dt = 0.0001 s needs 6.990e6 steps") && reason.contains("at most 5000000"),
+                "{reason}"
+            );
+            assert_eq!(time_s, t[0]);
+        }
+        other => panic!("{other:?}"),
+    }
+}

@@ -256,9 +256,10 @@ def flight_fit(
 ) -> dict:
     """Flight-model calibration of a glider log (``glider flight-fit --json``; Merckelbach et
     al. 2019): `data` is a CSV path, a DataFrame or a dict of arrays with time_s,
-    pressure_bar, pitch_rad, buoyancy_change_cc, density_kg_m3 (u_adcp_m_s optional, NaN where
-    missing; the columns go to the native module as float64 arrays, read in place, with no
-    text in between). ``model="dynamic"`` fits the forced dynamic model (``--model dynamic``)
+    pressure_bar, pitch_rad, buoyancy_change_cc, density_kg_m3 (u_adcp_m_s optional, NaN
+    where missing; battery_position_m optional, a sample with NaN there left out and counted;
+    the columns go to the native module as float64 arrays, read in place, with no text in
+    between). ``model="dynamic"`` fits the forced dynamic model (``--model dynamic``)
     with its settings `k1` (0.2), `k2` (0.92), `dt` (RK4's step in s; default the adaptive
     integrator) and `surface_depth` (0.5 m). Keys fitted, std_error, correlation,
     rms_vertical_speed, samples_used, parameters, k_l0, k_l, k_d0, k_d, adcp, identifiability,
