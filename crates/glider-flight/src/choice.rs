@@ -108,17 +108,18 @@ impl FlightModel for SlocumFlight {
         }
     }
 
-    fn flights(
+    fn fly(
         &self,
         series: &Series<'_, FlightInput, FlightParams>,
         at: &[usize],
         wrt: &[FlightParam],
         per: Option<(FlightParam, usize)>,
         continuation: bool,
-    ) -> Result<Vec<SampleFlight>, FlightError> {
+        each: impl FnMut(usize, SampleFlight),
+    ) -> Result<(), FlightError> {
         match self {
-            Self::Steady => SteadySlocum.flights(series, at, wrt, per, continuation),
-            Self::Dynamic(m) => m.flights(series, at, wrt, per, continuation),
+            Self::Steady => SteadySlocum.fly(series, at, wrt, per, continuation, each),
+            Self::Dynamic(m) => m.fly(series, at, wrt, per, continuation, each),
         }
     }
 

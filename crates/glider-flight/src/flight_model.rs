@@ -22,6 +22,10 @@ pub struct SampleFlight {
     pub dw: Vec<f64>,
     /// dU/dq, likewise.
     pub du: Vec<f64>,
+    /// With a per-set parameter ([`FlightModel::fly`]'s `per`): (set, dw/dv, dU/dv) for the
+    /// value v of each set that moves this sample (its own set's; for a dynamic model also
+    /// the earlier sets' since the last rest). Empty otherwise.
+    pub per_set: Vec<(usize, f64, f64)>,
 }
 
 /// A log as a flight model flies it: every sample's time and input, and the constants each
@@ -62,12 +66,41 @@ pub trait FlightModel {
     /// optimum; the physical model has none there).
     fn flight(&self, p: &Self::Params, x: &Self::Input, wrt: &[Self::Param], continuation: bool) -> SampleFlight;
 
-    /// The flight at the samples `at` (increasing indices) of `series`, with the derivatives of
-    /// w and U in `wrt` followed, with `per = Some((q, k))`, by those in the value of `q` of
-    /// each of the first `k` sets (a set from `k` on carries no fitted value of its own): each
-    /// [`SampleFlight`] then holds `wrt.len() + k` derivatives. The default flies each sample
-    /// on its own with [`flight`](Self::flight) (a steady model); a dynamic model integrates
-    /// along the log, and a set's value then also moves the samples after the set's own.
+    /// Flies `series` and hands the flight at each of the samples `at` (increasing indices)
+    /// to `each(k, flight)` (`k` the position in `at`), in order, with the derivatives of w and
+    /// U in `wrt` and, with `per = Some((q, k))`, those in the value of `q` of each of the first
+    /// `k` sets (a set from `k` on carries no fitted value of its own) in
+    /// [`SampleFlight::per_set`]. The default flies each sample on its own with
+    /// [`flight`](Self::flight) (a steady model); a dynamic model integrates along the log, and
+    /// a set's value then also moves the samples after the set's own.
+    fn fly(
+        &self,
+        series: &Series<'_, Self::Input, Self::Params>,
+        at: &[usize],
+        wrt: &[Self::Param],
+        per: Option<(Self::Param, usize)>,
+        continuation: bool,
+        mut each: impl FnMut(usize, SampleFlight),
+    ) -> Result<(), FlightError> {
+        let n = wrt.len();
+        let mut all = wrt.to_vec();
+        all.extend(per.map(|(q, _)| q));
+        for (k, &i) in at.iter().enumerate() {
+            let set = series.set_of[i];
+            let mut f = self.flight(&series.sets[set], &series.inputs[i], &all, continuation);
+            if let Some((_, sets)) = per {
+                let (dw, du) = (f.dw.pop(), f.du.pop());
+                if let (true, Some(dw), Some(du)) = (set < sets, dw, du) {
+                    f.per_set.push((set, dw, du));
+                }
+            }
+            debug_assert_eq!(f.dw.len(), n);
+            each(k, f);
+        }
+        Ok(())
+    }
+
+    /// [`fly`](Self::fly), the flights collected.
     fn flights(
         &self,
         series: &Series<'_, Self::Input, Self::Params>,
@@ -76,24 +109,9 @@ pub trait FlightModel {
         per: Option<(Self::Param, usize)>,
         continuation: bool,
     ) -> Result<Vec<SampleFlight>, FlightError> {
-        let n = wrt.len();
-        let mut all = wrt.to_vec();
-        all.extend(per.map(|(q, _)| q));
-        Ok(at
-            .iter()
-            .map(|&i| {
-                let set = series.set_of[i];
-                let f = self.flight(&series.sets[set], &series.inputs[i], &all, continuation);
-                let Some((_, k)) = per else { return f };
-                let (mut dw, mut du) = (vec![0.0; n + k], vec![0.0; n + k]);
-                dw[..n].copy_from_slice(&f.dw[..n]);
-                du[..n].copy_from_slice(&f.du[..n]);
-                if set < k {
-                    (dw[n + set], du[n + set]) = (f.dw[n], f.du[n]);
-                }
-                SampleFlight { flight: f.flight, dw, du }
-            })
-            .collect())
+        let mut out = Vec::with_capacity(at.len());
+        self.fly(series, at, wrt, per, continuation, |_, f| out.push(f))?;
+        Ok(out)
     }
 
     /// Whether the model has a continuation (stalled samples keeping a gradient) that a fit
@@ -127,7 +145,7 @@ impl FlightModel for SteadySlocum {
 
     fn flight(&self, p: &FlightParams, x: &FlightInput, wrt: &[FlightParam], continuation: bool) -> SampleFlight {
         let (flight, dw, du) = flight_with_gradient_ext(p, x, wrt, continuation);
-        SampleFlight { flight, dw, du }
+        SampleFlight { flight, dw, du, per_set: Vec::new() }
     }
 }
 

@@ -97,29 +97,36 @@ impl<M: FlightModel> Problem<'_, M> {
         jac: bool,
         continuation: bool,
     ) -> Result<(DVector<f64>, DMatrix<f64>), FlightError> {
-        let m = self.window.len();
+        let (m, n) = (self.window.len(), self.fit.len());
         let cols = self.unknowns();
         let rows = m + self.adcp.len();
         let mut r = DVector::zeros(rows);
         let mut j = DMatrix::zeros(if jac { rows } else { 0 }, cols);
-        let flights = self.flights(ps, jac, continuation)?;
-        for (i, f) in flights.iter().enumerate() {
-            r[i] = f.flight.w - self.w_obs[i];
-            if jac {
-                for (k, d) in f.dw.iter().enumerate() {
-                    j[(i, k)] = *d;
-                }
-            }
-        }
         let sw = self.adcp_weight.sqrt();
-        for (row, &(i, u)) in self.adcp.iter().enumerate() {
-            r[m + row] = sw * (flights[i].flight.speed - u);
+        let mut adcp = self.adcp.iter().enumerate().peekable();
+        let series = Series { time_s: self.time_s, inputs: &self.inputs, sets: ps, set_of: &self.set_of };
+        let (wrt, per): (&[M::Param], _) = if jac { (self.fit, self.per) } else { (&[], None) };
+        self.model.fly(&series, &self.window, wrt, per, continuation, |i, f| {
+            r[i] = f.flight.w - self.w_obs[i];
+            let adcp_row = adcp.next_if(|(_, (k, _))| *k == i).map(|(row, (_, u))| (m + row, *u));
+            if let Some((row, u)) = adcp_row {
+                r[row] = sw * (f.flight.speed - u);
+            }
             if jac {
-                for (k, d) in flights[i].du.iter().enumerate() {
-                    j[(m + row, k)] = sw * d;
+                for (k, (dw, du)) in f.dw.iter().zip(&f.du).enumerate() {
+                    j[(i, k)] = *dw;
+                    if let Some((row, _)) = adcp_row {
+                        j[(row, k)] = sw * du;
+                    }
+                }
+                for &(set, dw, du) in &f.per_set {
+                    j[(i, n + set)] = dw;
+                    if let Some((row, _)) = adcp_row {
+                        j[(row, n + set)] = sw * du;
+                    }
                 }
             }
-        }
+        })?;
         Ok((r, j))
     }
 }

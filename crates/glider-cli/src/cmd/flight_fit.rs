@@ -434,8 +434,12 @@ fn fit_and_write(
     if a.out.is_some() {
         outputs.put("--out", trace.to_csv().into_bytes());
     }
+    let what = match model {
+        SlocumFlight::Steady => "Flight-model calibration",
+        SlocumFlight::Dynamic(_) => "Dynamic flight-model calibration",
+    };
     let title = format!(
-        "Flight-model calibration of {}",
+        "{what} of {}",
         a.data.as_ref().and_then(|d| d.file_name()).map_or(name.clone(), |f| f.to_string_lossy().into())
     );
     let adcp = log.u_adcp_m_s.as_deref();

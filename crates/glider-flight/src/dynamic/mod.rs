@@ -100,24 +100,24 @@ impl FlightModel for DynamicSlocum {
     /// where the steady model's angle-of-attack equation and speed hold).
     fn flight(&self, p: &FlightParams, x: &FlightInput, wrt: &[FlightParam], continuation: bool) -> SampleFlight {
         let (flight, dw, du) = flight_with_gradient_ext(p, x, wrt, continuation);
-        SampleFlight { flight, dw, du }
+        SampleFlight { flight, dw, du, per_set: Vec::new() }
     }
 
-    fn flights(
+    fn fly(
         &self,
         series: &Series<'_, FlightInput, FlightParams>,
         at: &[usize],
         wrt: &[FlightParam],
         per: Option<(FlightParam, usize)>,
         _continuation: bool,
-    ) -> Result<Vec<SampleFlight>, FlightError> {
+        mut each: impl FnMut(usize, SampleFlight),
+    ) -> Result<(), FlightError> {
         self.checked()?;
         let n = wrt.len();
         let k = per.map_or(0, |(_, k)| k);
         let columns = n + k;
         let mut y = vec![0.0; 2 + 2 * columns];
-        let mut out = Vec::with_capacity(at.len());
-        let Some(&end) = at.last() else { return Ok(out) };
+        let Some(&end) = at.last() else { return Ok(()) };
         let inputs = series.inputs;
         if let Integration::Rk4 { dt } = self.integration {
             // RK4's work is known before it starts: refuse a step that would exceed the budget.
@@ -132,17 +132,23 @@ impl FlightModel for DynamicSlocum {
             }
         }
         let set0 = series.set_of[0];
+        let mut start = 0..0;
         if !self.at_surface(&inputs[0]) {
             self.steady_start(&series.sets[set0], &inputs[0], wrt, per.filter(|_| set0 < k), set0, &mut y);
+            if per.is_some() && set0 < k {
+                start = set0..set0 + 1;
+            }
         }
         let mut stepper = Stepper::new(self.integration, y.len());
         let lifts: Vec<Lift> = series.sets.iter().map(Lift::of).collect();
         let mut forcing: Vec<(usize, FlightParam)> = wrt.iter().copied().enumerate().collect();
-        let mut next = at.iter().peekable();
+        let mut next = at.iter().enumerate().peekable();
+        // The sets whose value has moved the flight since the last rest.
+        let mut touched = start;
         for i in 0..=end {
-            if next.peek() == Some(&&i) {
+            if let Some(&(k, _)) = next.peek().filter(|(_, j)| **j == i) {
                 next.next();
-                out.push(observe(&y, inputs[i].pitch, columns));
+                each(k, observe(&y, inputs[i].pitch, n, touched.clone()));
             }
             if i == end {
                 break;
@@ -150,6 +156,7 @@ impl FlightModel for DynamicSlocum {
             if self.at_surface(&inputs[i]) || self.at_surface(&inputs[i + 1]) {
                 y.fill(0.0);
                 stepper.restart();
+                touched = 0..0;
                 continue;
             }
             let set = series.set_of[i];
@@ -158,6 +165,8 @@ impl FlightModel for DynamicSlocum {
                 && set < k
             {
                 forcing.push((n + set, q));
+                touched =
+                    if touched.is_empty() { set..set + 1 } else { touched.start.min(set)..touched.end.max(set + 1) };
             }
             let iv = Interval {
                 p: &series.sets[set],
@@ -172,7 +181,7 @@ impl FlightModel for DynamicSlocum {
             };
             stepper.advance(&iv, &mut y)?;
         }
-        Ok(out)
+        Ok(())
     }
 
     /// The dynamic model has no stall to continue through: it approaches its optimum directly.
@@ -212,15 +221,17 @@ impl DynamicSlocum {
     }
 }
 
-/// The flight and its derivatives at a sample from the augmented state.
-fn observe(y: &[f64], pitch: f64, columns: usize) -> SampleFlight {
+/// The flight and its derivatives at a sample from the augmented state: the `n` shared
+/// parameters' columns, then the sets' of `sets` (the only ones that can be non-zero).
+fn observe(y: &[f64], pitch: f64, n: usize, sets: std::ops::Range<usize>) -> SampleFlight {
     let (u, w) = (y[0], y[1]);
     let speed = u.hypot(w);
     let alpha = w.atan2(u) - pitch;
-    let dw: Vec<f64> = (0..columns).map(|c| y[3 + 2 * c]).collect();
-    let du: Vec<f64> =
-        (0..columns).map(|c| if speed > 0.0 { (u * y[2 + 2 * c] + w * y[3 + 2 * c]) / speed } else { 0.0 }).collect();
-    SampleFlight { flight: SteadyFlight { alpha, speed, w, flies: speed > 0.0 }, dw, du }
+    let du_of = |c: usize| if speed > 0.0 { (u * y[2 + 2 * c] + w * y[3 + 2 * c]) / speed } else { 0.0 };
+    let dw: Vec<f64> = (0..n).map(|c| y[3 + 2 * c]).collect();
+    let du: Vec<f64> = (0..n).map(du_of).collect();
+    let per_set = sets.map(|s| (s, y[3 + 2 * (n + s)], du_of(n + s))).collect();
+    SampleFlight { flight: SteadyFlight { alpha, speed, w, flies: speed > 0.0 }, dw, du, per_set }
 }
 
 #[cfg(test)]

@@ -153,7 +153,9 @@ fn per_set_sensitivities_carry_across_the_boundary() {
     };
     let sets = [p, FlightParams { vg: p.vg + 2e-5, ..p }];
     let f = fly_sets(&sets, &[FlightParam::Cd0], Some((FlightParam::Vg, 2)));
-    assert_eq!(f[0].dw.len(), 3);
+    assert_eq!(f[0].dw.len(), 1);
+    // dw/dV_g of `set` at sample `i` (zero where the set does not move it).
+    let d = |i: usize, set: usize| f[i].per_set.iter().find(|(s, ..)| *s == set).map_or(0.0, |(_, dw, _)| *dw);
     let first_of_second = set_of.iter().position(|&s| s == 1).unwrap();
     for set in 0..2 {
         // 1e-6 of the volume: small enough for the truncation error, large enough that the
@@ -167,16 +169,12 @@ fn per_set_sensitivities_carry_across_the_boundary() {
         let (fp, fm) = (run(h), run(-h));
         for i in 0..t.len() {
             let fd = (fp[i].flight.w - fm[i].flight.w) / (2.0 * h);
-            assert!(
-                (f[i].dw[1 + set] - fd).abs() < 1e-5 * fd.abs().max(1e-2),
-                "set {set} sample {i}: {} vs {fd}",
-                f[i].dw[1 + set]
-            );
+            assert!((d(i, set) - fd).abs() < 1e-5 * fd.abs().max(1e-2), "set {set} sample {i}: {} vs {fd}", d(i, set));
         }
         if set == 0 {
             // The first set's volume still moves the second set's first samples.
-            assert!(f[first_of_second + 2].dw[1].abs() > 1e-3 * f[first_of_second - 1].dw[1].abs());
-            assert!(f[..first_of_second].iter().all(|s| s.dw[2] == 0.0), "no effect before its set");
+            assert!(d(first_of_second + 2, 0).abs() > 1e-3 * d(first_of_second - 1, 0).abs());
+            assert!((0..first_of_second).all(|i| d(i, 1) == 0.0), "no effect before its set");
         }
     }
 }
