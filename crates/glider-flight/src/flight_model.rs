@@ -3,9 +3,9 @@
 //! A [`FlightModel`] flies a log: from what its samples give (pitch, density, pressure, pump
 //! volume, ...) to the speed through water U, the angle of attack alpha and the vertical speed
 //! w at the samples asked for, with the exact derivatives of w and U in any of its fittable
-//! parameters ([`FlightModel::flights`]). A steady model needs only one sample at a time
-//! ([`FlightModel::flight`]; `flights` then calls it per sample); a dynamic one integrates
-//! along the log and replaces `flights`. The calibration ([`crate::calibrate_with`])
+//! parameters ([`FlightModel::fly`]). A steady model needs only one sample at a time
+//! ([`FlightModel::flight`]; `fly` then calls it per sample); a dynamic one integrates
+//! along the log and replaces `fly`. The calibration ([`crate::calibrate_with`])
 //! assembles its residuals and Jacobian from these alone, so a second vehicle is a second
 //! implementation, not a branch in the fit. The steady Slocum model of Merckelbach et al.
 //! (2019) is [`SteadySlocum`], their dynamic one (gliderflight's) [`DynamicSlocum`](crate::DynamicSlocum).
