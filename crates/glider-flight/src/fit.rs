@@ -1,7 +1,8 @@
-//! Calibration of the steady-state flight model: Levenberg-Marquardt on the vertical-speed
-//! residuals (plus, optionally, weighted speed-through-water residuals), every step a linear
-//! least-squares problem solved through the [`LeastSquares`] trait, with the exact Jacobian of
-//! [`flight_with_gradient`](super::model::flight_with_gradient). Standard errors are
+//! Calibration of a flight model (the steady one by [`calibrate`], any by [`calibrate_with`]):
+//! Levenberg-Marquardt on the vertical-speed residuals (plus, optionally, weighted
+//! speed-through-water residuals), every step a linear least-squares problem solved through the
+//! [`LeastSquares`] trait, with the model's exact Jacobian (for the steady model that of
+//! [`flight_with_gradient`](super::model::flight_with_gradient)). Standard errors are
 //! s^2 (J^T J)^-1 at the optimum.
 //!
 //! The cost is gliderflight's: sum over the samples in the depth window of (w - dh/dt)^2, with

@@ -5,7 +5,8 @@
 //! value of the per-segment constant for every segment: x = [q_1 .. q_n, v_1 .. v_S]. Sample i of
 //! segment s(i) sees the shared constants and v_s(i); its residual row has the derivatives with
 //! respect to the shared constants in the first n columns and the one with respect to its own
-//! segment's constant in column n + s(i). Marquardt's method (Nocedal & Wright, *Numerical
+//! segment's constant in column n + s(i) (for a dynamic model also those of the earlier
+//! segments whose values still move it, in their columns). Marquardt's method (Nocedal & Wright, *Numerical
 //! Optimization*, 2nd ed., section 10.3): the step solves [J; sqrt(lambda) D] d = [-r; 0],
 //! D = diag of the column norms of J (at least 1e-300), with the damping schedule of output
 //! error (lambda from 1e-3 tenfold up to 1e12 on rejected steps, then no convergence; tenfold
