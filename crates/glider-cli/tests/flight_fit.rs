@@ -7,6 +7,19 @@ fn glider(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_glider")).args(args).output().expect("run glider")
 }
 
+/// The comet raw files (flight and science, sorted) and their cache folder.
+fn comet_dbd() -> (Vec<String>, String) {
+    let dbd = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/comet-2016-174/dbd");
+    let mut files: Vec<String> = std::fs::read_dir(&dbd)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "dbd" || x == "ebd"))
+        .map(|p| p.display().to_string())
+        .collect();
+    files.sort();
+    (files, dbd.join("cache").display().to_string())
+}
+
 fn comet() -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../glider-flight/tests/data/comet-2016-174/comet-2016-174.csv")
@@ -281,15 +294,7 @@ fn the_dynamic_fit_of_the_raw_files_agrees_with_gliderflight() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let reference = root.join("crates/glider-flight/tests/data/comet-2016-174/reference/dynamic-reference.json");
     let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(reference).unwrap()).unwrap();
-    let dbd = root.join("tests/data/comet-2016-174/dbd");
-    let mut files: Vec<String> = std::fs::read_dir(&dbd)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "dbd" || x == "ebd"))
-        .map(|p| p.display().to_string())
-        .collect();
-    files.sort();
-    let cache = dbd.join("cache").display().to_string();
+    let (files, cache) = comet_dbd();
     let mut args = vec!["flight-fit", "--dbd"];
     args.extend(files.iter().map(String::as_str));
     args.extend([
@@ -327,17 +332,8 @@ fn the_dynamic_fit_of_the_raw_files_agrees_with_gliderflight() {
 /// `lstsq` on the same CSV (an independent solver), to 1e-9 relative.
 #[test]
 fn the_static_pitch_relation_of_the_comet_log() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let dbd = root.join("tests/data/comet-2016-174/dbd");
-    let mut files: Vec<String> = std::fs::read_dir(&dbd)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "dbd" || x == "ebd"))
-        .map(|p| p.display().to_string())
-        .collect();
-    files.sort();
+    let (files, cache) = comet_dbd();
     let out = std::env::temp_dir().join(format!("comet-battery-{}.csv", std::process::id()));
-    let cache = dbd.join("cache").display().to_string();
     let mut args = vec!["flight-log"];
     args.extend(files.iter().map(String::as_str));
     let out_s = out.display().to_string();

@@ -10,6 +10,7 @@
 //! pitch model has to beat. glidertrim converts the battery position with 2.56e-2 m per inch
 //! (an inch is 2.54e-2 m) and the pressure with 1e-3 per bar; here x_b is in metres and p in
 //! bar, which changes T2 and T4 by those factors and nothing else.
+use lsq_solver::{LeastSquares, NalgebraSvd};
 use nalgebra::{DMatrix, DVector};
 
 /// The fitted relation.
@@ -59,12 +60,8 @@ pub fn fit_static_pitch(
         [v_b_m3[i], battery_m[i], 1.0, pressure_bar[i]][c]
     });
     let b = DVector::from_iterator(rows.len(), rows.iter().map(|&i| pitch_rad[i].tan()));
-    let svd = a.clone().svd(true, true);
-    let sv = &svd.singular_values;
-    if sv.min() <= 1e-12 * sv.max() {
-        return None;
-    }
-    let x = svd.solve(&b, 0.0).ok()?;
+    // The workspace's least-squares solver, with its rank test (a battery that never moves).
+    let x = NalgebraSvd::new().solve(&a, &b, &["T1", "T2", "T3", "T4"][..n]).ok()?.x;
     let coefficients: Vec<f64> = x.iter().copied().collect();
     let fit = StaticPitch { coefficients, rms_rad: 0.0, samples: rows.len() };
     let sq: f64 =
