@@ -28,7 +28,6 @@ mod data;
 mod differentiate;
 mod equation_error;
 mod error;
-mod fft;
 mod finite;
 mod identification;
 mod method;
@@ -47,8 +46,8 @@ pub use equation_error::{EquationError, ThetaSource};
 pub use error::IdentError;
 pub use identification::{IdentProblem, Identification};
 pub use lsq_solver::{
-    Budget, DEFAULT_RCOND, Damping, FaerSvd, LeastSquares, LmOutcome, LmSettings, LsqError, LsqSolution, NalgebraSvd,
-    Residuals, Stop, Trial, levenberg_marquardt, marquardt_step,
+    Budget, DEFAULT_RCOND, Damping, FaerSvd, LagWindow, LeastSquares, LmOutcome, LmSettings, LsqError, LsqSolution,
+    NalgebraSvd, Residuals, Stop, Trial, levenberg_marquardt, marquardt_step,
 };
 pub use method::Method;
 pub use monte_carlo::{CoefficientStats, MonteCarlo, MonteCarloReport};
@@ -59,4 +58,4 @@ pub use request::{ExperimentInput, Identified, IdentifyRequest, MethodChoice, So
 pub use sensitivity::{ExperimentSpec, InitialCondition, InitialState, Output, OutputSet};
 pub use sensitivity::{NormalStream, add_noise, standard_normals};
 pub use start::{InitialRequest, KnownStart, Start, StartSource};
-pub use std_errors::{LagWindow, colored_covariance_equation_error, colored_covariance_output_error};
+pub use std_errors::{colored_covariance_equation_error, colored_covariance_output_error};

@@ -23,11 +23,11 @@
 //! Standard errors at the estimate: conventional `sqrt(diag M^-1)`, `M = sum_i S_i^T R^-1 S_i`
 //! (the Cramer-Rao bound at the estimated R), and the colored-residual sandwich
 //! ([`crate::colored_covariance_output_error`]).
-use crate::std_errors::{colored_middle, sqrt_diag};
+use crate::std_errors::sqrt_diag;
 use crate::{IdentError, IdentProblem, Identification, LagWindow, LeastSquares, Measurements, ObservedData};
 use glider_model::Parameter;
 use glider_model::integrate::Dop853;
-use lsq_solver::{Budget, LmSettings, LsqError, Residuals, Trial, levenberg_marquardt};
+use lsq_solver::{Budget, LmSettings, LsqError, Residuals, Trial, colored_middle, levenberg_marquardt};
 use nalgebra::{DMatrix, DVector};
 use sensitivity::{Experiment, InitialState, InitialUnknown, NoiseModel, Sensors};
 

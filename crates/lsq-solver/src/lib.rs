@@ -8,6 +8,10 @@
 //!   behind the same trait.
 //! * [`levenberg_marquardt`]: one damped Gauss-Newton loop over any [`Residuals`] problem,
 //!   with Marquardt's scaling ([`marquardt_step`]) and damping schedule ([`Damping`]).
+//! * [`colored_covariance`]: the covariance of an estimate corrected for colored (autocorrelated)
+//!   residuals, the sandwich `M^-1 [sum_ij A_i^T R_vv(i - j) A_j] M^-1` of Klein & Morelli over
+//!   `|i - j| <= L` lags with the Bartlett weights of Newey & West ([`LagWindow`],
+//!   [`colored_middle`]), for any number of outputs per sample.
 //!
 //! Columns are scaled to unit norm before the decomposition (and the solution and covariance
 //! unscaled afterwards), so the rank threshold `rcond` does not depend on the units of the
@@ -26,13 +30,16 @@
 //! ```
 #![deny(missing_docs)]
 
+mod colored;
 mod damping;
 mod faer_backend;
+mod fft;
 mod levenberg_marquardt;
 mod nalgebra_backend;
 mod pipeline;
 mod solver;
 
+pub use colored::{LagWindow, colored_covariance, colored_middle};
 pub use damping::{Damping, marquardt_step};
 pub use faer_backend::FaerSvd;
 pub use levenberg_marquardt::{Budget, LmOutcome, LmSettings, Residuals, Stop, Trial, levenberg_marquardt};
