@@ -44,10 +44,12 @@ mod flight_model;
 mod k_form;
 mod log;
 pub mod model;
+mod ode;
 mod problem;
 pub mod profiles;
 mod report;
 mod result;
+pub mod rigid;
 mod static_pitch;
 mod trace;
 

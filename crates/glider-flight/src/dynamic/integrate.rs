@@ -1,43 +1,9 @@
-//! Integration of the forced dynamic model with its sensitivities, one sample interval at a
-//! time: the logged inputs are linear between samples, so every sample is a kink of the
-//! right-hand side and each interval is integrated on its own (the step size carried over).
-//!
-//! The augmented state is `[u, w, S_1u, S_1w, ..., S_cu, S_cw]`. An explicit Runge-Kutta step
-//! applied to it is the derivative of the same step applied to `(u, w)` alone (the methods
-//! commute with linearisation), so at fixed step sizes the sensitivities are the exact
-//! derivatives of the computed flight. The adaptive method is Dormand & Prince's 5(4) pair
-//! (Hairer, Norsett & Wanner, *Solving ODEs I*, 2nd ed., section II.5) with the error test on
-//! (u, w) only and the usual controller (factor 0.9 err^(-1/5) within [0.2, 5]); the fixed-step
-//! one is the classical RK4 with ceil(dt_sample / dt) equal steps per sample interval.
+//! The forced dynamic model's right-hand side on one sample interval, with its sensitivities,
+//! as the [`Stepper`](crate::ode::Stepper) integrates it (crate::ode): the augmented state is
+//! `[u, w, S_1u, S_1w, ..., S_cu, S_cw]`, the error test on (u, w) only.
 use super::forces::{AddedMass, Forces, Lift, inverse_mass, mul};
-use crate::FlightError;
 use crate::model::{FlightInput, FlightParam, FlightParams};
-
-/// How the model is integrated.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Integration {
-    /// Dormand-Prince 5(4) with these tolerances on u and w (relative, absolute in m/s).
-    Adaptive {
-        /// Relative tolerance.
-        rtol: f64,
-        /// Absolute tolerance (m/s).
-        atol: f64,
-    },
-    /// Classical RK4 with steps of at most `dt` seconds.
-    Rk4 {
-        /// Largest step (s).
-        dt: f64,
-    },
-}
-
-impl Default for Integration {
-    fn default() -> Self {
-        Self::Adaptive { rtol: 1e-6, atol: 1e-8 }
-    }
-}
-
-/// The most steps (accepted and rejected) one flight along a log may take.
-pub const MAX_STEPS: usize = 5_000_000;
+use crate::ode::Field;
 
 /// The right-hand side of one interval: its inputs, constants and which sensitivity column is
 /// forced by which parameter.
@@ -77,8 +43,25 @@ impl Interval<'_> {
             dv_m3: lerp(a.dv_m3, b.dv_m3),
         }
     }
+}
 
-    /// d/dt of the augmented state `y` at `t`, into `out`.
+impl Field for Interval<'_> {
+    fn length(&self) -> f64 {
+        self.length
+    }
+
+    fn start(&self) -> f64 {
+        self.start
+    }
+
+    fn key(&self) -> usize {
+        self.key
+    }
+
+    fn tested(&self) -> usize {
+        2
+    }
+
     fn rhs(&self, t: f64, y: &[f64], out: &mut [f64]) {
         let x = self.input(t);
         let f = Forces::with(self.p, self.lift, &x, [y[0], y[1]]);
@@ -96,153 +79,5 @@ impl Interval<'_> {
             out[2 + 2 * c] += g[0] - scale * dy[0];
             out[3 + 2 * c] += g[1] - scale * dy[1];
         }
-    }
-}
-
-/// Dormand-Prince 5(4) coefficients (the 5th-order solution is the 7th stage, FSAL).
-const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
-const A: [[f64; 6]; 7] = [
-    [0.0; 6],
-    [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
-    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
-    [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0.0, 0.0],
-    [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0.0],
-    [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
-];
-/// 5th-order minus embedded 4th-order weights.
-const E: [f64; 7] =
-    [71.0 / 57600.0, 0.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0];
-
-/// Work space and step-size memory of one flight along a log.
-pub(super) struct Stepper {
-    method: Integration,
-    k: Vec<Vec<f64>>,
-    tmp: Vec<f64>,
-    /// Last accepted step of the adaptive method.
-    h: Option<f64>,
-    /// The constants (`Interval::key`) of the last interval, whose last stage is in `k[0]`.
-    last: Option<usize>,
-    /// Steps taken (accepted and rejected).
-    pub steps: usize,
-}
-
-impl Stepper {
-    pub fn new(method: Integration, len: usize) -> Self {
-        Self { method, k: vec![vec![0.0; len]; 7], tmp: vec![0.0; len], h: None, last: None, steps: 0 }
-    }
-
-    /// Advances `y` across the interval.
-    pub fn advance(&mut self, iv: &Interval<'_>, y: &mut [f64]) -> Result<(), FlightError> {
-        match self.method {
-            Integration::Rk4 { dt } => self.rk4(iv, y, dt),
-            Integration::Adaptive { rtol, atol } => self.dopri5(iv, y, rtol, atol),
-        }
-    }
-
-    fn count(&mut self, t: f64) -> Result<(), FlightError> {
-        self.steps += 1;
-        if self.steps > MAX_STEPS {
-            return Err(FlightError::Integration {
-                time_s: t,
-                reason: format!(
-                    "more than {MAX_STEPS} steps along the log (the flight is too stiff or the tolerance too tight)"
-                ),
-            });
-        }
-        Ok(())
-    }
-
-    fn rk4(&mut self, iv: &Interval<'_>, y: &mut [f64], dt: f64) -> Result<(), FlightError> {
-        let (a, b) = (0.0, iv.length);
-        let n = ((b - a) / dt).ceil().max(1.0) as usize;
-        let h = (b - a) / n as f64;
-        let len = y.len();
-        for step in 0..n {
-            let t = a + step as f64 * h;
-            self.count(iv.start + t)?;
-            let [k1, k2, k3, k4, ..] = &mut self.k[..] else { unreachable!() };
-            iv.rhs(t, y, k1);
-            for i in 0..len {
-                self.tmp[i] = y[i] + 0.5 * h * k1[i];
-            }
-            iv.rhs(t + 0.5 * h, &self.tmp, k2);
-            for i in 0..len {
-                self.tmp[i] = y[i] + 0.5 * h * k2[i];
-            }
-            iv.rhs(t + 0.5 * h, &self.tmp, k3);
-            for i in 0..len {
-                self.tmp[i] = y[i] + h * k3[i];
-            }
-            iv.rhs(if step + 1 == n { b } else { t + h }, &self.tmp, k4);
-            for i in 0..len {
-                y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
-        }
-        Ok(())
-    }
-
-    fn dopri5(&mut self, iv: &Interval<'_>, y: &mut [f64], rtol: f64, atol: f64) -> Result<(), FlightError> {
-        let (a, b) = (0.0, iv.length);
-        let len = y.len();
-        let mut t = a;
-        // The controller's step, carried from interval to interval; the step taken is cut to
-        // end exactly at the interval's end.
-        let mut proposal = self.h.unwrap_or(b - a);
-        // First same as last: the last stage of an accepted step is the derivative at its end,
-        // which is the next step's first stage, also across a sample (the inputs are
-        // continuous there) as long as the constants stay the same.
-        let mut first_known = self.last == Some(iv.key);
-        while t < b {
-            let last = t + proposal >= b - 1e-12 * (b - a);
-            let h = if last { b - t } else { proposal };
-            self.count(iv.start + t)?;
-            if !first_known {
-                iv.rhs(t, y, &mut self.k[0]);
-            }
-            for s in 1..7 {
-                for i in 0..len {
-                    self.tmp[i] = y[i] + h * (0..s).map(|j| A[s][j] * self.k[j][i]).sum::<f64>();
-                }
-                let ts = if s >= 5 && last { b } else { t + C[s] * h };
-                iv.rhs(ts, &self.tmp, &mut self.k[s]);
-            }
-            // The 7th stage was evaluated at the 5th-order solution, which is in `tmp`.
-            let err = ((0..2)
-                .map(|i| {
-                    let e = h * (0..7).map(|j| E[j] * self.k[j][i]).sum::<f64>();
-                    let sc = atol + rtol * y[i].abs().max(self.tmp[i].abs());
-                    (e / sc).powi(2)
-                })
-                .sum::<f64>()
-                / 2.0)
-                .sqrt();
-            let factor = if err == 0.0 { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) };
-            // A rejected step keeps its first stage (same time, same state).
-            first_known = true;
-            if err <= 1.0 {
-                t = if last { b } else { t + h };
-                y.copy_from_slice(&self.tmp);
-                self.k.swap(0, 6);
-                // A step cut short at the interval's end does not shrink the next one.
-                proposal = if last { proposal.max(h * factor) } else { h * factor };
-            } else {
-                proposal = h * factor;
-                if proposal <= 1e-12 * (b - a).max(1.0) {
-                    return Err(FlightError::Integration {
-                        time_s: iv.start + t,
-                        reason: format!("the step size fell to {proposal:e} s"),
-                    });
-                }
-            }
-        }
-        self.h = Some(proposal);
-        self.last = Some(iv.key);
-        Ok(())
-    }
-
-    /// The state was set from outside (a rest at the surface): the next step starts afresh.
-    pub fn restart(&mut self) {
-        self.last = None;
     }
 }

@@ -15,14 +15,15 @@
 mod forces;
 mod integrate;
 
+pub use crate::ode::{Integration, MAX_STEPS};
 pub use forces::AddedMass;
-pub use integrate::{Integration, MAX_STEPS};
 
 use crate::FlightError;
 use crate::flight_model::{FlightModel, SampleFlight, Series};
 use crate::model::{FlightInput, FlightParam, FlightParams, SteadyFlight, flight_with_gradient_ext};
+use crate::ode::Stepper;
 use forces::Lift;
-use integrate::{Interval, Stepper};
+use integrate::Interval;
 
 /// The forced dynamic model with its settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
