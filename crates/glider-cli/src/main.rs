@@ -55,8 +55,9 @@ enum Command {
     FlightLog(cmd::flight_log::Args),
     /// Identify the hydrodynamic coefficients from measured (Omega2, v1, v3): the report's
     /// equation error (biased under noise) or output error (maximum likelihood), with
-    /// conventional and colored-residual standard errors.
-    Identify(cmd::identify::Args),
+    /// conventional and colored-residual standard errors; with --model slocum, a Slocum's
+    /// rigid-body model from its own log (pitch predicted from the battery and the pump).
+    Identify(Box<cmd::identify::Args>),
 }
 
 /// The command line with negative numbers accepted as values everywhere: every flag that
@@ -85,7 +86,7 @@ fn main() {
         Command::FlightFit(a) => cmd::flight_fit::run(*a),
         Command::FlightModel(a) => cmd::flight_model::run(a),
         Command::Hull(a) => cmd::hull::run(a),
-        Command::Identify(a) => cmd::identify::run(a),
+        Command::Identify(a) => cmd::identify::run(*a),
         Command::Dbd(a) => cmd::dbd::run(a),
         Command::FlightLog(a) => cmd::flight_log::run(a),
     };

@@ -36,9 +36,11 @@ impl From<InitialArg> for InitialState {
 pub struct ObserveArgs {
     /// Sampled outputs, comma separated, any of omega2 (rad/s), v1, v3 (m/s), theta (rad),
     /// depth (m, positive down), speed (m/s), alpha (rad), w (vertical speed, m/s, positive
-    /// down). With other outputs than the default, --noise gives one value per output.
-    #[arg(long, value_name = "LIST", default_value = "omega2,v1,v3")]
-    pub outputs: String,
+    /// down); default omega2,v1,v3. With other outputs than the default, --noise gives one
+    /// value per output. For `identify --model slocum`: any of pitch, depth, speed (the ADCP's),
+    /// w; default pitch,depth.
+    #[arg(long, value_name = "LIST")]
+    pub outputs: Option<String>,
     /// Depth at t = 0 (m), when depth is an output; without it the depth offset depth0 is an
     /// extra unknown (estimated, reported, in the Fisher matrix).
     #[arg(long, value_name = "D", allow_negative_numbers = true)]
@@ -48,7 +50,8 @@ pub struct ObserveArgs {
 impl ObserveArgs {
     /// The output set.
     pub fn output_set(&self) -> Result<OutputSet> {
-        self.outputs.parse::<OutputSet>().with_context(|| format!("--outputs {}", self.outputs))
+        let text = self.outputs.as_deref().unwrap_or("omega2,v1,v3");
+        text.parse::<OutputSet>().with_context(|| format!("--outputs {text}"))
     }
 
     /// The sensors: the outputs with the `--noise` values (required unless the outputs are the

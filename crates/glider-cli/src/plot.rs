@@ -127,6 +127,38 @@ fn round_range(lo: f64, hi: f64, step: f64) -> (f64, f64) {
     ((lo / step).floor() * step, (hi / step).ceil() * step)
 }
 
+/// Draws each curve (values, colour, label, width) against `hours` within the panel's time
+/// `x0..x1`, clamped to `y0..y1`; gaps (non-finite values) split a curve, and each curve is
+/// labelled once for the legend.
+fn draw_curves<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    hours: &[f64],
+    curves: &[(&[f64], RGBColor, &'static str, u32)],
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> Result<()> {
+    for &(v, color, label, width) in curves {
+        let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+        for (t, y) in hours.iter().zip(v) {
+            if y.is_finite() && (x0..=x1).contains(t) {
+                runs.last_mut().expect("one run").push((*t, y.clamp(y0, y1)));
+            } else if !runs.last().expect("one run").is_empty() {
+                runs.push(Vec::new());
+            }
+        }
+        let mut first = true;
+        for run in runs.into_iter().filter(|r| !r.is_empty()) {
+            let drawn = chart.draw_series(LineSeries::new(run, color.stroke_width(width))).map_err(pe)?;
+            if std::mem::take(&mut first) {
+                drawn
+                    .label(label)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3)));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// The flight figure: w observed and modelled along the mission (top), one hour of it
 /// (bottom left), modelled U against the ADCP's (bottom right, if there is one).
 pub fn flight_figure(format: Format, tr: &FlightTrace, adcp: Option<&[Option<f64>]>, title: &str) -> Result<Vec<u8>> {
@@ -171,31 +203,9 @@ fn w_panel<DB: DrawingBackend>(
     let caption = format!("Vertical speed, {what}");
     let axes = ("time since the first sample (h)", "w, positive up (m/s)");
     let mut chart = panel(area, &caption, ((x0, x1), (y0, y1)), axes, (1, 1))?;
-    let series = |v: &[f64]| -> Vec<Vec<(f64, f64)>> {
-        // Gaps (undefined dh/dt) split the curve; points outside the panel's time are dropped.
-        let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
-        for (t, w) in hours.iter().zip(v) {
-            if w.is_finite() && (x0..=x1).contains(t) {
-                runs.last_mut().expect("one run").push((*t, w.clamp(y0, y1)));
-            } else if !runs.last().expect("one run").is_empty() {
-                runs.push(Vec::new());
-            }
-        }
-        runs
-    };
     // Observed first, modelled on top of it.
-    for (v, color, label) in [(&tr.w_observed, OBSERVED, "observed dh/dt"), (&tr.w_model, MODEL, "modelled w")] {
-        let mut first = true;
-        for run in series(v) {
-            let width = if color == MODEL { 2 } else { 1 };
-            let drawn = chart.draw_series(LineSeries::new(run, color.stroke_width(width))).map_err(pe)?;
-            if std::mem::take(&mut first) {
-                drawn
-                    .label(label)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3)));
-            }
-        }
-    }
+    let curves = [(&tr.w_observed[..], OBSERVED, "observed dh/dt", 1), (&tr.w_model[..], MODEL, "modelled w", 2)];
+    draw_curves(&mut chart, hours, &curves, (x0, x1), (y0, y1))?;
     legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     Ok(())
 }
@@ -271,5 +281,109 @@ fn draw_segments<DB: DrawingBackend>(
         .map_err(pe)?;
     chart.draw_series(pts.iter().map(|&(t, v, _)| Circle::new((t, v), 4, OBSERVED.filled()))).map_err(pe)?;
     root.present().map_err(pe)?;
+    Ok(())
+}
+
+/// The pitch series of a Slocum identification, in degrees against hours.
+pub struct PitchSeries {
+    /// Hours since the first sample.
+    pub hours: Vec<f64>,
+    /// Observed pitch (deg).
+    pub observed: Vec<f64>,
+    /// The full model's pitch (deg; NaN where it does not fly).
+    pub model: Vec<f64>,
+    /// The static relation's pitch (deg; NaN where the model does not fly).
+    pub fixed: Vec<f64>,
+    /// The close-ups: (centre in hours, what it shows).
+    pub close_ups: [(f64, &'static str); 2],
+}
+
+impl PitchSeries {
+    /// The series of `fit` on `log`; the close-ups centre on the largest battery move and on
+    /// the deep inflection nearest the middle of the log.
+    pub fn new(
+        fit: &glider_flight::rigid::RigidFit,
+        log: &glider_flight::FlightLog,
+        r: &glider_flight::rigid::RigidReport,
+    ) -> Self {
+        let t0 = log.time_s.first().copied().unwrap_or(0.0);
+        let hours: Vec<f64> = log.time_s.iter().map(|t| (t - t0) / 3600.0).collect();
+        let model: Vec<f64> =
+            (0..log.len()).map(|i| fit.flown.state[i].map_or(f64::NAN, |y| y[3].to_degrees())).collect();
+        let coefficients = r.pitch_comparison.as_ref().map(|c| c.static_coefficients.clone());
+        let battery = log.battery_position_m.clone().unwrap_or_default();
+        let fixed: Vec<f64> = (0..log.len())
+            .map(|i| match (&coefficients, fit.flown.state[i]) {
+                (Some(c), Some(_)) => {
+                    (c[0] * log.buoyancy_change_cc[i] * 1e-6 + c[1] * battery[i] + c[2]).atan().to_degrees()
+                }
+                _ => f64::NAN,
+            })
+            .collect();
+        let flown = |i: usize| fit.flown.state[i].is_some() && fit.flown.state[i.saturating_sub(30)].is_some();
+        let mid = log.len() / 2;
+        let distance = |i: usize| i.abs_diff(mid);
+        let battery_move = (1..battery.len())
+            .filter(|&i| flown(i))
+            .max_by(|&a, &b| {
+                let rate =
+                    |k: usize| (battery[k] - battery[k - 1]).abs() / (log.time_s[k] - log.time_s[k - 1]).max(1e-9);
+                rate(a).total_cmp(&rate(b))
+            })
+            .unwrap_or(mid);
+        let inflection = (1..log.len())
+            .filter(|&i| flown(i) && log.buoyancy_change_cc[i - 1] < 0.0 && log.buoyancy_change_cc[i] >= 0.0)
+            .min_by_key(|&i| distance(i))
+            .unwrap_or(mid);
+        Self {
+            hours: hours.clone(),
+            observed: log.pitch_rad.iter().map(|p| p.to_degrees()).collect(),
+            model,
+            fixed,
+            close_ups: [(hours[battery_move], "the fastest battery move"), (hours[inflection], "a deep inflection")],
+        }
+    }
+}
+
+/// Observed, modelled and static pitch along the log (top) and in two 12-minute close-ups.
+pub fn pitch_figure(format: Format, s: &PitchSeries, title: &str) -> Result<Vec<u8>> {
+    Ok(render!(format, (1400, 900), draw_pitch(s, title)))
+}
+
+/// The static relation's colour.
+const STATIC: RGBColor = RGBColor(60, 160, 60);
+
+fn draw_pitch<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, s: &PitchSeries, title: &str) -> Result<()> {
+    root.fill(&WHITE).map_err(pe)?;
+    let root = root.titled(title, ("sans-serif", 22)).map_err(pe)?;
+    let (top, bottom) = root.split_vertically(440);
+    let (left, right) = bottom.split_horizontally(700);
+    let t_end = s.hours.last().copied().unwrap_or(1.0).max(1e-3);
+    pitch_panel(&top, s, (0.0, t_end), "whole log")?;
+    let half = 6.0 / 60.0;
+    for (area, (centre, what)) in [(&left, s.close_ups[0]), (&right, s.close_ups[1])] {
+        pitch_panel(area, s, (centre - half, centre + half), what)?;
+    }
+    root.present().map_err(pe)?;
+    Ok(())
+}
+
+fn pitch_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    s: &PitchSeries,
+    (x0, x1): (f64, f64),
+    what: &str,
+) -> Result<()> {
+    let caption = format!("Pitch, {what}");
+    let axes = ("time since the first sample (h)", "pitch (deg)");
+    let digits = if x1 - x0 < 1.0 { 2 } else { 1 };
+    let mut chart = panel(area, &caption, ((x0, x1), (-45.0, 60.0)), axes, (digits, 0))?;
+    let curves = [
+        (&s.observed[..], OBSERVED, "observed", 1),
+        (&s.fixed[..], STATIC, "static relation", 1),
+        (&s.model[..], MODEL, "full model", 2),
+    ];
+    draw_curves(&mut chart, &s.hours, &curves, (x0, x1), (-45.0, 60.0))?;
+    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     Ok(())
 }

@@ -3,21 +3,11 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
+mod common;
+use common::comet_dbd;
+
 fn glider(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_glider")).args(args).output().expect("run glider")
-}
-
-/// The comet raw files (flight and science, sorted) and their cache folder.
-fn comet_dbd() -> (Vec<String>, String) {
-    let dbd = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/comet-2016-174/dbd");
-    let mut files: Vec<String> = std::fs::read_dir(&dbd)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "dbd" || x == "ebd"))
-        .map(|p| p.display().to_string())
-        .collect();
-    files.sort();
-    (files, dbd.join("cache").display().to_string())
 }
 
 fn comet() -> String {

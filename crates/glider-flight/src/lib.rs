@@ -33,6 +33,7 @@
 //! let w = log.observed_vertical_speed(1004.0);
 //! assert!((w[1] + 100.0 / (1004.0 * 9.81)).abs() < 1e-12); // 100 Pa/s down
 //! ```
+mod adcp;
 mod calibration;
 mod choice;
 pub mod clean;
@@ -53,6 +54,7 @@ pub mod rigid;
 mod static_pitch;
 mod trace;
 
+pub use adcp::{MATCH_S, read_adcp};
 pub use calibration::{Calibration, CalibrationError};
 pub use choice::{ChoiceError, DynamicSettings, SlocumFlight};
 pub use config::FitConfig;

@@ -178,13 +178,28 @@ pub struct DbdArg {
     skip_bad_files: bool,
 }
 
+impl DbdArg {
+    /// Whether no `--dbd` file was given.
+    pub(crate) fn is_empty(&self) -> bool {
+        self.dbd.is_empty()
+    }
+}
+
 /// The log of `--data` or of `--dbd`, what its reader repaired, and its name for messages.
 fn source_log(a: &Args) -> Result<(FlightLog, LogReport, String)> {
-    if let Some(data) = &a.data {
-        let (log, report) = read_log(data, &a.columns)?;
+    log_from(a.data.as_deref(), &a.columns, &a.dbd)
+}
+
+/// The log of a CSV file `data` read through `columns`, or else of the `--dbd` files.
+pub(crate) fn log_from(
+    data: Option<&Path>,
+    columns: &ColumnsArg,
+    d: &DbdArg,
+) -> Result<(FlightLog, LogReport, String)> {
+    if let Some(data) = data {
+        let (log, report) = read_log(data, columns)?;
         return Ok((log, report, data.display().to_string()));
     }
-    let d = &a.dbd;
     let (Some(lon), Some(lat)) = (d.lon, d.lat) else {
         anyhow::bail!("--dbd needs --lon and --lat (the deployment's position, for Absolute Salinity)");
     };

@@ -120,8 +120,8 @@ pub struct SlocumVehicle {
     pub battery_offset: f64,
     /// Pump lever x_p (m forward of the CB).
     pub pump_lever: f64,
-    /// Pump range (m^3).
-    pub pump_range_m3: (f64, f64),
+    /// Pump range (cm^3).
+    pub pump_range_cc: (f64, f64),
     /// Oil density (kg/m^3).
     pub oil_density: f64,
     /// Forward travel of the pumped oil (m).
@@ -365,7 +365,7 @@ impl SlocumVehicle {
                 "within 1 m of the balance point",
             )?,
             pump_lever: range("pump", "lever", p.lever, p.lever.abs() <= hull_length, "within the hull length")?,
-            pump_range_m3: (min * 1e-6, max * 1e-6),
+            pump_range_cc: (min, max),
             oil_density: nonneg("pump", "oil_density", p.oil_density.unwrap_or(0.0))?,
             oil_shift: range(
                 "pump",
@@ -379,6 +379,47 @@ impl SlocumVehicle {
             cmq: range("hydrodynamics", "cmq", h.cmq, h.cmq <= 0.0, "<= 0 (damping)")?,
             added,
         })
+    }
+
+    /// The vehicle file of these values (it reads back to the same vehicle; added masses are
+    /// written out, whatever their source).
+    pub fn to_toml_string(&self) -> String {
+        let f = &self.flight;
+        let cd1 = f.cd1.map_or(String::new(), |c| format!("cd1 = {c:?}\n"));
+        format!(
+            "[vehicle]\nmass = {:?}\nvolume = {:?}\ncompressibility = {:?}\nhull_length = {:?}\npitch_inertia = {:?}\n\
+             gm = {:?}\nadded_mass_axial = {:?}\nadded_mass_normal = {:?}\nadded_pitch_inertia = {:?}\n\n\
+             [battery]\nmass = {:?}\noffset = {:?}\n\n\
+             [pump]\nlever = {:?}\nmin_cc = {:?}\nmax_cc = {:?}\noil_density = {:?}\noil_shift = {:?}\n\n\
+             [hydrodynamics]\ncd0 = {:?}\nah = {:?}\n{cd1}s = {:?}\nar = {:?}\nsweep_deg = {:?}\noswald = {:?}\n\
+             cd1_hull = {:?}\ncm0 = {:?}\ncm_alpha = {:?}\ncmq = {:?}\n",
+            f.mg,
+            f.vg,
+            f.epsilon,
+            self.hull_length,
+            self.pitch_inertia,
+            self.gm,
+            self.added.axial,
+            self.added.normal,
+            self.added.pitch,
+            self.battery_mass,
+            self.battery_offset,
+            self.pump_lever,
+            self.pump_range_cc.0,
+            self.pump_range_cc.1,
+            self.oil_density,
+            self.oil_shift,
+            f.cd0,
+            f.ah,
+            f.s,
+            f.ar,
+            f.sweep_deg,
+            f.oswald,
+            f.cd1_hull,
+            self.cm0,
+            self.cm_alpha,
+            self.cmq,
+        )
     }
 
     /// The value of a parameter.

@@ -1,4 +1,6 @@
 //! The flags of `glider identify`.
+use super::slocum::SlocumArgs;
+use crate::cmd::flight_fit::{ColumnsArg, DbdArg};
 use crate::common::{InitialGlide, ParamsArg};
 use crate::observe::{InitialArg, ObserveArgs};
 use lsq_ident::SavitzkyGolay;
@@ -44,6 +46,15 @@ pub enum SolverArg {
     Nalgebra,
 }
 
+/// Which glider's model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModelArg {
+    /// The report's twin-engine glider, driven by a ballast schedule (--schedule, --data).
+    Report,
+    /// A Slocum, driven by its logged pump and battery (--data LOG.csv or --dbd FILES).
+    Slocum,
+}
+
 /// Flags of `glider identify`.
 #[derive(Debug, clap::Args)]
 #[command(
@@ -68,15 +79,27 @@ estimate: Omega2, v1, v3, theta at t = 0 estimated (omega2_0, v1_0, v3_0, theta_
 With depth an output, depth0 (the depth at t = 0) is estimated unless --initial-depth gives it."
 )]
 pub struct Args {
+    /// Which glider: the report's (default) or a Slocum from its own log.
+    #[arg(long, value_enum, default_value_t = ModelArg::Report)]
+    pub(crate) model: ModelArg,
     #[command(flatten)]
     pub(crate) params: ParamsArg,
     /// Input schedule (CSV: t_start_s,fore_cmd_kg,aft_cmd_kg,max_rate_kg_per_s); repeat with
     /// --data for several experiments, paired in order.
-    #[arg(long, value_name = "S.csv", required = true)]
+    /// Required for the report's glider.
+    #[arg(long, value_name = "S.csv")]
     pub(crate) schedule: Vec<PathBuf>,
-    /// Measurements (CSV with t and one column per output); repeat with --schedule.
-    #[arg(long, value_name = "meas.csv", required = true)]
+    /// Measurements (CSV with t and one column per output); repeat with --schedule. With
+    /// --model slocum: the flight log (the columns of `glider flight-fit --data` with
+    /// battery_position_m).
+    #[arg(long, value_name = "meas.csv")]
     pub(crate) data: Vec<PathBuf>,
+    #[command(flatten)]
+    pub(crate) columns: ColumnsArg,
+    #[command(flatten)]
+    pub(crate) dbd: DbdArg,
+    #[command(flatten)]
+    pub(crate) slocum: SlocumArgs,
     #[command(flatten)]
     pub(crate) observe: ObserveArgs,
     /// Output error: how the state at t = 0 is defined (see below; default known with a full
@@ -84,16 +107,19 @@ pub struct Args {
     #[arg(long, value_enum)]
     pub(crate) initial_state: Option<InitialArg>,
     /// Output error: the parameters to estimate, comma separated (the others keep the vehicle
-    /// file's values); default the six K's.
-    #[arg(long, value_name = "LIST", default_value = "k_l0,k_l,k_d0,k_d,k_m0,k_m")]
-    pub(crate) estimate: String,
+    /// file's values); default the six K's (k_l0,k_l,k_d0,k_d,k_m0,k_m). With --model slocum any
+    /// of cd0, cd1, ah, mg, vg, epsilon, cm0, cm_alpha, cmq, gm, battery_offset, pump_lever,
+    /// pitch_inertia; default cd0,mg,cm0,cm_alpha,battery_offset,gm.
+    #[arg(long, value_name = "LIST")]
+    pub(crate) estimate: Option<String>,
     /// Write the vehicle file with the estimates in place (TOML), for design, simulation or
     /// a redesign at the estimate.
     #[arg(long, value_name = "fit.toml")]
     pub(crate) out_params: Option<PathBuf>,
-    /// Identification method.
+    /// Identification method (required for the report's glider; the Slocum model is
+    /// identified by output error).
     #[arg(long, value_enum)]
-    pub(crate) method: MethodArg,
+    pub(crate) method: Option<MethodArg>,
     /// Duration of the experiment (s) (default: the last sample time); samples after it are
     /// errors.
     #[arg(long, value_name = "T")]

@@ -4,12 +4,13 @@
 //! errors (the `lsq-ident` README, "Identification"). The flags map onto an
 //! [`IdentifyRequest`], which the library runs.
 mod args;
+mod slocum;
 
 use crate::common::{Outputs, parse_list, print_json};
 use crate::observe::parse_parameters;
 use anyhow::{Result, bail};
 pub use args::Args;
-use args::{MethodArg, SolverArg, StartArg, ThetaArg};
+use args::{MethodArg, ModelArg, SolverArg, StartArg, ThetaArg};
 use lsq_ident::{
     EquationError, ExperimentInput, FaerSvd, IdentifyReport, IdentifyRequest, InitialRequest, LagWindow, LeastSquares,
     MethodChoice, NalgebraSvd, SavitzkyGolay, Source, StartFrom, ThetaSource,
@@ -17,14 +18,23 @@ use lsq_ident::{
 
 /// Runs the command.
 pub fn run(a: Args) -> Result<()> {
-    match a.solver {
-        SolverArg::Faer => run_with(&a, &FaerSvd::new()),
-        SolverArg::Nalgebra => run_with(&a, &NalgebraSvd::new()),
+    match (a.model, a.solver) {
+        (ModelArg::Report, SolverArg::Faer) => run_with(&a, &FaerSvd::new()),
+        (ModelArg::Report, SolverArg::Nalgebra) => run_with(&a, &NalgebraSvd::new()),
+        (ModelArg::Slocum, SolverArg::Faer) => slocum::run(&a, &FaerSvd::new()),
+        (ModelArg::Slocum, SolverArg::Nalgebra) => slocum::run(&a, &NalgebraSvd::new()),
     }
 }
 
 /// The request the flags make.
 fn request(a: &Args) -> Result<IdentifyRequest> {
+    if a.schedule.is_empty() || a.data.is_empty() {
+        bail!("the report's glider needs --schedule S.csv and --data meas.csv (a Slocum log: --model slocum)");
+    }
+    if !a.dbd.is_empty() {
+        bail!("--dbd: the Slocum's binary files drive --model slocum, not the report's glider");
+    }
+    let Some(method) = a.method else { bail!("--method: give equation-error or output-error") };
     if a.schedule.len() != a.data.len() {
         bail!(
             "{} --schedule and {} --data: give them in pairs, one schedule per data file",
@@ -33,7 +43,7 @@ fn request(a: &Args) -> Result<IdentifyRequest> {
         );
     }
     let outputs = a.observe.output_set()?;
-    let method = match a.method {
+    let method = match method {
         MethodArg::EquationError => MethodChoice::EquationError,
         MethodArg::OutputError => MethodChoice::OutputError,
     };
@@ -58,7 +68,7 @@ fn request(a: &Args) -> Result<IdentifyRequest> {
     Ok(IdentifyRequest {
         outputs,
         noise,
-        estimate: parse_parameters("--estimate", &a.estimate)?,
+        estimate: parse_parameters("--estimate", a.estimate.as_deref().unwrap_or("k_l0,k_l,k_d0,k_d,k_m0,k_m"))?,
         initial: InitialRequest {
             state: a.initial_state.map(Into::into),
             theta_deg: a.initial_theta_deg,

@@ -1,0 +1,202 @@
+//! `glider identify --model slocum`: the full Slocum model (rigid body, driven by the logged
+//! pump and battery) identified on a real log by output error, with the per-sample trace, the
+//! comparison of its pitch with the static relation, and a figure.
+use super::Args;
+use crate::cmd::flight_fit::log_from;
+use crate::common::{Outputs, parse_list, print_json};
+use crate::plot::{Format, PitchSeries, pitch_figure};
+use anyhow::{Context, Result, bail};
+use glider_flight::FlightLog;
+use glider_flight::rigid::{
+    Output, RigidConfig, RigidFit, RigidParam, RigidReport, SlocumVehicle, identify_rigid, trace_csv,
+};
+use glider_flight::{FitConfig, calibrate};
+use lsq_solver::{LagWindow, LeastSquares};
+use std::path::{Path, PathBuf};
+
+/// The vehicle file of the comet Slocum, shipped as params/slocum-comet.toml.
+const COMET: &str = include_str!("../../../../../params/slocum-comet.toml");
+
+/// The flags only the Slocum model reads.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SlocumArgs {
+    /// With --model slocum: shallow end of the depth window of the fitted samples (m, pressure
+    /// in dbar taken as metres).
+    #[arg(long, value_name = "M", default_value_t = 10.0)]
+    pub(crate) min_depth: f64,
+    /// With --model slocum: deep end of the depth window (m).
+    #[arg(long, value_name = "M", default_value_t = 35.0)]
+    pub(crate) max_depth: f64,
+    /// With --model slocum: depth (m) above which the glider is not modelled; every stretch
+    /// below it longer than 120 s is flown from the trim of its first sample.
+    #[arg(long, value_name = "M", default_value_t = 0.5)]
+    pub(crate) surface_depth: f64,
+    /// With --model slocum: take the ADCP speed through water (column u_adcp_m_s) from this CSV,
+    /// matched to the log's samples by time_s (within 1 ms), e.g. when the log comes from --dbd.
+    #[arg(long, value_name = "adcp.csv")]
+    pub(crate) adcp: Option<PathBuf>,
+    /// With --model slocum: the per-sample trace (CSV: time_s, pitch_observed_rad,
+    /// pitch_model_rad, depth_observed_m, depth_model_m, speed_model_m_s, alpha_rad,
+    /// w_model_m_s, w_water_m_s; model cells empty at the surface).
+    #[arg(long, value_name = "trace.csv")]
+    pub(crate) out: Option<PathBuf>,
+    /// With --model slocum: the figure of the observed, modelled and static pitch (.svg or
+    /// .png): the whole log and two close-ups (a battery move and an inflection).
+    #[arg(long, value_name = "pitch.svg")]
+    pub(crate) figure: Option<PathBuf>,
+}
+
+/// The outputs of `--outputs` for the Slocum model (default pitch,depth).
+fn outputs(text: Option<&str>, has_adcp: bool) -> Result<Vec<Output>> {
+    let Some(text) = text else { return Ok(vec![Output::Pitch, Output::Depth]) };
+    let mut out = Vec::new();
+    for item in text.split(',').map(str::trim) {
+        let o = match item {
+            "pitch" | "theta" => Output::Pitch,
+            "depth" => Output::Depth,
+            "speed" => Output::Speed,
+            "w" => Output::W,
+            other => bail!("--outputs: `{other}` is not an output of the Slocum model (pitch, depth, speed, w)"),
+        };
+        if out.contains(&o) {
+            bail!("--outputs: `{item}` is listed twice");
+        }
+        if o == Output::Speed && !has_adcp {
+            bail!("--outputs speed: the log has no ADCP speed (column u_adcp_m_s, or give --adcp)");
+        }
+        out.push(o);
+    }
+    Ok(out)
+}
+
+/// The ADCP speed of `path` joined to `log` by time stamp.
+fn join_adcp(log: &mut FlightLog, path: &Path) -> Result<usize> {
+    let series = glider_flight::read_adcp(path).with_context(|| "--adcp")?;
+    let matched = log.join_adcp(&series);
+    if matched == 0 {
+        bail!("--adcp {}: none of its times matches a sample of the log (within 1 ms)", path.display());
+    }
+    Ok(matched)
+}
+
+/// Runs `glider identify --model slocum`.
+pub fn run<S: LeastSquares>(a: &Args, solver: &S) -> Result<()> {
+    let s = &a.slocum;
+    if a.data.len() > 1 {
+        bail!("--model slocum: give one --data log (or --dbd files), not {}", a.data.len());
+    }
+    if !a.schedule.is_empty() {
+        bail!("--model slocum is driven by the logged pump and battery: --schedule does not apply");
+    }
+    let mut plan = Outputs::plan(&[
+        ("--out", s.out.as_ref()),
+        ("--figure", s.figure.as_ref()),
+        ("--out-params", a.out_params.as_ref()),
+    ])?;
+    let figure_format = s.figure.as_ref().map(|p| Format::of("--figure", p)).transpose()?;
+    let (mut log, _, name) = log_from(a.data.first().map(PathBuf::as_path), &a.columns, &a.dbd)?;
+    if let Some(path) = &s.adcp {
+        join_adcp(&mut log, path)?;
+    }
+    let vehicle = match &a.params.params {
+        Some(p) => SlocumVehicle::from_path(p)?,
+        None => SlocumVehicle::from_toml_str(COMET, "params/slocum-comet.toml")?,
+    };
+    let estimate = match &a.estimate {
+        Some(text) => {
+            text.split(',').map(|x| x.parse::<RigidParam>()).collect::<Result<Vec<_>, _>>().context("--estimate")?
+        }
+        None => RigidParam::DEFAULT.to_vec(),
+    };
+    let outputs = outputs(a.observe.outputs.as_deref(), log.u_adcp_m_s.is_some())?;
+    let noise = a.noise.as_deref().map(|t| parse_list("--noise", t)).transpose()?;
+    let config = RigidConfig {
+        estimate,
+        window: (s.min_depth, s.max_depth),
+        surface_m: s.surface_depth,
+        outputs,
+        noise,
+        max_iterations: a.max_iterations,
+        lags: a.lags.map_or(LagWindow::Auto, LagWindow::Lags),
+        ..RigidConfig::default()
+    };
+    let fit = identify_rigid(&log, &name, &vehicle, &config, solver)?;
+    for w in &fit.warnings {
+        eprintln!("warning: {w}");
+    }
+    let report = RigidReport::new(&fit, &log, &name);
+    if s.out.is_some() {
+        plan.put("--out", trace_csv(&fit, &log).into_bytes());
+    }
+    if let Some(format) = figure_format {
+        let series = PitchSeries::new(&fit, &log, &report);
+        plan.put("--figure", pitch_figure(format, &series, &format!("Pitch of the full Slocum model, {name}"))?);
+    }
+    if a.out_params.is_some() {
+        plan.put("--out-params", fit.vehicle.to_toml_string().into_bytes());
+    }
+    plan.commit()?;
+    let steady = steady_cd0(&log, &config);
+    if a.json {
+        let mut v = serde_json::to_value(&report)?;
+        v["steady_cd0"] = serde_json::json!(steady);
+        return print_json(&v);
+    }
+    print_table(&fit, &report, &name, steady)
+}
+
+/// C_d0 of the steady model (glider flight-fit's fit of C_d0 and m_g, a_h = 3.8, C_d1 = 10.5)
+/// on the same log and window, for comparison; `None` if it does not fit.
+fn steady_cd0(log: &FlightLog, config: &RigidConfig) -> Option<f64> {
+    let c = FitConfig { min_depth: config.window.0, max_depth: config.window.1, ..FitConfig::comet_reference() };
+    calibrate(log, &c, &lsq_solver::NalgebraSvd::new()).ok().map(|f| f.params.cd0)
+}
+
+fn print_table(fit: &RigidFit, r: &RigidReport, name: &str, steady: Option<f64>) -> Result<()> {
+    outln!(
+        "Slocum model identified from {name} ({} samples, {} stretches flown, {} fitted in {}-{} m)",
+        r.samples,
+        r.stretches,
+        r.outputs.first().map_or(0, |o| o.samples),
+        r.window_m[0],
+        r.window_m[1]
+    )?;
+    outln!("  {:<16} {:>14} {:>14} {:>14}  unit", "param", "estimate", "std error", "corrected")?;
+    for e in &r.estimates {
+        outln!(
+            "  {:<16} {:>14.6} {:>14.3e} {:>14.3e}  {}",
+            e.name,
+            e.estimate,
+            e.std_error,
+            e.std_error_corrected,
+            e.unit
+        )?;
+    }
+    for o in &r.outputs {
+        outln!("  {} residual rms {:.4e} {} ({} samples)", o.name, o.rms, o.unit, o.samples)?;
+    }
+    if let Some(c) = &r.pitch_comparison {
+        outln!(
+            "  pitch rms over {} flown samples with |pitch| > 11 deg: model {:.3} deg, static relation {:.3} deg \
+             (in the window: {:.3} vs {:.3} deg)",
+            c.samples,
+            c.model_rms_deg,
+            c.static_rms_deg,
+            c.window_model_rms_deg,
+            c.window_static_rms_deg
+        )?;
+    }
+    if let Some(u) = &r.adcp {
+        outln!(
+            "  speed through water - ADCP: rms {:.4} m/s, mean {:+.4} m/s ({} samples)",
+            u.rms_m_s,
+            u.mean_m_s,
+            u.samples
+        )?;
+    }
+    if let Some(cd0) = steady {
+        outln!("  steady model on the same window: C_d0 {cd0:.6}")?;
+    }
+    outln!("  {} trials in {} noise rounds", fit.iterations, fit.rounds)?;
+    Ok(())
+}

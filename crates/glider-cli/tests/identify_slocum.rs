@@ -1,0 +1,124 @@
+//! `glider identify --model slocum` on the comet raw files: the report, the trace, the figure,
+//! the fitted vehicle file read back, and one-line errors.
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+mod common;
+
+fn glider(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_glider")).args(args).output().expect("run glider")
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// The flags that make the comet log from the raw files, with the published log's ADCP.
+fn comet_args() -> Vec<String> {
+    let (files, cache) = common::comet_dbd();
+    let mut a: Vec<String> = ["identify", "--model", "slocum", "--dbd"].iter().map(|s| s.to_string()).collect();
+    a.extend(files);
+    for s in ["--cache-dir", &cache, "--lon", "15", "--lat", "54"] {
+        a.push(s.into());
+    }
+    for s in ["--pitch-scale", "0.86", "--pitch-offset", "-0.004", "--adcp"] {
+        a.push(s.into());
+    }
+    a.push(root().join("crates/glider-flight/tests/data/comet-2016-174/comet-2016-174.csv").display().to_string());
+    a
+}
+
+fn run(extra: &[&str]) -> Output {
+    let mut a = comet_args();
+    a.extend(extra.iter().map(|s| s.to_string()));
+    let refs: Vec<&str> = a.iter().map(String::as_str).collect();
+    glider(&refs)
+}
+
+fn tmp(name: &str) -> PathBuf {
+    std::env::temp_dir().join(format!("identify-slocum-{}-{name}", std::process::id()))
+}
+
+/// The JSON report, the per-sample trace (its model pitch gives the report's rms again), the
+/// figure, and the fitted vehicle file: identifying again from it stays at the estimate.
+#[test]
+fn comet_identification_through_the_cli() {
+    let (trace, figure, params) = (tmp("trace.csv"), tmp("pitch.svg"), tmp("fit.toml"));
+    let o = run(&[
+        "--json",
+        "--out",
+        trace.to_str().unwrap(),
+        "--figure",
+        figure.to_str().unwrap(),
+        "--out-params",
+        params.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["model"], "slocum");
+    assert_eq!(v["samples"], 13140);
+    let names: Vec<&str> = v["estimates"].as_array().unwrap().iter().map(|e| e["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["cd0", "mg", "cm0", "cm_alpha", "battery_offset", "gm"]);
+    let c = &v["pitch_comparison"];
+    let (model, fixed) = (c["model_rms_deg"].as_f64().unwrap(), c["static_rms_deg"].as_f64().unwrap());
+    assert!(model < 0.8 * fixed, "{model} vs {fixed}");
+    assert!(v["adcp"]["rms_m_s"].as_f64().unwrap() <= 0.0283);
+    assert!(v["steady_cd0"].as_f64().unwrap() > 0.14);
+    // The trace: one row per sample, the model's pitch where it flies.
+    let text = std::fs::read_to_string(&trace).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "time_s,pitch_observed_rad,pitch_model_rad,depth_observed_m,depth_model_m,speed_model_m_s,alpha_rad,w_model_m_s,w_water_m_s"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 13140);
+    let (mut ss, mut n) = (0.0, 0usize);
+    for r in &rows {
+        assert_eq!(r.len(), 9);
+        if r[2].is_empty() {
+            assert!(r[4..].iter().all(|c| c.is_empty()), "{r:?}");
+            continue;
+        }
+        let (obs, m): (f64, f64) = (r[1].parse().unwrap(), r[2].parse().unwrap());
+        if obs.abs() > 11f64.to_radians() {
+            ss += (m - obs).powi(2);
+            n += 1;
+        }
+    }
+    assert_eq!(n as u64, c["samples"].as_u64().unwrap());
+    let rms = (ss / n as f64).sqrt().to_degrees();
+    assert!((rms - model).abs() < 1e-9 * model, "{rms} vs {model}");
+    assert!(std::fs::read_to_string(&figure).unwrap().starts_with("<svg"));
+    // From the fitted vehicle file the fit starts at its optimum.
+    let again = run(&["--json", "--params", params.to_str().unwrap()]);
+    assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
+    let w: serde_json::Value = serde_json::from_slice(&again.stdout).unwrap();
+    for (a, b) in v["estimates"].as_array().unwrap().iter().zip(w["estimates"].as_array().unwrap()) {
+        let (x, y) = (a["estimate"].as_f64().unwrap(), b["estimate"].as_f64().unwrap());
+        let se = a["std_error_corrected"].as_f64().unwrap();
+        assert!((x - y).abs() < 1e-3 * se, "{}: {x} vs {y}", a["name"]);
+    }
+    for p in [trace, figure, params] {
+        let _ = std::fs::remove_file(p);
+    }
+}
+
+/// What cannot work is one line naming the cause.
+#[test]
+fn bad_requests_are_one_line_errors() {
+    let published = root().join("crates/glider-flight/tests/data/comet-2016-174/comet-2016-174.csv");
+    let o = glider(&["identify", "--model", "slocum", "--data", published.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("battery_position_m") && e.lines().count() == 1, "{e}");
+    let o = run(&["--estimate", "cd0,wingspan"]);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.contains("wingspan"), "{e}");
+    let o = run(&["--outputs", "pitch,pitch"]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("twice"));
+    let o = run(&["--min-depth", "30", "--max-depth", "10"]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("depth window"));
+    let o = glider(&["identify", "--data", "x.csv"]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--schedule"));
+}
