@@ -121,4 +121,13 @@ fn bad_requests_are_one_line_errors() {
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("depth window"));
     let o = glider(&["identify", "--data", "x.csv"]);
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--schedule"));
+    // A vehicle whose battery travel the log leaves (the comet battery reaches 1.45 in).
+    let comet = std::fs::read_to_string(root().join("params/slocum-comet.toml")).unwrap();
+    let narrow = tmp("narrow.toml");
+    std::fs::write(&narrow, comet.replace("max_m = 0.0381", "max_m = 0.0254")).unwrap();
+    let o = run(&["--params", narrow.to_str().unwrap()]);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.contains("battery travel") && e.contains("max_m"), "{e}");
+    assert_eq!(e.lines().count(), 1, "{e}");
+    let _ = std::fs::remove_file(narrow);
 }

@@ -2,7 +2,8 @@
 //! C_d0 and m_g; and the per-dive fit (C_d0 shared, V_g for each of the 18 dives).
 //! gliderflight 1.2.1 takes about 0.5-0.7 s for the single fit in Python. The same fits of the
 //! forced dynamic model (adaptive integrator; RK4 at 0.5 s). And the log alone: the CSV
-//! parsed, and the same numbers taken in as columns.
+//! parsed, and the same numbers taken in as columns. The full Slocum model's flight and
+//! identification on the comet raw files.
 use criterion::{Criterion, criterion_group, criterion_main};
 use glider_flight::dynamic::Integration;
 use glider_flight::profiles::{ProfileRule, detect_profiles, yo_segments};
@@ -54,6 +55,40 @@ fn comet(c: &mut Criterion) {
     dynamic.finish();
 }
 
+/// The full Slocum model on the comet raw files (the log of `glider flight-log`): one flight
+/// without derivatives, and the identification of the six default parameters from the pitch
+/// and the depth.
+fn comet_rigid(c: &mut Criterion) {
+    use glider_flight::rigid::{Logged, Plan, RigidConfig, SlocumVehicle, fly_plain, identify_rigid};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let dbd = root.join("tests/data/comet-2016-174/dbd");
+    let options = slocum_log::LogOptions {
+        read: slocum_dbd::ReadOptions { cache_dir: Some(dbd.join("cache")), ..Default::default() },
+        pitch_scale: 0.86,
+        pitch_offset: -0.004,
+        ..slocum_log::LogOptions::at(15.0, 54.0)
+    };
+    let table = slocum_log::build_log(&slocum_dbd::files_in(&dbd).expect("files"), &options).expect("log");
+    let (log, _) =
+        FlightLog::read(table.to_csv().as_bytes(), "comet", &glider_flight::ColumnMap::default()).expect("reads");
+    let vehicle = SlocumVehicle::from_path(&root.join("params/slocum-comet.toml")).expect("vehicle");
+    let logged = Logged::from_log(&log, "comet").expect("battery");
+    let fitted: Vec<bool> = logged.depth_m.iter().map(|d| (10.0..=35.0).contains(d)).collect();
+    let plan = Plan::new(&logged, 0.5, &fitted);
+    let mut group = c.benchmark_group("rigid");
+    group.sample_size(10);
+    group.bench_function("slocum_flight_comet", |b| {
+        b.iter(|| fly_plain(&vehicle, black_box(&logged), &plan).expect("flies"))
+    });
+    group.bench_function("slocum_identify_comet", |b| {
+        b.iter(|| {
+            identify_rigid(black_box(&log), "comet", &vehicle, &RigidConfig::default(), &NalgebraSvd::new())
+                .expect("fits")
+        })
+    });
+    group.finish();
+}
+
 /// The comet log taken in alone: the CSV text parsed, and the same numbers as columns
 /// (`FlightLog::from_columns`, the Python bindings' path for arrays).
 fn comet_log(c: &mut Criterion) {
@@ -76,5 +111,5 @@ fn comet_log(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, comet, comet_log);
+criterion_group!(benches, comet, comet_log, comet_rigid);
 criterion_main!(benches);

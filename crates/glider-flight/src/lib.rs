@@ -104,6 +104,31 @@ pub enum FlightError {
         /// The parameter.
         name: &'static str,
     },
+    /// A logged input outside what the vehicle file says the vehicle can do.
+    #[error(
+        "{source_name}: sample at time_s {time_s}: {column} = {value} {unit} is outside the vehicle's \
+         {what} [{min}, {max}] {unit} (vehicle file: {keys})"
+    )]
+    OutsideVehicle {
+        /// The log's name.
+        source_name: String,
+        /// Time of the first such sample (s).
+        time_s: f64,
+        /// The log's column.
+        column: &'static str,
+        /// The logged value.
+        value: f64,
+        /// Its unit.
+        unit: &'static str,
+        /// What the range is.
+        what: &'static str,
+        /// Lower end.
+        min: f64,
+        /// Upper end.
+        max: f64,
+        /// The vehicle file's keys of the range.
+        keys: &'static str,
+    },
     /// No parameter to fit.
     #[error("no parameter to fit (give at least one of cd0, cd1, ah, mg, vg, epsilon)")]
     NothingToFit,

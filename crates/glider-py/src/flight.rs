@@ -26,7 +26,7 @@ fn assignments(what: &str, items: &[(String, f64)], fit: &[FlightParam], p: &mut
 
 /// The log of named float64 columns (contiguous: the Python side makes them so), read in
 /// place by [`FlightLog::from_columns`]: no copy through Python lists or text.
-fn columns_log(columns: &[(String, PyReadonlyArray1<'_, f64>)]) -> Done<FlightLog> {
+pub(crate) fn columns_log(columns: &[(String, PyReadonlyArray1<'_, f64>)]) -> Done<FlightLog> {
     let slices = columns
         .iter()
         .map(|(name, a)| {

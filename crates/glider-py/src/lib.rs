@@ -25,6 +25,7 @@ mod flight;
 mod hull;
 mod identify;
 mod run;
+mod slocum;
 mod vehicle;
 
 pub(crate) use errors::{Done, Failure, bad, one_line, value, within};
@@ -136,6 +137,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(design::design_config_from_path, m)?)?;
     m.add_function(wrap_pyfunction!(identify::identify, m)?)?;
     m.add_function(wrap_pyfunction!(flight::flight_fit, m)?)?;
+    m.add_function(wrap_pyfunction!(slocum::identify_slocum, m)?)?;
     m.add_function(wrap_pyfunction!(hull::hull, m)?)?;
     m.add("NotIdentifiableError", m.py().get_type::<errors::NotIdentifiableError>())?;
     m.add("FileFormatError", m.py().get_type::<errors::FileFormatError>())?;

@@ -278,6 +278,7 @@ pub fn identify_rigid<S: LeastSquares>(
     solver: &S,
 ) -> Result<RigidFit, FlightError> {
     let logged = Logged::from_log(log, source)?;
+    logged.check_within(vehicle, source)?;
     check_config(config)?;
     let (lo, hi) = config.window;
     let fitted: Vec<bool> = logged.depth_m.iter().map(|d| (lo..=hi).contains(d)).collect();
@@ -302,7 +303,10 @@ pub fn identify_rigid<S: LeastSquares>(
             })
             .collect();
         if o == Output::Speed && log.u_adcp_m_s.is_none() {
-            return Err(FlightError::NoAdcp);
+            return Err(FlightError::Log(crate::LogError::MissingColumn {
+                source_name: source.into(),
+                column: "u_adcp_m_s (the speed output is the ADCP's speed through water)".into(),
+            }));
         }
         rows.push((o, samples));
     }

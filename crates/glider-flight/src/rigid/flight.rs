@@ -96,6 +96,47 @@ impl Logged {
             .collect();
         Ok(Self { time_s: log.time_s.clone(), drive, depth_m: (0..log.len()).map(|i| log.depth_m(i)).collect() })
     }
+
+    /// An error at the first sample whose pump volume or battery position is outside the
+    /// vehicle's pump range or battery travel (a log of another vehicle, or a vehicle file of
+    /// the wrong ranges; a tolerance of 1e-9 of the range allows for rounding).
+    pub fn check_within(&self, vehicle: &SlocumVehicle, source: &str) -> Result<(), FlightError> {
+        let (pmin, pmax) = vehicle.pump_range_cc;
+        let (bmin, bmax) = vehicle.battery_travel_m;
+        let outside = |x: f64, lo: f64, hi: f64| {
+            let slack = 1e-9 * (hi - lo);
+            x < lo - slack || x > hi + slack
+        };
+        for (t, d) in self.time_s.iter().zip(&self.drive) {
+            let err = |column, value, unit, what, min, max, keys| FlightError::OutsideVehicle {
+                source_name: source.into(),
+                time_s: *t,
+                column,
+                value,
+                unit,
+                what,
+                min,
+                max,
+                keys,
+            };
+            let cc = d.dv * 1e6;
+            if outside(cc, pmin, pmax) {
+                return Err(err("buoyancy_change_cc", cc, "cc", "pump range", pmin, pmax, "[pump] min_cc, max_cc"));
+            }
+            if outside(d.xb, bmin, bmax) {
+                return Err(err(
+                    "battery_position_m",
+                    d.xb,
+                    "m",
+                    "battery travel",
+                    bmin,
+                    bmax,
+                    "[battery] min_m, max_m",
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Where the model flies and where its depth restarts.

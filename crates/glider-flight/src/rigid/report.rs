@@ -5,6 +5,8 @@ use super::equations::{THETA, Z};
 use super::fit::RigidFit;
 use crate::log::FlightLog;
 use crate::static_pitch::{StaticPitch, fit_static_pitch};
+use crate::{FitConfig, calibrate};
+use lsq_solver::NalgebraSvd;
 use serde::Serialize;
 
 /// Pitch magnitude above which samples enter the pitch comparison (glidertrim's 11 deg).
@@ -108,6 +110,10 @@ pub struct RigidReport {
     pub added_masses: [f64; 3],
     /// "vehicle file" or "Lamb's spheroid of the hull".
     pub added_mass_source: &'static str,
+    /// C_d0 of the steady model on the same log and window (C_d0 and m_g fitted, a_h = 3.8,
+    /// C_d1 = 10.5, rho0 = 1004: the published comet settings), for comparison; `None` if it
+    /// does not fit.
+    pub steady_cd0: Option<f64>,
     /// Notes.
     pub warnings: Vec<String>,
 }
@@ -164,6 +170,12 @@ pub fn compare_speed(fit: &RigidFit, log: &FlightLog) -> Option<SpeedComparison>
     (n > 0).then(|| SpeedComparison { samples: n, rms_m_s: r, mean_m_s: d.iter().sum::<f64>() / n as f64 })
 }
 
+/// The steady model's C_d0 on `log` in `window` (see [`RigidReport::steady_cd0`]).
+fn steady_cd0(log: &FlightLog, (min_depth, max_depth): (f64, f64)) -> Option<f64> {
+    let c = FitConfig { min_depth, max_depth, ..FitConfig::comet_reference() };
+    calibrate(log, &c, &NalgebraSvd::new()).ok().map(|f| f.params.cd0)
+}
+
 impl RigidReport {
     /// The report of `fit` on `log` (named `source`).
     pub fn new(fit: &RigidFit, log: &FlightLog, source: &str) -> Self {
@@ -208,6 +220,7 @@ impl RigidReport {
                 super::AddedSource::File => "vehicle file",
                 super::AddedSource::LambSpheroid => "Lamb's spheroid of the hull",
             },
+            steady_cd0: steady_cd0(log, fit.window),
             warnings: fit.warnings.clone(),
         }
     }

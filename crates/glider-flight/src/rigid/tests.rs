@@ -9,10 +9,8 @@ use crate::model::{FlightInput, FlightParam, G, steady_flight};
 use crate::ode::Integration;
 use num_dual::DualSVec64;
 
-const COMET: &str = include_str!("../../../../params/slocum-comet.toml");
-
 fn comet() -> SlocumVehicle {
-    SlocumVehicle::from_toml_str(COMET, "slocum-comet.toml").expect("the shipped vehicle file reads")
+    SlocumVehicle::comet()
 }
 
 fn dive() -> Drive {

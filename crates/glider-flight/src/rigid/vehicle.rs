@@ -13,6 +13,8 @@
 //! [battery]
 //! mass = 9.0                 # m_b, kg
 //! offset = -0.005            # x_b0, m: position at m_battpos = 0, forward of the balance point
+//! min_m = -0.0381            # its travel: m_battpos x 0.0254 (m, forward positive); logged
+//! max_m = 0.0381             # positions outside it are errors
 //! [pump]
 //! lever = 0.7                # x_p, m: where the pumped volume displaces water, forward of the CB
 //! min_cc = -260.0            # the pump's range (cm^3): logged volumes outside it are errors
@@ -35,6 +37,9 @@ use std::fmt;
 use std::path::Path;
 use std::str::FromStr;
 use thiserror::Error;
+
+/// The text of params/slocum-comet.toml.
+const COMET: &str = include_str!("../../../../params/slocum-comet.toml");
 
 /// Why a vehicle file cannot be used.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -120,6 +125,8 @@ pub struct SlocumVehicle {
     pub battery_offset: f64,
     /// Pump lever x_p (m forward of the CB).
     pub pump_lever: f64,
+    /// Battery travel: the range of m_battpos x 0.0254 (m).
+    pub battery_travel_m: (f64, f64),
     /// Pump range (cm^3).
     pub pump_range_cc: (f64, f64),
     /// Oil density (kg/m^3).
@@ -261,6 +268,8 @@ struct VehicleTable {
 struct BatteryTable {
     mass: f64,
     offset: f64,
+    min_m: f64,
+    max_m: f64,
 }
 
 #[derive(Deserialize)]
@@ -290,6 +299,11 @@ struct HydroTable {
 }
 
 impl SlocumVehicle {
+    /// The comet Slocum of params/slocum-comet.toml (the shallow glider of the comet log).
+    pub fn comet() -> Self {
+        Self::from_toml_str(COMET, "params/slocum-comet.toml").expect("the shipped vehicle file is valid")
+    }
+
     /// Reads a vehicle file.
     pub fn from_path(path: &Path) -> Result<Self, VehicleError> {
         let name = path.display().to_string();
@@ -351,6 +365,9 @@ impl SlocumVehicle {
         };
         let min = any("pump", "min_cc", p.min_cc)?;
         let max = range("pump", "max_cc", p.max_cc, p.max_cc > min, "> min_cc")?;
+        let travel_min = range("battery", "min_m", b.min_m, b.min_m.abs() <= 1.0, "within 1 m")?;
+        let travel_max =
+            range("battery", "max_m", b.max_m, b.max_m > travel_min && b.max_m <= 1.0, "> min_m and at most 1 m")?;
         Ok(Self {
             flight,
             hull_length,
@@ -365,6 +382,7 @@ impl SlocumVehicle {
                 "within 1 m of the balance point",
             )?,
             pump_lever: range("pump", "lever", p.lever, p.lever.abs() <= hull_length, "within the hull length")?,
+            battery_travel_m: (travel_min, travel_max),
             pump_range_cc: (min, max),
             oil_density: nonneg("pump", "oil_density", p.oil_density.unwrap_or(0.0))?,
             oil_shift: range(
@@ -389,7 +407,7 @@ impl SlocumVehicle {
         format!(
             "[vehicle]\nmass = {:?}\nvolume = {:?}\ncompressibility = {:?}\nhull_length = {:?}\npitch_inertia = {:?}\n\
              gm = {:?}\nadded_mass_axial = {:?}\nadded_mass_normal = {:?}\nadded_pitch_inertia = {:?}\n\n\
-             [battery]\nmass = {:?}\noffset = {:?}\n\n\
+             [battery]\nmass = {:?}\noffset = {:?}\nmin_m = {:?}\nmax_m = {:?}\n\n\
              [pump]\nlever = {:?}\nmin_cc = {:?}\nmax_cc = {:?}\noil_density = {:?}\noil_shift = {:?}\n\n\
              [hydrodynamics]\ncd0 = {:?}\nah = {:?}\n{cd1}s = {:?}\nar = {:?}\nsweep_deg = {:?}\noswald = {:?}\n\
              cd1_hull = {:?}\ncm0 = {:?}\ncm_alpha = {:?}\ncmq = {:?}\n",
@@ -404,6 +422,8 @@ impl SlocumVehicle {
             self.added.pitch,
             self.battery_mass,
             self.battery_offset,
+            self.battery_travel_m.0,
+            self.battery_travel_m.1,
             self.pump_lever,
             self.pump_range_cc.0,
             self.pump_range_cc.1,

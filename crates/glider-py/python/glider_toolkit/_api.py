@@ -7,6 +7,8 @@ import os
 import warnings
 from typing import Any, Iterable, Mapping
 
+import numpy as np
+
 from . import _native
 from ._convert import arrays, is_path, write_atomic
 from ._model import Schedule, Vehicle
@@ -153,13 +155,14 @@ def design(
 
 def identify(
     vehicle: Vehicle | str | os.PathLike | None,
-    schedule: Schedule | str | os.PathLike | Iterable[Schedule | str | os.PathLike],
+    schedule: Schedule | str | os.PathLike | Iterable[Schedule | str | os.PathLike] | None,
     data: Any,
     method: str = "output-error",
     *,
-    outputs: Iterable[str] = DEFAULT_OUTPUTS,
+    model: str = "report",
+    outputs: Iterable[str] | None = None,
     noise: Iterable[float] | None = None,
-    estimate: Iterable[str] = SIX,
+    estimate: Iterable[str] | None = None,
     initial_state: str | None = None,
     initial_theta_deg: float | None = None,
     initial_fills: Iterable[float] | None = None,
@@ -177,6 +180,10 @@ def identify(
     lags: int | None = None,
     solver: str = "faer",
     out_params: str | os.PathLike | None = None,
+    min_depth: float = 10.0,
+    max_depth: float = 35.0,
+    surface_depth: float = 0.5,
+    adcp: str | os.PathLike | None = None,
 ) -> dict:
     """Identifies the hydrodynamic coefficients from measured data by ``equation-error`` or
     ``output-error`` (``glider identify --json``, every option of which is a keyword here, named
@@ -188,7 +195,28 @@ def identify(
     of the glide of `glide_angle_deg` and `speed`; `initial_state` chooses known, trim or
     estimate. Warnings the CLI prints (a start held at a guess, no convergence, a negative
     drag) are issued as `UserWarning`s. `out_params` writes the vehicle file with the estimates
-    (as ``--out-params``)."""
+    (as ``--out-params``).
+
+    ``model="slocum"`` identifies a Slocum's rigid-body model from its own log (``glider identify
+    --model slocum --json``): `vehicle` is a Slocum vehicle file (None: params/slocum-comet.toml),
+    `schedule` is None, `data` a log path, DataFrame or dict of arrays with battery_position_m
+    (as ``glider flight-log`` writes it); `outputs` any of pitch, depth, speed, w (default pitch,
+    depth), `estimate` default cd0, mg, cm0, cm_alpha, battery_offset, gm; `min_depth`,
+    `max_depth`, `surface_depth` and `adcp` (a CSV of time_s, u_adcp_m_s joined by time) as the
+    flags. The report has the CLI's keys plus ``trace``, the model along the log as arrays
+    (NaN where it does not fly)."""
+    if model == "slocum":
+        return _identify_slocum(
+            vehicle, schedule, data, outputs=outputs, noise=noise, estimate=estimate, min_depth=min_depth,
+            max_depth=max_depth, surface_depth=surface_depth, adcp=adcp, max_iterations=max_iterations,
+            lags=lags, solver=solver, out_params=out_params,
+        )
+    if model != "report":
+        raise ValueError(f"model {model!r}: expected \"report\" or \"slocum\"")
+    outputs = DEFAULT_OUTPUTS if outputs is None else outputs
+    estimate = SIX if estimate is None else estimate
+    if schedule is None:
+        raise ValueError("schedule: the report's glider is driven by a ballast schedule (a Slocum log: model=\"slocum\")")
     several = isinstance(data, (list, tuple))
     datas = list(data) if several else [data]
     schedules = list(schedule) if isinstance(schedule, (list, tuple)) else [schedule]
@@ -223,6 +251,38 @@ def identify(
     if out_params is not None:
         write_atomic(out_params, done["fitted"])
     return done["report"]
+
+
+def _identify_slocum(vehicle, schedule, data, *, outputs, noise, estimate, min_depth, max_depth, surface_depth,
+                     adcp, max_iterations, lags, solver, out_params) -> dict:
+    if schedule is not None:
+        raise ValueError("schedule: the Slocum model is driven by the logged pump and battery; give schedule=None")
+    if vehicle is not None and not is_path(vehicle):
+        raise ValueError("vehicle: for model=\"slocum\" give the path of a Slocum vehicle file (or None for comet)")
+    if isinstance(outputs, str):
+        outputs = outputs.split(",")
+    if isinstance(estimate, str):
+        estimate = estimate.split(",")
+    path, cols = (os.fspath(data), None) if is_path(data) else (None, arrays(data))
+    options = {
+        "vehicle": None if vehicle is None else os.fspath(vehicle),
+        "estimate": None if estimate is None else [str(p) for p in estimate],
+        "outputs": None if outputs is None else [str(o) for o in outputs],
+        "noise": None if noise is None else [float(x) for x in noise],
+        "min_depth": float(min_depth), "max_depth": float(max_depth), "surface_depth": float(surface_depth),
+        "adcp": None if adcp is None else os.fspath(adcp), "max_iterations": int(max_iterations),
+        "lags": lags, "solver": str(solver),
+    }
+    done = _native.identify_slocum(path, cols, options)
+    for w in done["warnings"]:
+        warnings.warn(w, UserWarning, stacklevel=3)
+    fitted = done.pop("fitted")
+    if out_params is not None:
+        write_atomic(out_params, fitted)
+    trace = done["trace"]
+    for k, v in trace.items():
+        trace[k] = np.asarray(v, dtype=float)
+    return done
 
 
 def _opt_float(x: float | None) -> float | None:

@@ -64,6 +64,10 @@ def flight_fit(
     dt: float | None, surface_depth: float | None,
 ) -> dict[str, Any]:
     """`glider flight-fit --json` plus the per-sample trace."""
+def identify_slocum(
+    path: str | None, columns: list[tuple[str, NDArray[np.float64]]] | None, options: dict[str, Any],
+) -> dict[str, Any]:
+    """`glider identify --model slocum --json` plus `trace` (arrays) and `fitted` (TOML text)."""
 def hull(
     nose_length: float, body_length: float, tail_length: float, diameter: float, nose_index: float,
     tail_angle_deg: float, speed: float | None, density: float | None, viscosity: float | None, y_plus: float,

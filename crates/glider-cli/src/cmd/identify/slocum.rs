@@ -10,12 +10,8 @@ use glider_flight::FlightLog;
 use glider_flight::rigid::{
     Output, RigidConfig, RigidFit, RigidParam, RigidReport, SlocumVehicle, identify_rigid, trace_csv,
 };
-use glider_flight::{FitConfig, calibrate};
 use lsq_solver::{LagWindow, LeastSquares};
 use std::path::{Path, PathBuf};
-
-/// The vehicle file of the comet Slocum, shipped as params/slocum-comet.toml.
-const COMET: &str = include_str!("../../../../../params/slocum-comet.toml");
 
 /// The flags only the Slocum model reads.
 #[derive(Debug, Clone, clap::Args)]
@@ -100,7 +96,7 @@ pub fn run<S: LeastSquares>(a: &Args, solver: &S) -> Result<()> {
     }
     let vehicle = match &a.params.params {
         Some(p) => SlocumVehicle::from_path(p)?,
-        None => SlocumVehicle::from_toml_str(COMET, "params/slocum-comet.toml")?,
+        None => SlocumVehicle::comet(),
     };
     let estimate = match &a.estimate {
         Some(text) => {
@@ -136,23 +132,13 @@ pub fn run<S: LeastSquares>(a: &Args, solver: &S) -> Result<()> {
         plan.put("--out-params", fit.vehicle.to_toml_string().into_bytes());
     }
     plan.commit()?;
-    let steady = steady_cd0(&log, &config);
     if a.json {
-        let mut v = serde_json::to_value(&report)?;
-        v["steady_cd0"] = serde_json::json!(steady);
-        return print_json(&v);
+        return print_json(&serde_json::to_value(&report)?);
     }
-    print_table(&fit, &report, &name, steady)
+    print_table(&fit, &report, &name)
 }
 
-/// C_d0 of the steady model (glider flight-fit's fit of C_d0 and m_g, a_h = 3.8, C_d1 = 10.5)
-/// on the same log and window, for comparison; `None` if it does not fit.
-fn steady_cd0(log: &FlightLog, config: &RigidConfig) -> Option<f64> {
-    let c = FitConfig { min_depth: config.window.0, max_depth: config.window.1, ..FitConfig::comet_reference() };
-    calibrate(log, &c, &lsq_solver::NalgebraSvd::new()).ok().map(|f| f.params.cd0)
-}
-
-fn print_table(fit: &RigidFit, r: &RigidReport, name: &str, steady: Option<f64>) -> Result<()> {
+fn print_table(fit: &RigidFit, r: &RigidReport, name: &str) -> Result<()> {
     outln!(
         "Slocum model identified from {name} ({} samples, {} stretches flown, {} fitted in {}-{} m)",
         r.samples,
@@ -194,7 +180,7 @@ fn print_table(fit: &RigidFit, r: &RigidReport, name: &str, steady: Option<f64>)
             u.samples
         )?;
     }
-    if let Some(cd0) = steady {
+    if let Some(cd0) = r.steady_cd0 {
         outln!("  steady model on the same window: C_d0 {cd0:.6}")?;
     }
     outln!("  {} trials in {} noise rounds", fit.iterations, fit.rounds)?;
