@@ -345,7 +345,7 @@ impl PitchSeries {
     }
 }
 
-/// Observed, modelled and static pitch along the log (top) and in two 12-minute close-ups.
+/// Observed, modelled and static pitch along the log (top) and in two 5-minute close-ups.
 pub fn pitch_figure(format: Format, s: &PitchSeries, title: &str) -> Result<Vec<u8>> {
     Ok(render!(format, (1400, 900), draw_pitch(s, title)))
 }
@@ -360,7 +360,7 @@ fn draw_pitch<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, s: &PitchSeries,
     let (left, right) = bottom.split_horizontally(700);
     let t_end = s.hours.last().copied().unwrap_or(1.0).max(1e-3);
     pitch_panel(&top, s, (0.0, t_end), "whole log")?;
-    let half = 6.0 / 60.0;
+    let half = 2.5 / 60.0;
     for (area, (centre, what)) in [(&left, s.close_ups[0]), (&right, s.close_ups[1])] {
         pitch_panel(area, s, (centre - half, centre + half), what)?;
     }
@@ -376,14 +376,29 @@ fn pitch_panel<DB: DrawingBackend>(
 ) -> Result<()> {
     let caption = format!("Pitch, {what}");
     let axes = ("time since the first sample (h)", "pitch (deg)");
-    let digits = if x1 - x0 < 1.0 { 2 } else { 1 };
-    let mut chart = panel(area, &caption, ((x0, x1), (-45.0, 60.0)), axes, (digits, 0))?;
+    let digits = if x1 - x0 < 0.2 {
+        3
+    } else if x1 - x0 < 1.0 {
+        2
+    } else {
+        1
+    };
+    // The pitch range of what the panel shows, 5 deg beyond it (the whole log: -45 to 60 deg).
+    let shown = s
+        .hours
+        .iter()
+        .enumerate()
+        .filter(|(_, h)| (x0..=x1).contains(*h))
+        .flat_map(|(i, _)| [s.observed[i], s.fixed[i], s.model[i]].into_iter().filter(|v| v.is_finite()));
+    let (lo, hi) = shown.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    let y = if x1 - x0 < 1.0 && lo < hi { ((lo - 5.0).floor(), (hi + 5.0).ceil()) } else { (-45.0, 60.0) };
+    let mut chart = panel(area, &caption, ((x0, x1), y), axes, (digits, 0))?;
     let curves = [
         (&s.observed[..], OBSERVED, "observed", 1),
         (&s.fixed[..], STATIC, "static relation", 1),
         (&s.model[..], MODEL, "full model", 2),
     ];
-    draw_curves(&mut chart, &s.hours, &curves, (x0, x1), (-45.0, 60.0))?;
+    draw_curves(&mut chart, &s.hours, &curves, (x0, x1), y)?;
     legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     Ok(())
 }

@@ -72,8 +72,8 @@ fn comet_rigid(c: &mut Criterion) {
     let (log, _) =
         FlightLog::read(table.to_csv().as_bytes(), "comet", &glider_flight::ColumnMap::default()).expect("reads");
     let vehicle = SlocumVehicle::from_path(&root.join("params/slocum-comet.toml")).expect("vehicle");
-    let logged = Logged::from_log(&log, "comet").expect("battery");
-    let fitted: Vec<bool> = logged.depth_m.iter().map(|d| (10.0..=35.0).contains(d)).collect();
+    let logged = Logged::from_log(&log, "comet", 1004.0).expect("battery");
+    let fitted: Vec<bool> = logged.pressure_dbar.iter().map(|d| (10.0..=35.0).contains(d)).collect();
     let plan = Plan::new(&logged, 0.5, &fitted);
     let mut group = c.benchmark_group("rigid");
     group.sample_size(10);

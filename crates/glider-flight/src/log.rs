@@ -512,6 +512,13 @@ impl FlightLog {
         10.0 * self.pressure_bar[i]
     }
 
+    /// The hydrostatic depth p / (rho0 g) of every sample (m): the depth whose rate of change
+    /// is [`FlightLog::observed_vertical_speed`] (with rho0 = 1004 kg/m^3 1.5 % deeper than
+    /// the pressure in dbar).
+    pub fn hydrostatic_depth_m(&self, rho0: f64) -> Vec<f64> {
+        self.pressure_bar.iter().map(|p| p * 1e5 / (rho0 * G)).collect()
+    }
+
     /// Observed vertical speed dh/dt = -(dp/dt) / (rho0 g) (m/s), positive up: central
     /// differences (p_{i+1} - p_{i-1}) / (t_{i+1} - t_{i-1}) on the real sample times, one-sided
     /// at the ends (numpy's `gradient(p) / gradient(t)`, as gliderflight computes it). NaN where

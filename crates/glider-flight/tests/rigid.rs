@@ -1,8 +1,9 @@
 //! The full Slocum model on the comet deployment's raw files (the log of `glider flight-log`,
 //! with the ADCP speed of the published log joined by time stamp).
+use glider_flight::dynamic::{AddedMass, DynamicSlocum};
 use glider_flight::rigid::{RigidConfig, RigidReport, SlocumVehicle, identify_rigid};
-use glider_flight::{ColumnMap, FlightLog};
-use lsq_solver::FaerSvd;
+use glider_flight::{ColumnMap, FitConfig, FlightLog, calibrate, calibrate_with};
+use lsq_solver::{FaerSvd, NalgebraSvd};
 use std::path::PathBuf;
 
 fn root() -> PathBuf {
@@ -36,6 +37,12 @@ fn vehicle() -> SlocumVehicle {
 /// fits the pitch well below gliderflight's static relation fitted on the same samples (over
 /// all flown samples with |pitch| > 11 deg, and within the 10-35 m window), and its speed
 /// through water matches the ADCP at least as well as the steady model's 0.0283 m/s rms.
+///
+/// Its C_d0 is the forced dynamic model's (flown with the same added masses, on the same
+/// samples and the same dh/dt) within that fit's standard error, and both lie above the
+/// steady fit's by more than two of its standard errors: the shift is the glider's inertia in
+/// the density gradient, which both dynamic models have and the steady one has not
+/// (docs/slocum-dynamics.md).
 #[test]
 fn the_full_model_predicts_the_comet_pitch_better_than_the_static_relation() {
     let log = comet();
@@ -58,6 +65,17 @@ fn the_full_model_predicts_the_comet_pitch_better_than_the_static_relation() {
         assert!(e.std_error_corrected.is_finite() && e.std_error_corrected > 0.0, "{e:?}");
     }
     assert!(fit.warnings.is_empty(), "{:?}", fit.warnings);
+    let config = FitConfig::comet_reference();
+    let v = &fit.vehicle;
+    let added_mass = AddedMass { k1: v.added.axial / v.flight.mg, k2: v.added.normal / v.flight.mg };
+    let forced = DynamicSlocum { added_mass, ..DynamicSlocum::default() };
+    let forced = calibrate_with(&forced, &log, &config, &NalgebraSvd::new()).unwrap();
+    let steady = calibrate(&log, &config, &NalgebraSvd::new()).unwrap();
+    let cd0 = fit.estimates[0].value;
+    assert_eq!(fit.estimates[0].param.name(), "cd0");
+    assert!((cd0 - forced.params.cd0).abs() < forced.std_error[0], "full {cd0} vs forced {}", forced.params.cd0);
+    assert!(cd0 - steady.params.cd0 > 2.0 * steady.std_error[0], "full {cd0} vs steady {}", steady.params.cd0);
+    assert_eq!(r.steady_cd0, Some(steady.params.cd0));
 }
 
 /// A small deterministic normal generator (xorshift64* and Box-Muller).
@@ -88,8 +106,8 @@ fn monte_carlo_estimates_are_unbiased_and_efficient() {
     use glider_flight::rigid::{Logged, Output, Plan, fly_plain};
     let full = comet();
     // The first two stretches.
-    let logged = Logged::from_log(&full, "comet").unwrap();
-    let fitted: Vec<bool> = logged.depth_m.iter().map(|d| (10.0..=35.0).contains(d)).collect();
+    let logged = Logged::from_log(&full, "comet", 1004.0).unwrap();
+    let fitted: Vec<bool> = logged.pressure_dbar.iter().map(|d| (10.0..=35.0).contains(d)).collect();
     let plan = Plan::new(&logged, 0.5, &fitted);
     let end = plan.stretches[1].end;
     let log = FlightLog {
@@ -101,7 +119,7 @@ fn monte_carlo_estimates_are_unbiased_and_efficient() {
         u_adcp_m_s: None,
         battery_position_m: full.battery_position_m.as_ref().map(|b| b[..end].to_vec()),
     };
-    let logged = Logged::from_log(&log, "comet").unwrap();
+    let logged = Logged::from_log(&log, "comet", 1004.0).unwrap();
     let plan = Plan::new(&logged, 0.5, &fitted[..end]);
     assert_eq!(plan.stretches.len(), 2);
     let mut truth = vehicle();

@@ -3,11 +3,12 @@
 //! the per-sample trace as arrays and the fitted vehicle file.
 use crate::flight::columns_log;
 use crate::{Done, bad, detached, read_file, value, within};
-use glider_flight::FlightLog;
-use glider_flight::rigid::{Output, RigidConfig, RigidParam, RigidReport, SlocumVehicle, identify_rigid};
+use glider_flight::rigid::{Output, RigidConfig, RigidParam, RigidReport, SlocumVehicle, identify_rigid, trace_csv};
+use glider_flight::{ColumnMap, FlightLog};
 use lsq_solver::{FaerSvd, LagWindow, LeastSquares, NalgebraSvd};
 use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
+use std::path::PathBuf;
 
 /// The settings of one identification, as the Python side passes them.
 #[derive(Debug, Clone, FromPyObject)]
@@ -20,6 +21,17 @@ pub(crate) struct SlocumOptions {
     min_depth: f64,
     max_depth: f64,
     surface_depth: f64,
+    rho0: f64,
+    column_map: Option<String>,
+    dbd: Option<Vec<String>>,
+    cache_dir: Option<String>,
+    lon: Option<f64>,
+    lat: Option<f64>,
+    pitch_scale: f64,
+    pitch_offset: f64,
+    engine: Option<String>,
+    skip_bad_files: bool,
+    trace_csv: bool,
     adcp: Option<String>,
     max_iterations: usize,
     lags: Option<usize>,
@@ -46,6 +58,7 @@ fn run<S: LeastSquares>(
     vehicle: &SlocumVehicle,
     config: &RigidConfig,
     solver: &S,
+    with_trace_csv: bool,
 ) -> Done<serde_json::Value> {
     let fit = identify_rigid(log, source, vehicle, config, solver).map_err(|e| within(source, e))?;
     let mut report = serde_json::to_value(RigidReport::new(&fit, log, source)).map_err(value)?;
@@ -57,11 +70,32 @@ fn run<S: LeastSquares>(
     };
     report["trace"] = serde_json::json!({
         "time_s": log.time_s, "pitch_observed_rad": log.pitch_rad, "pitch_model_rad": pick(&|y| y[3]),
-        "depth_observed_m": (0..log.len()).map(|i| log.depth_m(i)).collect::<Vec<f64>>(),
+        "depth_observed_m": log.hydrostatic_depth_m(fit.rho0),
         "depth_model_m": pick(&|y| y[4]), "speed_model_m_s": kin(0), "alpha_rad": kin(1), "w_model_m_s": kin(2),
     });
     report["fitted"] = serde_json::json!(fit.vehicle.to_toml_string());
+    if with_trace_csv {
+        report["trace_csv"] = serde_json::json!(trace_csv(&fit, log));
+    }
     Ok(report)
+}
+
+/// The flight log of Slocum binary files, as `glider identify --dbd` makes it (and its name).
+fn dbd_log(files: &[String], o: &SlocumOptions) -> Done<(FlightLog, String)> {
+    let (Some(lon), Some(lat)) = (o.lon, o.lat) else {
+        return Err(bad("dbd needs lon and lat (the deployment's position, for Absolute Salinity)".into()));
+    };
+    let mut options = slocum_log::LogOptions::at(lon, lat);
+    options.read.cache_dir = o.cache_dir.as_ref().map(PathBuf::from);
+    options.read.skip_bad_files = o.skip_bad_files;
+    options.pitch_scale = o.pitch_scale;
+    options.pitch_offset = o.pitch_offset;
+    options.engine = o.engine.clone();
+    let paths: Vec<PathBuf> = files.iter().map(PathBuf::from).collect();
+    let table = slocum_log::build_log(&paths, &options).map_err(|e| within("dbd flight log", e))?;
+    let name = format!("the {} --dbd files", files.len());
+    let (log, _) = FlightLog::read(table.to_csv().as_bytes(), &name, &ColumnMap::default()).map_err(value)?;
+    Ok((log, name))
 }
 
 /// Identifies the Slocum model on a log; returns the report, its `trace` and the `fitted`
@@ -76,10 +110,17 @@ pub(crate) fn identify_slocum(
 ) -> PyResult<Py<PyAny>> {
     let given = columns.as_deref().map(columns_log);
     detached(py, move || {
-        let (mut log, source) = match (&path, given) {
-            (Some(p), None) => (read_file(p, FlightLog::from_path)?.0, p.clone()),
-            (None, Some(log)) => (log?, "data".to_string()),
-            _ => return Err(bad("give the log as a path or as columns".into())),
+        let (mut log, source) = match (&path, given, &options.dbd) {
+            (Some(p), None, None) => {
+                let map = match &options.column_map {
+                    Some(text) => ColumnMap::parse(text).map_err(|e| within("columns", e))?,
+                    None => ColumnMap::default(),
+                };
+                (read_file(p, |f| FlightLog::read_path(f, &map).map(|(log, _)| log))?.0, p.clone())
+            }
+            (None, Some(log), None) => (log?, "data".to_string()),
+            (None, None, Some(files)) => dbd_log(files, &options)?,
+            _ => return Err(bad("give the log as a path, as columns or as dbd files (one of them)".into())),
         };
         if let Some(a) = &options.adcp {
             let series = glider_flight::read_adcp(std::path::Path::new(a)).map_err(|e| within("adcp", e))?;
@@ -109,6 +150,7 @@ pub(crate) fn identify_slocum(
             estimate,
             window: (options.min_depth, options.max_depth),
             surface_m: options.surface_depth,
+            rho0: options.rho0,
             outputs,
             noise: options.noise.clone(),
             max_iterations: options.max_iterations,
@@ -116,8 +158,8 @@ pub(crate) fn identify_slocum(
             ..RigidConfig::default()
         };
         match options.solver.as_str() {
-            "faer" => run(&log, &source, &vehicle, &config, &FaerSvd::new()),
-            "nalgebra" => run(&log, &source, &vehicle, &config, &NalgebraSvd::new()),
+            "faer" => run(&log, &source, &vehicle, &config, &FaerSvd::new(), options.trace_csv),
+            "nalgebra" => run(&log, &source, &vehicle, &config, &NalgebraSvd::new(), options.trace_csv),
             other => Err(bad(format!("solver {other:?}: expected \"faer\" or \"nalgebra\""))),
         }
     })

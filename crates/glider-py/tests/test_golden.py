@@ -235,13 +235,14 @@ def test_hull():
 
 def test_identify_has_a_keyword_for_every_flag_of_the_command():
     """Every flag of `glider identify --help` is a keyword of `identify` (named as the flag,
-    dashes as underscores; --params is `vehicle`, --json is what the function returns)."""
+    dashes as underscores; --params is `vehicle`, --json is what the function returns, and
+    --figure is drawn by the command: the function returns the arrays it draws, `trace`)."""
     import inspect
 
     from conftest import run_glider
 
     help_text = run_glider("identify", "--help").stdout
-    flags = set(re.findall(r"^\s+--([a-z0-9-]+)", help_text, re.MULTILINE)) - {"help", "json"}
+    flags = set(re.findall(r"^\s+--([a-z0-9-]+)", help_text, re.MULTILINE)) - {"help", "json", "figure"}
     keywords = set(inspect.signature(gt.identify).parameters)
     named = {{"params": "vehicle"}.get(f, f.replace("-", "_")) for f in flags}
     assert len(flags) >= 20, flags

@@ -78,3 +78,34 @@ def test_identify_slocum_errors(raw_log):
         gt.identify(None, None, raw_log, model="seaglider")
     with pytest.raises(ValueError, match="speed"):
         gt.identify(None, None, raw_log, model="slocum", outputs=["pitch", "speed"])
+
+
+def test_identify_slocum_from_the_raw_files_equals_the_cli(raw_log, tmp_path):
+    """dbd=... builds the log as `glider identify --dbd` does; out= writes the CLI's trace."""
+    files = sorted(str(p) for p in DBD.iterdir() if p.suffix in (".dbd", ".ebd"))
+    cli_trace, py_trace = tmp_path / "cli.csv", tmp_path / "py.csv"
+    cli = glider_json(
+        "identify", "--model", "slocum", "--dbd", *files, "--cache-dir", str(DBD / "cache"), "--lon", "15",
+        "--lat", "54", "--pitch-scale", "0.86", "--pitch-offset", "-0.004", "--outputs", "pitch,w",
+        "--out", str(cli_trace),
+    )
+    py = gt.identify(
+        None, None, None, model="slocum", dbd=files, cache_dir=DBD / "cache", lon=15, lat=54, pitch_scale=0.86,
+        pitch_offset=-0.004, outputs="pitch,w", out=py_trace,
+    )
+    assert plain(py["estimates"]) == cli["estimates"]
+    assert py["source"] == cli["source"] == f"the {len(files)} --dbd files"
+    assert py_trace.read_bytes() == cli_trace.read_bytes()
+    # A CSV whose columns carry other names, mapped by `columns` (a dict or the CLI's text).
+    frame = pd.read_csv(raw_log).rename(columns={"pitch_rad": "m_pitch", "battery_position_m": "m_battpos_m"})
+    renamed = tmp_path / "renamed.csv"
+    frame.to_csv(renamed, index=False)
+    mapped = gt.identify(
+        None, None, renamed, model="slocum", outputs="pitch,w",
+        columns={"pitch_rad": "m_pitch", "battery_position_m": "m_battpos_m"},
+    )
+    assert plain(mapped["estimates"]) == cli["estimates"]
+    with pytest.raises(ValueError, match="only for model"):
+        gt.identify(None, None, raw_log, dbd=files)
+    with pytest.raises(ValueError, match="lon and lat"):
+        gt.identify(None, None, None, model="slocum", dbd=files, cache_dir=DBD / "cache")

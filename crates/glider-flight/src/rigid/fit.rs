@@ -76,6 +76,8 @@ pub struct RigidConfig {
     pub window: (f64, f64),
     /// Depth above which the glider is not modelled (m).
     pub surface_m: f64,
+    /// Reference density of the hydrostatic depth p / (rho0 g) (kg/m^3; the steady fit's).
+    pub rho0: f64,
     /// The outputs fitted (the speed only when the log has an ADCP column).
     pub outputs: Vec<Output>,
     /// Fixed noise standard deviations, one per output (default: estimated).
@@ -94,6 +96,7 @@ impl Default for RigidConfig {
             estimate: RigidParam::DEFAULT.to_vec(),
             window: (10.0, 35.0),
             surface_m: 0.5,
+            rho0: 1004.0,
             outputs: vec![Output::Pitch, Output::Depth],
             noise: None,
             integration: Integration::default(),
@@ -148,6 +151,8 @@ pub struct RigidFit {
     pub plan: Plan,
     /// The depth window of the fitted samples (m).
     pub window: (f64, f64),
+    /// The reference density of the observed depth p / (rho0 g) (kg/m^3).
+    pub rho0: f64,
     /// Trials of Levenberg-Marquardt, over all rounds.
     pub iterations: usize,
     /// Noise re-estimation rounds.
@@ -277,11 +282,11 @@ pub fn identify_rigid<S: LeastSquares>(
     config: &RigidConfig,
     solver: &S,
 ) -> Result<RigidFit, FlightError> {
-    let logged = Logged::from_log(log, source)?;
-    logged.check_within(vehicle, source)?;
     check_config(config)?;
+    let logged = Logged::from_log(log, source, config.rho0)?;
+    logged.check_within(vehicle, source)?;
     let (lo, hi) = config.window;
-    let fitted: Vec<bool> = logged.depth_m.iter().map(|d| (lo..=hi).contains(d)).collect();
+    let fitted: Vec<bool> = logged.pressure_dbar.iter().map(|d| (lo..=hi).contains(d)).collect();
     let plan = Plan::new(&logged, config.surface_m, &fitted);
     let mut in_stretch = vec![false; logged.time_s.len()];
     for r in &plan.stretches {
@@ -393,6 +398,9 @@ fn check_config(c: &RigidConfig) -> Result<(), FlightError> {
         if let Some(&bad) = s.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
             return Err(FlightError::InvalidValue { name: "noise", value: bad, range: "> 0" });
         }
+    }
+    if !(c.rho0.is_finite() && c.rho0 > 0.0) {
+        return Err(FlightError::InvalidValue { name: "rho0", value: c.rho0, range: "> 0 kg/m^3" });
     }
     if !(c.surface_m.is_finite() && c.surface_m >= 0.0) {
         return Err(FlightError::InvalidValue { name: "surface_depth", value: c.surface_m, range: ">= 0 m" });
@@ -506,6 +514,7 @@ fn finish(
         flown,
         plan: problem.plan.clone(),
         window: problem.config.window,
+        rho0: problem.config.rho0,
         iterations,
         rounds,
         warnings,

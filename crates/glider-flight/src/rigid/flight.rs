@@ -6,7 +6,11 @@
 //!
 //! * Stretches: runs of samples deeper than the surface cut-off that last at least
 //!   [`Plan::min_stretch_s`]; the glider at the surface (half out of the water) is not modelled.
-//! * Depth: z does not act back on the dynamics (the density and pressure are the logged ones),
+//! * Depth: the observed depth is the hydrostatic one, p / (rho0 g), with the reference density
+//!   rho0 of the steady fit (1004 kg/m^3 by default, gliderflight's; dh/dt is the same
+//!   -(dp/dt) / (rho0 g) the steady and forced fits compare with). The depth windows and the
+//!   surface cut-off are in pressure (dbar as metres), as there.
+//! * Depth restarts: z does not act back on the dynamics (the density and pressure are the logged ones),
 //!   so the modelled depth is restarted at the observed depth wherever [`Plan::resets`] says (the
 //!   start of every stretch and of every run of fitted samples): the depth residual then measures
 //!   the integrated vertical-velocity error of that run only.
@@ -75,13 +79,16 @@ pub struct Logged {
     pub time_s: Vec<f64>,
     /// Inputs at every sample.
     pub drive: Vec<Drive>,
-    /// Observed depth (m): pressure in dbar.
+    /// Pressure in dbar: the depth of the windows and the surface cut-off (m).
+    pub pressure_dbar: Vec<f64>,
+    /// Observed depth (m): the hydrostatic p / (rho0 g).
     pub depth_m: Vec<f64>,
 }
 
 impl Logged {
-    /// The log as the model sees it; an error if it has no battery column.
-    pub fn from_log(log: &FlightLog, source: &str) -> Result<Self, FlightError> {
+    /// The log as the model sees it, its depth p / (`rho0` g); an error if it has no battery
+    /// column.
+    pub fn from_log(log: &FlightLog, source: &str, rho0: f64) -> Result<Self, FlightError> {
         let Some(battery) = &log.battery_position_m else {
             return Err(FlightError::Log(LogError::MissingColumn {
                 source_name: source.into(),
@@ -94,7 +101,12 @@ impl Logged {
                 Drive { dv: x.dv_m3, xb: battery[i], rho: x.rho, pressure_pa: x.pressure_pa }
             })
             .collect();
-        Ok(Self { time_s: log.time_s.clone(), drive, depth_m: (0..log.len()).map(|i| log.depth_m(i)).collect() })
+        Ok(Self {
+            time_s: log.time_s.clone(),
+            drive,
+            pressure_dbar: (0..log.len()).map(|i| log.depth_m(i)).collect(),
+            depth_m: log.hydrostatic_depth_m(rho0),
+        })
     }
 
     /// An error at the first sample whose pump volume or battery position is outside the
@@ -161,12 +173,12 @@ impl Plan {
         let mut stretches = Vec::new();
         let mut i = 0;
         while i < n {
-            if log.depth_m[i] <= surface_m {
+            if log.pressure_dbar[i] <= surface_m {
                 i += 1;
                 continue;
             }
             let start = i;
-            while i < n && log.depth_m[i] > surface_m {
+            while i < n && log.pressure_dbar[i] > surface_m {
                 i += 1;
             }
             if i - start >= 2 && log.time_s[i - 1] - log.time_s[start] >= Self::min_stretch_s() {

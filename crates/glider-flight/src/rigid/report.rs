@@ -86,8 +86,10 @@ pub struct RigidReport {
     pub source: String,
     /// Samples in the log.
     pub samples: usize,
-    /// Depth window (m).
+    /// Depth window (m; pressure in dbar).
     pub window_m: [f64; 2],
+    /// Reference density of the observed depth p / (rho0 g) (kg/m^3).
+    pub rho0_kg_m3: f64,
     /// Stretches flown.
     pub stretches: usize,
     /// Samples flown.
@@ -171,8 +173,8 @@ pub fn compare_speed(fit: &RigidFit, log: &FlightLog) -> Option<SpeedComparison>
 }
 
 /// The steady model's C_d0 on `log` in `window` (see [`RigidReport::steady_cd0`]).
-fn steady_cd0(log: &FlightLog, (min_depth, max_depth): (f64, f64)) -> Option<f64> {
-    let c = FitConfig { min_depth, max_depth, ..FitConfig::comet_reference() };
+fn steady_cd0(log: &FlightLog, (min_depth, max_depth): (f64, f64), rho0: f64) -> Option<f64> {
+    let c = FitConfig { min_depth, max_depth, rho0, ..FitConfig::comet_reference() };
     calibrate(log, &c, &NalgebraSvd::new()).ok().map(|f| f.params.cd0)
 }
 
@@ -185,6 +187,7 @@ impl RigidReport {
             source: source.into(),
             samples: log.len(),
             window_m: [fit.window.0, fit.window.1],
+            rho0_kg_m3: fit.rho0,
             stretches: fit.plan.stretches.len() - fit.flown.untrimmed.len(),
             flown_samples: fit.flown.state.iter().filter(|s| s.is_some()).count(),
             estimates: fit
@@ -220,7 +223,7 @@ impl RigidReport {
                 super::AddedSource::File => "vehicle file",
                 super::AddedSource::LambSpheroid => "Lamb's spheroid of the hull",
             },
-            steady_cd0: steady_cd0(log, fit.window),
+            steady_cd0: steady_cd0(log, fit.window, fit.rho0),
             warnings: fit.warnings.clone(),
         }
     }
@@ -232,7 +235,7 @@ impl RigidReport {
 /// (pressure in dbar taken as metres, as the depth output), w_water = w_observed - w_model.
 pub fn trace_csv(fit: &RigidFit, log: &FlightLog) -> String {
     let n = log.len();
-    let depth: Vec<f64> = (0..n).map(|i| log.depth_m(i)).collect();
+    let depth = log.hydrostatic_depth_m(fit.rho0);
     let mut s = String::with_capacity(n * 160);
     s.push_str(RIGID_TRACE_HEADER);
     s.push('\n');

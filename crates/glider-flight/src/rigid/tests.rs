@@ -174,7 +174,7 @@ fn synthetic() -> Logged {
         drive.push(Drive { dv: 230e-6 * s, xb: 0.0055 - 0.0039 * s, rho: 1004.0 + 0.08 * z, pressure_pa: z * 1e4 });
         depth_m.push(z);
     }
-    Logged { time_s, drive, depth_m }
+    Logged { time_s, drive, pressure_dbar: depth_m.clone(), depth_m }
 }
 
 /// The sensitivities of pitch, depth and speed in every parameter, integrated with the flight,
@@ -185,7 +185,7 @@ fn flight_sensitivities_match_central_differences() {
     let mut v = comet();
     (v.cm0, v.cm_alpha) = (0.01, -0.3);
     let log = synthetic();
-    let fitted: Vec<bool> = log.depth_m.iter().map(|d| (10.0..=30.0).contains(d)).collect();
+    let fitted: Vec<bool> = log.pressure_dbar.iter().map(|d| (10.0..=30.0).contains(d)).collect();
     let plan = Plan::new(&log, 0.5, &fitted);
     assert_eq!(plan.stretches, vec![0..400]);
     let wrt = RigidParam::ALL;

@@ -184,6 +184,17 @@ def identify(
     max_depth: float = 35.0,
     surface_depth: float = 0.5,
     adcp: str | os.PathLike | None = None,
+    rho0: float = 1004.0,
+    columns: str | Mapping[str, str] | None = None,
+    dbd: Iterable[str | os.PathLike] | None = None,
+    cache_dir: str | os.PathLike | None = None,
+    lon: float | None = None,
+    lat: float | None = None,
+    pitch_scale: float = 1.0,
+    pitch_offset: float = 0.0,
+    engine: str | None = None,
+    skip_bad_files: bool = False,
+    out: str | os.PathLike | None = None,
 ) -> dict:
     """Identifies the hydrodynamic coefficients from measured data by ``equation-error`` or
     ``output-error`` (``glider identify --json``, every option of which is a keyword here, named
@@ -202,17 +213,30 @@ def identify(
     `schedule` is None, `data` a log path, DataFrame or dict of arrays with battery_position_m
     (as ``glider flight-log`` writes it); `outputs` any of pitch, depth, speed, w (default pitch,
     depth), `estimate` default cd0, mg, cm0, cm_alpha, battery_offset, gm; `min_depth`,
-    `max_depth`, `surface_depth` and `adcp` (a CSV of time_s, u_adcp_m_s joined by time) as the
-    flags. The report has the CLI's keys plus ``trace``, the model along the log as arrays
-    (NaN where it does not fly)."""
+    `max_depth`, `surface_depth`, `rho0` and `adcp` (a CSV of time_s, u_adcp_m_s joined by time) as the
+    flags. Instead of `data` the log may come from Slocum binary files: `dbd` (a list of paths),
+    `cache_dir`, `lon`, `lat`, `pitch_scale`, `pitch_offset`, `engine`, `skip_bad_files` as
+    ``glider flight-log`` takes them; `columns` maps a CSV's column names (``name=column,...``
+    or a dict). `out` writes the per-sample trace CSV of ``--out`` (the same bytes). The report
+    has the CLI's keys plus ``trace``, the model along the log as arrays (NaN where it does not
+    fly); the figure of ``--figure`` is the command's (plot ``trace`` here)."""
+    log_source = {
+        "columns": columns, "dbd": dbd, "cache_dir": cache_dir, "lon": lon, "lat": lat,
+        "pitch_scale": pitch_scale, "pitch_offset": pitch_offset, "engine": engine,
+        "skip_bad_files": skip_bad_files, "out": out,
+    }
     if model == "slocum":
         return _identify_slocum(
             vehicle, schedule, data, outputs=outputs, noise=noise, estimate=estimate, min_depth=min_depth,
-            max_depth=max_depth, surface_depth=surface_depth, adcp=adcp, max_iterations=max_iterations,
-            lags=lags, solver=solver, out_params=out_params,
+            max_depth=max_depth, surface_depth=surface_depth, rho0=rho0, adcp=adcp, max_iterations=max_iterations,
+            lags=lags, solver=solver, out_params=out_params, **log_source,
         )
     if model != "report":
         raise ValueError(f"model {model!r}: expected \"report\" or \"slocum\"")
+    defaults = {"pitch_scale": 1.0, "pitch_offset": 0.0, "skip_bad_files": False}
+    given = [k for k, v in log_source.items() if v is not None and v != defaults.get(k, None)]
+    if given:
+        raise ValueError(f"{', '.join(given)}: only for model=\"slocum\" (the log of a Slocum)")
     outputs = DEFAULT_OUTPUTS if outputs is None else outputs
     estimate = SIX if estimate is None else estimate
     if schedule is None:
@@ -254,7 +278,8 @@ def identify(
 
 
 def _identify_slocum(vehicle, schedule, data, *, outputs, noise, estimate, min_depth, max_depth, surface_depth,
-                     adcp, max_iterations, lags, solver, out_params) -> dict:
+                     rho0, adcp, max_iterations, lags, solver, out_params, columns, dbd, cache_dir, lon, lat,
+                     pitch_scale, pitch_offset, engine, skip_bad_files, out) -> dict:
     if schedule is not None:
         raise ValueError("schedule: the Slocum model is driven by the logged pump and battery; give schedule=None")
     if vehicle is not None and not is_path(vehicle):
@@ -263,13 +288,30 @@ def _identify_slocum(vehicle, schedule, data, *, outputs, noise, estimate, min_d
         outputs = outputs.split(",")
     if isinstance(estimate, str):
         estimate = estimate.split(",")
-    path, cols = (os.fspath(data), None) if is_path(data) else (None, arrays(data))
+    if dbd is not None:
+        if data is not None:
+            raise ValueError("data and dbd: give the log either as data or as Slocum binary files")
+        dbd = [os.fspath(f) for f in ([dbd] if is_path(dbd) else dbd)]
+        path, cols = None, None
+    else:
+        path, cols = (os.fspath(data), None) if is_path(data) else (None, arrays(data))
+    if columns is not None:
+        if path is None:
+            raise ValueError("columns: maps the column names of a CSV path given as data")
+        if isinstance(columns, Mapping):
+            columns = ",".join(f"{k}={v}" for k, v in columns.items())
     options = {
         "vehicle": None if vehicle is None else os.fspath(vehicle),
         "estimate": None if estimate is None else [str(p) for p in estimate],
         "outputs": None if outputs is None else [str(o) for o in outputs],
         "noise": None if noise is None else [float(x) for x in noise],
         "min_depth": float(min_depth), "max_depth": float(max_depth), "surface_depth": float(surface_depth),
+        "rho0": float(rho0),
+        "column_map": None if columns is None else str(columns),
+        "dbd": dbd, "cache_dir": None if cache_dir is None else os.fspath(cache_dir),
+        "lon": _opt_float(lon), "lat": _opt_float(lat), "pitch_scale": float(pitch_scale),
+        "pitch_offset": float(pitch_offset), "engine": engine, "skip_bad_files": bool(skip_bad_files),
+        "trace_csv": out is not None,
         "adcp": None if adcp is None else os.fspath(adcp), "max_iterations": int(max_iterations),
         "lags": lags, "solver": str(solver),
     }
@@ -277,8 +319,11 @@ def _identify_slocum(vehicle, schedule, data, *, outputs, noise, estimate, min_d
     for w in done["warnings"]:
         warnings.warn(w, UserWarning, stacklevel=3)
     fitted = done.pop("fitted")
+    trace_text = done.pop("trace_csv", None)
     if out_params is not None:
         write_atomic(out_params, fitted)
+    if out is not None:
+        write_atomic(out, trace_text)
     trace = done["trace"]
     for k, v in trace.items():
         trace[k] = np.asarray(v, dtype=float)

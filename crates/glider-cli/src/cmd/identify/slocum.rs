@@ -27,6 +27,10 @@ pub struct SlocumArgs {
     /// below it longer than 120 s is flown from the trim of its first sample.
     #[arg(long, value_name = "M", default_value_t = 0.5)]
     pub(crate) surface_depth: f64,
+    /// With --model slocum: reference density (kg/m^3) of the observed depth p / (rho0 g), the
+    /// steady fit's (flight-fit --rho0), so both compare with the same dh/dt.
+    #[arg(long, value_name = "KG_M3", default_value_t = 1004.0)]
+    pub(crate) rho0: f64,
     /// With --model slocum: take the ADCP speed through water (column u_adcp_m_s) from this CSV,
     /// matched to the log's samples by time_s (within 1 ms), e.g. when the log comes from --dbd.
     #[arg(long, value_name = "adcp.csv")]
@@ -110,6 +114,7 @@ pub fn run<S: LeastSquares>(a: &Args, solver: &S) -> Result<()> {
         estimate,
         window: (s.min_depth, s.max_depth),
         surface_m: s.surface_depth,
+        rho0: s.rho0,
         outputs,
         noise,
         max_iterations: a.max_iterations,
