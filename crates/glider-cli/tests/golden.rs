@@ -668,5 +668,13 @@ fn slocum_files() {
     let flight_log =
         ["--pitch-scale", "0.86", "--pitch-offset", "-0.004", "--lon", "15", "--lat", "54", "--out", "comet.csv"];
     s.run("flight-log", &with(&["flight-log"], &two, &flight_log), &["comet.csv"]);
+    // The README's full Slocum model from all the raw files (its 2-MB trace by digest).
+    let identify = ["identify", "--model", "slocum", "--dbd"];
+    let rest = ["--lon", "15", "--lat", "54", "--pitch-scale", "0.86", "--pitch-offset", "-0.004", "--adcp", COMET];
+    s.run(
+        "identify-slocum",
+        &with(&identify, &all, &[&rest[..], &["--out", "trace.csv"]].concat()),
+        &["trace.csv#sha256"],
+    );
     s.finish();
 }

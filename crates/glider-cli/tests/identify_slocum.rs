@@ -131,3 +131,49 @@ fn bad_requests_are_one_line_errors() {
     assert_eq!(e.lines().count(), 1, "{e}");
     let _ = std::fs::remove_file(narrow);
 }
+
+/// `--per dive`: every underwater stretch fitted on its own. A dive's estimates are those of
+/// the same identification run on that dive's samples alone (the log cut to its time span),
+/// and the drag, constant over the mission, spreads over the dives by about its standard error.
+#[test]
+fn dive_by_dive() {
+    let o = run(&["--per", "dive", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let dives = r["per_dive"]["dives"].as_array().unwrap();
+    assert_eq!(dives.len() as u64, r["stretches"].as_u64().unwrap());
+    assert!(dives.iter().all(|d| d["report"].is_object()), "every comet dive fits");
+    // Dive 3 on its own: the rows of the raw-file log within its time span.
+    let (files, cache) = common::comet_dbd();
+    let log = tmp("raw.csv");
+    let mut a: Vec<&str> = vec!["flight-log"];
+    a.extend(files.iter().map(String::as_str));
+    a.extend(["--cache-dir", &cache, "--lon", "15", "--lat", "54", "--pitch-scale", "0.86", "--pitch-offset"]);
+    a.extend(["-0.004", "--out", log.to_str().unwrap()]);
+    assert!(glider(&a).status.success());
+    let text = std::fs::read_to_string(&log).unwrap();
+    let span = dives[2]["time_s"].as_array().unwrap();
+    let (t0, t1) = (span[0].as_f64().unwrap(), span[1].as_f64().unwrap());
+    let mut lines = text.lines();
+    let mut cut = format!("{}\n", lines.next().unwrap());
+    for l in lines {
+        let t: f64 = l.split(',').next().unwrap().parse().unwrap();
+        if (t0..=t1).contains(&t) {
+            cut.push_str(l);
+            cut.push('\n');
+        }
+    }
+    let dive3 = tmp("dive3.csv");
+    std::fs::write(&dive3, cut).unwrap();
+    let alone = glider(&["identify", "--model", "slocum", "--data", dive3.to_str().unwrap(), "--json"]);
+    assert!(alone.status.success(), "{}", String::from_utf8_lossy(&alone.stderr));
+    let alone: serde_json::Value = serde_json::from_slice(&alone.stdout).unwrap();
+    assert_eq!(alone["estimates"], dives[2]["report"]["estimates"]);
+    let spread = r["per_dive"]["spread"].as_array().unwrap();
+    let cd0 = spread.iter().find(|s| s["name"] == "cd0").unwrap();
+    let (sd, se) = (cd0["sd"].as_f64().unwrap(), cd0["std_error_corrected_rms"].as_f64().unwrap());
+    assert!(sd > 0.0 && sd < 2.0 * se, "C_d0 spreads by {sd} against standard errors of {se}");
+    for p in [log, dive3] {
+        let _ = std::fs::remove_file(p);
+    }
+}

@@ -59,7 +59,9 @@ fn comet(c: &mut Criterion) {
 /// without derivatives, and the identification of the six default parameters from the pitch
 /// and the depth.
 fn comet_rigid(c: &mut Criterion) {
-    use glider_flight::rigid::{Logged, Plan, RigidConfig, SlocumVehicle, fly_plain, identify_rigid};
+    use glider_flight::rigid::{
+        Logged, Plan, RigidConfig, SlocumVehicle, fly_plain, identify_rigid, identify_rigid_per_dive,
+    };
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let dbd = root.join("tests/data/comet-2016-174/dbd");
     let options = slocum_log::LogOptions {
@@ -83,6 +85,12 @@ fn comet_rigid(c: &mut Criterion) {
     group.bench_function("slocum_identify_comet", |b| {
         b.iter(|| {
             identify_rigid(black_box(&log), "comet", &vehicle, &RigidConfig::default(), &NalgebraSvd::new())
+                .expect("fits")
+        })
+    });
+    group.bench_function("slocum_identify_comet_per_dive", |b| {
+        b.iter(|| {
+            identify_rigid_per_dive(black_box(&log), "comet", &vehicle, &RigidConfig::default(), &NalgebraSvd::new())
                 .expect("fits")
         })
     });

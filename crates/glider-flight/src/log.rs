@@ -512,6 +512,19 @@ impl FlightLog {
         10.0 * self.pressure_bar[i]
     }
 
+    /// The samples `r` of the log (every column, in order).
+    pub fn slice(&self, r: std::ops::Range<usize>) -> FlightLog {
+        FlightLog {
+            time_s: self.time_s[r.clone()].to_vec(),
+            pressure_bar: self.pressure_bar[r.clone()].to_vec(),
+            pitch_rad: self.pitch_rad[r.clone()].to_vec(),
+            buoyancy_change_cc: self.buoyancy_change_cc[r.clone()].to_vec(),
+            density_kg_m3: self.density_kg_m3[r.clone()].to_vec(),
+            u_adcp_m_s: self.u_adcp_m_s.as_ref().map(|u| u[r.clone()].to_vec()),
+            battery_position_m: self.battery_position_m.as_ref().map(|b| b[r].to_vec()),
+        }
+    }
+
     /// The hydrostatic depth p / (rho0 g) of every sample (m): the depth whose rate of change
     /// is [`FlightLog::observed_vertical_speed`] (with rho0 = 1004 kg/m^3 1.5 % deeper than
     /// the pressure in dbar).

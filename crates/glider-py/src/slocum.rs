@@ -3,7 +3,10 @@
 //! the per-sample trace as arrays and the fitted vehicle file.
 use crate::flight::columns_log;
 use crate::{Done, bad, detached, read_file, value, within};
-use glider_flight::rigid::{Output, RigidConfig, RigidParam, RigidReport, SlocumVehicle, identify_rigid, trace_csv};
+use glider_flight::rigid::{
+    Output, PerDiveReport, RigidConfig, RigidParam, RigidReport, SlocumVehicle, identify_rigid,
+    identify_rigid_per_dive, trace_csv,
+};
 use glider_flight::{ColumnMap, FlightLog};
 use lsq_solver::{FaerSvd, LagWindow, LeastSquares, NalgebraSvd};
 use numpy::PyReadonlyArray1;
@@ -32,6 +35,7 @@ pub(crate) struct SlocumOptions {
     engine: Option<String>,
     skip_bad_files: bool,
     trace_csv: bool,
+    per: Option<String>,
     adcp: Option<String>,
     max_iterations: usize,
     lags: Option<usize>,
@@ -52,16 +56,21 @@ fn output(name: &str) -> Done<Output> {
     })
 }
 
-fn run<S: LeastSquares>(
+fn run<S: LeastSquares + Sync>(
     log: &FlightLog,
     source: &str,
     vehicle: &SlocumVehicle,
     config: &RigidConfig,
     solver: &S,
     with_trace_csv: bool,
+    per_dive: bool,
 ) -> Done<serde_json::Value> {
     let fit = identify_rigid(log, source, vehicle, config, solver).map_err(|e| within(source, e))?;
     let mut report = serde_json::to_value(RigidReport::new(&fit, log, source)).map_err(value)?;
+    if per_dive {
+        let dives = identify_rigid_per_dive(log, source, vehicle, config, solver).map_err(|e| within(source, e))?;
+        report["per_dive"] = serde_json::to_value(PerDiveReport::new(&dives, source)).map_err(value)?;
+    }
     let pick = |f: &dyn Fn(&[f64; 5]) -> f64| -> Vec<f64> {
         fit.flown.state.iter().map(|s| s.as_ref().map_or(f64::NAN, f)).collect()
     };
@@ -157,9 +166,16 @@ pub(crate) fn identify_slocum(
             lags: options.lags.map_or(LagWindow::Auto, LagWindow::Lags),
             ..RigidConfig::default()
         };
+        let per_dive = match options.per.as_deref() {
+            None => false,
+            Some("dive") => true,
+            Some(other) => {
+                return Err(bad(format!("per {other:?}: expected \"dive\" (or None for the joint fit only)")));
+            }
+        };
         match options.solver.as_str() {
-            "faer" => run(&log, &source, &vehicle, &config, &FaerSvd::new(), options.trace_csv),
-            "nalgebra" => run(&log, &source, &vehicle, &config, &NalgebraSvd::new(), options.trace_csv),
+            "faer" => run(&log, &source, &vehicle, &config, &FaerSvd::new(), options.trace_csv, per_dive),
+            "nalgebra" => run(&log, &source, &vehicle, &config, &NalgebraSvd::new(), options.trace_csv, per_dive),
             other => Err(bad(format!("solver {other:?}: expected \"faer\" or \"nalgebra\""))),
         }
     })

@@ -247,3 +247,21 @@ def test_identify_has_a_keyword_for_every_flag_of_the_command():
     named = {{"params": "vehicle"}.get(f, f.replace("-", "_")) for f in flags}
     assert len(flags) >= 20, flags
     assert named <= keywords, f"flags without a keyword: {sorted(named - keywords)}"
+
+
+def test_identify_slocum_writes_the_readme_commands_trace(tmp_path):
+    """The README's full Slocum model from the raw files: the same trace, byte for byte (its
+    SHA-256 in the golden copy), and the printed estimates."""
+    import hashlib
+
+    dbd = ROOT / "tests" / "data" / "comet-2016-174" / "dbd"
+    files = sorted(str(p) for p in dbd.iterdir() if p.suffix in (".dbd", ".ebd"))
+    trace = tmp_path / "trace.csv"
+    py = gt.identify(None, None, None, model="slocum", dbd=files, cache_dir=dbd / "cache", lon=15, lat=54,
+                     pitch_scale=0.86, pitch_offset=-0.004, adcp=COMET, out=trace)
+    case = GOLDEN / "identify-slocum"
+    digest = (case / "trace.csv.sha256").read_text().split()[-1]
+    assert hashlib.sha256(trace.read_bytes()).hexdigest() == digest
+    printed = (case / "stdout").read_text()
+    for e in py["estimates"]:
+        assert f"{e['estimate']:.6f}" in printed, e["name"]

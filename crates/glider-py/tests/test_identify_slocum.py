@@ -109,3 +109,12 @@ def test_identify_slocum_from_the_raw_files_equals_the_cli(raw_log, tmp_path):
         gt.identify(None, None, raw_log, dbd=files)
     with pytest.raises(ValueError, match="lon and lat"):
         gt.identify(None, None, None, model="slocum", dbd=files, cache_dir=DBD / "cache")
+
+
+def test_identify_slocum_dive_by_dive_equals_the_cli(raw_log):
+    cli = glider_json("identify", "--model", "slocum", "--data", raw_log, "--per", "dive")
+    py = gt.identify(None, None, raw_log, model="slocum", per="dive")
+    assert plain(py["per_dive"]) == cli["per_dive"]
+    assert len(py["per_dive"]["dives"]) == py["stretches"] == 14
+    with pytest.raises(ValueError, match="per"):
+        gt.identify(None, None, raw_log, model="slocum", per="profile")

@@ -27,7 +27,7 @@ use nalgebra::{DMatrix, DVector};
 pub enum Output {
     /// Pitch (rad).
     Pitch,
-    /// Depth (m, pressure in dbar).
+    /// Depth (m): the hydrostatic p / (rho0 g) of the logged pressure.
     Depth,
     /// Speed through water from an ADCP (m/s), at the samples that have one.
     Speed,

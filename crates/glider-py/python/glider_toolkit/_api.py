@@ -195,6 +195,7 @@ def identify(
     engine: str | None = None,
     skip_bad_files: bool = False,
     out: str | os.PathLike | None = None,
+    per: str | None = None,
 ) -> dict:
     """Identifies the hydrodynamic coefficients from measured data by ``equation-error`` or
     ``output-error`` (``glider identify --json``, every option of which is a keyword here, named
@@ -217,13 +218,14 @@ def identify(
     flags. Instead of `data` the log may come from Slocum binary files: `dbd` (a list of paths),
     `cache_dir`, `lon`, `lat`, `pitch_scale`, `pitch_offset`, `engine`, `skip_bad_files` as
     ``glider flight-log`` takes them; `columns` maps a CSV's column names (``name=column,...``
-    or a dict). `out` writes the per-sample trace CSV of ``--out`` (the same bytes). The report
+    or a dict). ``per="dive"`` adds ``per_dive``: every dive (underwater stretch) fitted on
+    its own and the spread of each parameter over them (``--per dive``). `out` writes the per-sample trace CSV of ``--out`` (the same bytes). The report
     has the CLI's keys plus ``trace``, the model along the log as arrays (NaN where it does not
     fly); the figure of ``--figure`` is the command's (plot ``trace`` here)."""
     log_source = {
         "columns": columns, "dbd": dbd, "cache_dir": cache_dir, "lon": lon, "lat": lat,
         "pitch_scale": pitch_scale, "pitch_offset": pitch_offset, "engine": engine,
-        "skip_bad_files": skip_bad_files, "out": out,
+        "skip_bad_files": skip_bad_files, "out": out, "per": per,
     }
     if model == "slocum":
         return _identify_slocum(
@@ -279,7 +281,7 @@ def identify(
 
 def _identify_slocum(vehicle, schedule, data, *, outputs, noise, estimate, min_depth, max_depth, surface_depth,
                      rho0, adcp, max_iterations, lags, solver, out_params, columns, dbd, cache_dir, lon, lat,
-                     pitch_scale, pitch_offset, engine, skip_bad_files, out) -> dict:
+                     pitch_scale, pitch_offset, engine, skip_bad_files, out, per) -> dict:
     if schedule is not None:
         raise ValueError("schedule: the Slocum model is driven by the logged pump and battery; give schedule=None")
     if vehicle is not None and not is_path(vehicle):
@@ -311,7 +313,7 @@ def _identify_slocum(vehicle, schedule, data, *, outputs, noise, estimate, min_d
         "dbd": dbd, "cache_dir": None if cache_dir is None else os.fspath(cache_dir),
         "lon": _opt_float(lon), "lat": _opt_float(lat), "pitch_scale": float(pitch_scale),
         "pitch_offset": float(pitch_offset), "engine": engine, "skip_bad_files": bool(skip_bad_files),
-        "trace_csv": out is not None,
+        "trace_csv": out is not None, "per": None if per is None else str(per),
         "adcp": None if adcp is None else os.fspath(adcp), "max_iterations": int(max_iterations),
         "lags": lags, "solver": str(solver),
     }

@@ -8,7 +8,8 @@ use crate::plot::{Format, PitchSeries, pitch_figure};
 use anyhow::{Context, Result, bail};
 use glider_flight::FlightLog;
 use glider_flight::rigid::{
-    Output, RigidConfig, RigidFit, RigidParam, RigidReport, SlocumVehicle, identify_rigid, trace_csv,
+    Output, PerDiveReport, RigidConfig, RigidFit, RigidParam, RigidReport, SlocumVehicle, identify_rigid,
+    identify_rigid_per_dive, trace_csv,
 };
 use lsq_solver::{LagWindow, LeastSquares};
 use std::path::{Path, PathBuf};
@@ -35,6 +36,11 @@ pub struct SlocumArgs {
     /// matched to the log's samples by time_s (within 1 ms), e.g. when the log comes from --dbd.
     #[arg(long, value_name = "adcp.csv")]
     pub(crate) adcp: Option<PathBuf>,
+    /// With --model slocum: `dive` also identifies every underwater stretch (a dive, surface to
+    /// surface) on its own, and reports each dive's estimates and the spread of each parameter
+    /// over the dives against its standard error (JSON key `per_dive`).
+    #[arg(long, value_name = "dive", value_parser = ["dive"])]
+    pub(crate) per: Option<String>,
     /// With --model slocum: the per-sample trace (CSV: time_s, pitch_observed_rad,
     /// pitch_model_rad, depth_observed_m, depth_model_m, speed_model_m_s, alpha_rad,
     /// w_model_m_s, w_water_m_s; model cells empty at the surface).
@@ -80,7 +86,7 @@ fn join_adcp(log: &mut FlightLog, path: &Path) -> Result<usize> {
 }
 
 /// Runs `glider identify --model slocum`.
-pub fn run<S: LeastSquares>(a: &Args, solver: &S) -> Result<()> {
+pub fn run<S: LeastSquares + Sync>(a: &Args, solver: &S) -> Result<()> {
     let s = &a.slocum;
     if a.data.len() > 1 {
         bail!("--model slocum: give one --data log (or --dbd files), not {}", a.data.len());
@@ -126,6 +132,10 @@ pub fn run<S: LeastSquares>(a: &Args, solver: &S) -> Result<()> {
         eprintln!("warning: {w}");
     }
     let report = RigidReport::new(&fit, &log, &name);
+    let per_dive = match s.per {
+        Some(_) => Some(PerDiveReport::new(&identify_rigid_per_dive(&log, &name, &vehicle, &config, solver)?, &name)),
+        None => None,
+    };
     if s.out.is_some() {
         plan.put("--out", trace_csv(&fit, &log).into_bytes());
     }
@@ -138,9 +148,54 @@ pub fn run<S: LeastSquares>(a: &Args, solver: &S) -> Result<()> {
     }
     plan.commit()?;
     if a.json {
-        return print_json(&serde_json::to_value(&report)?);
+        let mut value = serde_json::to_value(&report)?;
+        if let Some(p) = &per_dive {
+            value["per_dive"] = serde_json::to_value(p)?;
+        }
+        return print_json(&value);
     }
-    print_table(&fit, &report, &name)
+    print_table(&fit, &report, &name)?;
+    match &per_dive {
+        Some(p) => print_per_dive(p),
+        None => Ok(()),
+    }
+}
+
+fn print_per_dive(p: &PerDiveReport) -> Result<()> {
+    outln!("Dive by dive ({} dives):", p.dives.len())?;
+    let names: Vec<&str> = p.spread.iter().map(|s| s.name).collect();
+    let mut head = format!("  {:>4} {:>7} {:>7}", "dive", "start h", "fitted");
+    for n in &names {
+        head.push_str(&format!(" {n:>14}"));
+    }
+    outln!("{head}  pitch rms deg")?;
+    let t0 = p.dives.first().map_or(0.0, |d| d.time_s[0]);
+    for d in &p.dives {
+        let start = (d.time_s[0] - t0) / 3600.0;
+        match (&d.report, &d.error) {
+            (Some(r), _) => {
+                let mut line =
+                    format!("  {:>4} {:>7.2} {:>7}", d.dive, start, r.outputs.first().map_or(0, |o| o.samples));
+                for e in &r.estimates {
+                    line.push_str(&format!(" {:>14.6}", e.estimate));
+                }
+                let pitch = r.outputs.iter().find(|o| o.name == "pitch").map_or(f64::NAN, |o| o.rms.to_degrees());
+                outln!("{line}  {pitch:.3}")?;
+            }
+            (None, e) => outln!("  {:>4} {:>7.2}  no fit: {}", d.dive, start, e.as_deref().unwrap_or("?"))?,
+        }
+    }
+    for s in &p.spread {
+        outln!(
+            "  {:<16} mean {:>12.6}  sd over the dives {:>10.3e}  rms corrected std error {:>10.3e}  ({} dives)",
+            s.name,
+            s.mean,
+            s.sd,
+            s.std_error_corrected_rms,
+            s.dives
+        )?;
+    }
+    Ok(())
 }
 
 fn print_table(fit: &RigidFit, r: &RigidReport, name: &str) -> Result<()> {
