@@ -143,7 +143,7 @@ fn info_lists_segments_and_sensors() {
 }
 
 #[test]
-fn missing_cache_and_truncated_files_are_one_line_errors_and_write_nothing() {
+fn missing_cache_and_unreadable_files_are_one_line_errors_and_write_nothing() {
     let f = files();
     let dbd = &f[0];
     let empty = temp("empty-cache");
@@ -160,16 +160,32 @@ fn missing_cache_and_truncated_files_are_one_line_errors_and_write_nothing() {
     );
     assert!(!out.exists());
 
-    // The first flight file cut 100 bytes short.
+    // The first flight file cut 100 bytes short: read to its last whole data cycle, with one
+    // warning naming it; its rows are the whole file's first rows.
     let bytes = std::fs::read(dbd).unwrap();
     let cut = temp("cut.dbd");
     std::fs::write(&cut, &bytes[..bytes.len() - 100]).unwrap();
     let cs = cut.display().to_string();
     let c = cache();
+    let whole = glider(&["dbd", "export", dbd, "--cache-dir", &c, "--sensors", "m_pitch"]);
+    let r = glider(&["dbd", "export", &cs, "--cache-dir", &c, "--sensors", "m_pitch"]);
+    assert!(r.status.success(), "{}", stderr(&r));
+    let msg = stderr(&r);
+    assert!(msg.starts_with(&format!("warning: {cs}: cut at byte ")), "{msg}");
+    assert!(msg.contains("whole data cycles are read"), "{msg}");
+    assert_eq!(msg.lines().count(), 1);
+    let (all, part) = (String::from_utf8_lossy(&whole.stdout), String::from_utf8_lossy(&r.stdout));
+    assert!(part.lines().count() > 10 && part.lines().count() < all.lines().count());
+    assert!(all.starts_with(&*part), "the partial file's rows are the whole file's first rows");
+    let info = glider(&["dbd", "info", &cs, "--cache-dir", &c, "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+    assert!(v["files"][0]["partial"].as_str().unwrap().contains("cut at byte"));
+    // A file cut inside its header cannot be read: an error, and nothing written.
+    std::fs::write(&cut, &bytes[..60]).unwrap();
     let r = glider(&["dbd", "export", &cs, "--cache-dir", &c, "--sensors", "m_pitch", "--out", &o]);
     assert!(!r.status.success());
     let msg = stderr(&r);
-    assert!(msg.starts_with(&format!("error: {cs}: truncated at byte ")), "{msg}");
+    assert!(msg.starts_with(&format!("error: {cs}: ")), "{msg}");
     assert_eq!(msg.lines().count(), 1);
     assert!(!out.exists());
     // With --skip-bad-files the other file is read and the bad one reported.
@@ -187,7 +203,7 @@ fn missing_cache_and_truncated_files_are_one_line_errors_and_write_nothing() {
         &o,
     ]);
     assert!(r.status.success(), "{}", stderr(&r));
-    assert!(stderr(&r).starts_with(&format!("warning: left out: {cs}: truncated at byte ")));
+    assert!(stderr(&r).starts_with(&format!("warning: left out: {cs}: ")), "{}", stderr(&r));
     assert!(out.exists());
     let _ = std::fs::remove_file(&out);
     let _ = std::fs::remove_file(&cut);

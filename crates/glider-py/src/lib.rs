@@ -19,6 +19,7 @@ use serde_json::Value;
 use std::error::Error;
 use std::path::Path;
 
+mod dbd;
 mod design;
 mod errors;
 mod flight;
@@ -138,6 +139,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(identify::identify, m)?)?;
     m.add_function(wrap_pyfunction!(flight::flight_fit, m)?)?;
     m.add_function(wrap_pyfunction!(slocum::identify_slocum, m)?)?;
+    m.add_function(wrap_pyfunction!(dbd::dbd_info, m)?)?;
+    m.add_function(wrap_pyfunction!(dbd::read_dbd, m)?)?;
+    m.add_function(wrap_pyfunction!(dbd::flight_log, m)?)?;
     m.add_function(wrap_pyfunction!(hull::hull, m)?)?;
     m.add("NotIdentifiableError", m.py().get_type::<errors::NotIdentifiableError>())?;
     m.add("FileFormatError", m.py().get_type::<errors::FileFormatError>())?;

@@ -89,8 +89,9 @@ fn run<S: LeastSquares + Sync>(
     Ok(report)
 }
 
-/// The flight log of Slocum binary files, as `glider identify --dbd` makes it (and its name).
-fn dbd_log(files: &[String], o: &SlocumOptions) -> Done<(FlightLog, String)> {
+/// The flight log of Slocum binary files, as `glider identify --dbd` makes it, its name, and the
+/// warnings for the files left out or read partially (the CLI prints them on stderr).
+fn dbd_log(files: &[String], o: &SlocumOptions) -> Done<(FlightLog, String, Vec<String>)> {
     let (Some(lon), Some(lat)) = (o.lon, o.lat) else {
         return Err(bad("dbd needs lon and lat (the deployment's position, for Absolute Salinity)".into()));
     };
@@ -104,7 +105,9 @@ fn dbd_log(files: &[String], o: &SlocumOptions) -> Done<(FlightLog, String)> {
     let table = slocum_log::build_log(&paths, &options).map_err(|e| within("dbd flight log", e))?;
     let name = format!("the {} --dbd files", files.len());
     let (log, _) = FlightLog::read(table.to_csv().as_bytes(), &name, &ColumnMap::default()).map_err(value)?;
-    Ok((log, name))
+    let warnings =
+        table.skipped_files.iter().map(|e| format!("left out {e}")).chain(table.partial_files.iter().cloned());
+    Ok((log, name, warnings.collect()))
 }
 
 /// Identifies the Slocum model on a log; returns the report, its `trace` and the `fitted`
@@ -119,6 +122,7 @@ pub(crate) fn identify_slocum(
 ) -> PyResult<Py<PyAny>> {
     let given = columns.as_deref().map(columns_log);
     detached(py, move || {
+        let mut file_warnings: Vec<String> = Vec::new();
         let (mut log, source) = match (&path, given, &options.dbd) {
             (Some(p), None, None) => {
                 let map = match &options.column_map {
@@ -128,7 +132,11 @@ pub(crate) fn identify_slocum(
                 (read_file(p, |f| FlightLog::read_path(f, &map).map(|(log, _)| log))?.0, p.clone())
             }
             (None, Some(log), None) => (log?, "data".to_string()),
-            (None, None, Some(files)) => dbd_log(files, &options)?,
+            (None, None, Some(files)) => {
+                let (log, name, partial) = dbd_log(files, &options)?;
+                file_warnings = partial;
+                (log, name)
+            }
             _ => return Err(bad("give the log as a path, as columns or as dbd files (one of them)".into())),
         };
         if let Some(a) = &options.adcp {
@@ -173,10 +181,17 @@ pub(crate) fn identify_slocum(
                 return Err(bad(format!("per {other:?}: expected \"dive\" (or None for the joint fit only)")));
             }
         };
-        match options.solver.as_str() {
+        let mut report = match options.solver.as_str() {
             "faer" => run(&log, &source, &vehicle, &config, &FaerSvd::new(), options.trace_csv, per_dive),
             "nalgebra" => run(&log, &source, &vehicle, &config, &NalgebraSvd::new(), options.trace_csv, per_dive),
             other => Err(bad(format!("solver {other:?}: expected \"faer\" or \"nalgebra\""))),
+        }?;
+        // The files' warnings first (the command prints them on stderr before the fit's).
+        if let Some(w) = report["warnings"].as_array_mut() {
+            for (k, f) in file_warnings.into_iter().enumerate() {
+                w.insert(k, serde_json::json!(f));
+            }
         }
+        Ok(report)
     })
 }

@@ -28,6 +28,55 @@ pub enum State {
     New = 2,
 }
 
+/// How the data cycles of a file end.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Ending {
+    /// At the end tag `X`, after this many data cycles.
+    EndTag {
+        /// Whole data cycles.
+        cycles: usize,
+    },
+    /// The file ends after a whole data cycle, without the end tag (real files do: the
+    /// glider stopped writing); every cycle is read.
+    NoEndTag {
+        /// Whole data cycles.
+        cycles: usize,
+        /// Where the end tag should be (the file's length).
+        offset: usize,
+    },
+    /// The file ends inside a data cycle: the whole cycles before it are read.
+    Cut {
+        /// Whole data cycles read.
+        cycles: usize,
+        /// Byte offset of the cut cycle's tag.
+        offset: usize,
+        /// What the cut cycle is missing.
+        what: String,
+    },
+}
+
+impl Ending {
+    /// The whole data cycles read.
+    pub fn cycles(&self) -> usize {
+        match self {
+            Self::EndTag { cycles } | Self::NoEndTag { cycles, .. } | Self::Cut { cycles, .. } => *cycles,
+        }
+    }
+
+    /// What a user is told about a partial file (`None` at the end tag).
+    pub fn warning(&self) -> Option<String> {
+        match self {
+            Self::EndTag { .. } => None,
+            Self::NoEndTag { cycles, offset } => Some(format!(
+                "ends at byte {offset} after {cycles} whole data cycles without the end tag `X`: all {cycles} are read"
+            )),
+            Self::Cut { cycles, offset, what } => Some(format!(
+                "cut at byte {offset} inside data cycle {cycles} (missing {what}): its {cycles} whole data cycles are read"
+            )),
+        }
+    }
+}
+
 /// Bytes of the known-bytes cycle.
 pub const KNOWN_BYTES_LEN: usize = 16;
 
@@ -79,11 +128,14 @@ pub fn read_value(b: &[u8], order: ByteOrder) -> f64 {
     }
 }
 
-/// Walks the data cycles, keeping the values of the requested sensors.
+/// Walks the data cycles, keeping the values of the requested sensors, and returns how they
+/// end: at the end tag, or (a partial file) after the last whole cycle.
 ///
 /// `slots[k]` is the slot of the k-th sensor of the cycle (`usize::MAX`: not requested).
-/// After each cycle `visit(cycle_number, values, states)` sees, per slot, the sensor's latest
-/// value (NaN before its first) and its state in that cycle.
+/// After each whole cycle `visit(cycle_number, values, states)` sees, per slot, the sensor's
+/// latest value (NaN before its first) and its state in that cycle; a cycle the file ends
+/// inside is not visited. A byte that is neither a cycle tag nor the end tag, and an undefined
+/// state, are errors.
 pub fn scan(
     path: &Path,
     data: &[u8],
@@ -93,7 +145,7 @@ pub fn scan(
     slots: &[usize],
     n_slots: usize,
     mut visit: impl FnMut(usize, &[f64], &[State]) -> Result<()>,
-) -> Result<()> {
+) -> Result<Ending> {
     let sizes: Vec<usize> = list.cycle.iter().map(|&i| list.sensors[i].bytes).collect();
     let n = sizes.len();
     let state_bytes = n.div_ceil(4);
@@ -102,14 +154,10 @@ pub fn scan(
     let mut pos = start;
     for cycle in 0usize.. {
         let Some(&tag) = data.get(pos) else {
-            return Err(DbdError::Truncated {
-                path: path.to_path_buf(),
-                offset: pos,
-                what: format!("the file ends after {cycle} data cycles without the end tag `X`"),
-            });
+            return Ok(Ending::NoEndTag { cycles: cycle, offset: pos });
         };
         match tag {
-            b'X' => return Ok(()),
+            b'X' => return Ok(Ending::EndTag { cycles: cycle }),
             b'd' => {}
             other => {
                 return Err(DbdError::Corrupt {
@@ -121,11 +169,11 @@ pub fn scan(
                 });
             }
         }
-        let truncated = |what: String| DbdError::Truncated { path: path.to_path_buf(), offset: pos, what };
+        let cut = |what: String| Ending::Cut { cycles: cycle, offset: pos, what };
         let state_start = pos + 1;
         let mut cursor = state_start + state_bytes;
         if cursor > data.len() {
-            return Err(truncated(format!("data cycle {cycle} needs {state_bytes} state bytes")));
+            return Ok(cut(format!("its {state_bytes} state bytes")));
         }
         states.fill(State::NotUpdated);
         for (j, &byte) in data[state_start..state_start + state_bytes].iter().enumerate() {
@@ -148,8 +196,8 @@ pub fn scan(
                     2 => {
                         let size = sizes[k];
                         if cursor + size > data.len() {
-                            return Err(truncated(format!(
-                                "data cycle {cycle} needs a {size}-byte value of {} at byte {cursor}",
+                            return Ok(cut(format!(
+                                "the {size}-byte value of {} at byte {cursor}",
                                 list.sensors[list.cycle[k]].name
                             )));
                         }

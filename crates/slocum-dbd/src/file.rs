@@ -1,6 +1,6 @@
 //! One Slocum binary file: its kind (from the extension), header, sensor list (in the file or
 //! from the cache folder) and data cycles.
-use crate::decode::{self, ByteOrder, State};
+use crate::decode::{self, ByteOrder, Ending, State};
 use crate::error::{DbdError, Result};
 use crate::header::Header;
 use crate::sensors::{self, SensorList};
@@ -85,6 +85,8 @@ pub struct DbdFile {
     data: Vec<u8>,
     data_start: usize,
     order: ByteOrder,
+    ending: Ending,
+    lz4_cut: Option<String>,
 }
 
 impl DbdFile {
@@ -98,7 +100,7 @@ impl DbdFile {
     pub fn open_with(path: &Path, cache_dir: Option<&Path>, lists: &mut ListCache) -> Result<Self> {
         let kind = FileKind::of(path).ok_or_else(|| DbdError::UnknownKind { path: path.to_path_buf() })?;
         let raw = std::fs::read(path).map_err(|e| DbdError::io(path, e))?;
-        let data = if kind.compressed { crate::lz4::decompress(path, &raw)? } else { raw };
+        let (data, lz4_cut) = if kind.compressed { crate::lz4::decompress(path, &raw)? } else { (raw, None) };
         let (header, mut pos) = Header::parse(path, &data)?;
         let crc = header.sensor_list_crc.as_ref().map(|c| c.to_ascii_lowercase());
         let sensors = if header.sensor_list_factored {
@@ -129,7 +131,31 @@ impl DbdFile {
             l
         };
         let (order, data_start) = decode::known_bytes(path, &data, pos)?;
-        Ok(Self { path: path.to_path_buf(), kind, header, sensors, data, data_start, order })
+        // How the cycles end, found once (a partial file is read to its last whole cycle).
+        let ending = decode::scan(
+            path,
+            &data,
+            data_start,
+            order,
+            &sensors,
+            &vec![usize::MAX; sensors.cycle.len()],
+            0,
+            |_, _, _| Ok(()),
+        )?;
+        Ok(Self { path: path.to_path_buf(), kind, header, sensors, data, data_start, order, ending, lz4_cut })
+    }
+
+    /// How its data cycles end.
+    pub fn ending(&self) -> &Ending {
+        &self.ending
+    }
+
+    /// What a user is told about a partial file, naming it (`None` for a whole one): a file
+    /// that ends without the end tag, or inside a data cycle, or (compressed) inside its last
+    /// block, is read to its last whole data cycle.
+    pub fn warning(&self) -> Option<String> {
+        let parts: Vec<String> = self.lz4_cut.iter().cloned().chain(self.ending.warning()).collect();
+        (!parts.is_empty()).then(|| format!("{}: {}", self.path.display(), parts.join("; ")))
     }
 
     /// The file's path.
@@ -196,7 +222,7 @@ impl DbdFile {
         let n_slots = names.len() + 1;
         let mut v = vec![f64::NAN; n_slots];
         let mut s = vec![State::NotUpdated; n_slots];
-        decode::scan(
+        let ending = decode::scan(
             &self.path,
             &self.data,
             self.data_start,
@@ -219,7 +245,9 @@ impl DbdFile {
                 }
                 visit(&v, &s)
             },
-        )
+        )?;
+        debug_assert_eq!(ending, self.ending, "the same bytes end the same way");
+        Ok(())
     }
 
     /// First and last clock value and the number of data cycles passed by [`DbdFile::scan`].

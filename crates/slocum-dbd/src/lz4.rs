@@ -7,28 +7,30 @@ use std::path::Path;
 /// Largest uncompressed block accepted `[bytes]` (the glider writes blocks of a few KiB).
 const MAX_BLOCK: usize = 1 << 20;
 
-/// The uncompressed contents of a compressed file. Offsets in errors are offsets in the
-/// compressed file.
-pub fn decompress(path: &Path, bytes: &[u8]) -> Result<Vec<u8>> {
+/// The uncompressed contents of a compressed file, and a note when its last block is cut (the
+/// blocks before it are kept: the data cycles they hold are read). Offsets in errors and notes
+/// are offsets in the compressed file; a block that does not decompress is an error.
+pub fn decompress(path: &Path, bytes: &[u8]) -> Result<(Vec<u8>, Option<String>)> {
     let mut out: Vec<u8> = Vec::with_capacity(bytes.len() * 4);
     let mut scratch = vec![0u8; 1 << 16];
     let mut pos = 0usize;
     while pos < bytes.len() {
         if pos + 2 > bytes.len() {
-            return Err(DbdError::Truncated {
-                path: path.to_path_buf(),
-                offset: pos,
-                what: "an LZ4 block size needs 2 bytes".into(),
-            });
+            return Ok((
+                out,
+                Some(format!("its last LZ4 block is cut at byte {pos} of the compressed file (1 byte of its size)")),
+            ));
         }
         let size = u16::from_be_bytes([bytes[pos], bytes[pos + 1]]) as usize;
         let start = pos + 2;
         if start + size > bytes.len() {
-            return Err(DbdError::Truncated {
-                path: path.to_path_buf(),
-                offset: pos,
-                what: format!("the LZ4 block of {size} bytes has only {} (compressed file)", bytes.len() - start),
-            });
+            let have = bytes.len() - start;
+            return Ok((
+                out,
+                Some(format!(
+                    "its last LZ4 block is cut at byte {pos} of the compressed file ({have} of its {size} bytes)"
+                )),
+            ));
         }
         let block = &bytes[start..start + size];
         loop {
@@ -51,5 +53,5 @@ pub fn decompress(path: &Path, bytes: &[u8]) -> Result<Vec<u8>> {
         }
         pos = start + size;
     }
-    Ok(out)
+    Ok((out, None))
 }

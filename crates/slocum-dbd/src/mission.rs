@@ -48,6 +48,10 @@ pub struct Entry {
     pub header: Header,
     /// Its sensor list.
     pub sensors: Arc<SensorList>,
+    /// Whole data cycles (the initial one included).
+    pub cycles: usize,
+    /// For a partial file (no end tag, or cut inside a cycle): what is read of it, naming it.
+    pub warning: Option<String>,
 }
 
 /// The files of one segment (same `full_filename`), by computer (indices into
@@ -116,6 +120,8 @@ impl Mission {
                     kind: f.kind(),
                     header: f.header().clone(),
                     sensors: f.sensors_arc(),
+                    cycles: f.ending().cycles(),
+                    warning: f.warning(),
                 }),
                 Err(e) if options.skip_bad_files => skipped.push(e),
                 Err(e) => return Err(e),
@@ -137,6 +143,12 @@ impl Mission {
     /// The files read, in order.
     pub fn files(&self) -> &[Entry] {
         &self.files
+    }
+
+    /// What is read of each partial file (one line per file, naming it): a file that ends
+    /// without the end tag or inside a data cycle is read to its last whole cycle.
+    pub fn warnings(&self) -> Vec<&str> {
+        self.files.iter().filter_map(|f| f.warning.as_deref()).collect()
     }
 
     /// The files left out with [`ReadOptions::skip_bad_files`], with why.

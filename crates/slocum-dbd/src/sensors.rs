@@ -110,14 +110,30 @@ fn parse_line(text: &str) -> std::result::Result<Sensor, String> {
     Ok(Sensor { name: f[5].to_string(), units: f[6].to_string(), bytes, number, index })
 }
 
-/// The cache file of `crc` in `dir`, looked up as the glider and the vendor tools name it:
-/// `<crc>.cac`, `<CRC>.CAC`, `<crc>.CAC` or `<CRC>.cac`.
+/// The cache file of `crc` in `dir`, its name in any case: the plain `<crc>.cac`, else the
+/// LZ4-compressed `<crc>.ccc` that newer gliders write (`11D38BFD.CAC`, `11d38bfd.ccc` ...).
 pub fn find_cache(dir: &Path, crc: &str) -> Option<PathBuf> {
-    let (lo, up) = (crc.to_ascii_lowercase(), crc.to_ascii_uppercase());
-    [format!("{lo}.cac"), format!("{up}.CAC"), format!("{lo}.CAC"), format!("{up}.cac")]
-        .into_iter()
-        .map(|n| dir.join(n))
-        .find(|p| p.is_file())
+    let lo = crc.to_ascii_lowercase();
+    let plain = dir.join(format!("{lo}.cac"));
+    if plain.is_file() {
+        return Some(plain);
+    }
+    let mut found: Vec<PathBuf> = std::fs::read_dir(dir)
+        .ok()?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            let name = p.file_name().and_then(|n| n.to_str()).map(str::to_ascii_lowercase);
+            p.is_file() && (name == Some(format!("{lo}.cac")) || name == Some(format!("{lo}.ccc")))
+        })
+        .collect();
+    // The plain list first, then by name: the same choice on every system.
+    found.sort_by_key(|p| (!is_plain(p), p.clone()));
+    found.into_iter().next()
+}
+
+/// Whether a cache file is the plain `.cac` (not the compressed `.ccc`).
+fn is_plain(p: &Path) -> bool {
+    p.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("cac"))
 }
 
 /// Reads the cache file of `crc` from `dir`.
@@ -128,6 +144,20 @@ pub fn read_cache(data_file: &Path, dir: &Path, crc: &str, count: usize, per_cyc
         dir: dir.to_path_buf(),
     })?;
     let bytes = std::fs::read(&path).map_err(|e| DbdError::io(&path, e))?;
+    let bytes = if is_plain(&path) {
+        bytes
+    } else {
+        match crate::lz4::decompress(&path, &bytes)? {
+            (text, None) => text,
+            (_, Some(cut)) => {
+                return Err(DbdError::Corrupt {
+                    path,
+                    offset: bytes.len(),
+                    what: format!("the compressed cache file: {cut}"),
+                });
+            }
+        }
+    };
     Ok(SensorList::parse(&path, &bytes, count, per_cycle)?.0)
 }
 

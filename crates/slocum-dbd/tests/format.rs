@@ -1,6 +1,6 @@
 //! Files written by the test writer (tests/common, from the format specification) read back:
 //! every kind, both byte orders, every value size, the state bits, the cache folder, and the
-//! exact messages for truncated, corrupt and missing-cache files.
+//! exact messages for partial (truncated), corrupt and missing-cache files.
 mod common;
 use common::{Writer, compress, temp_dir};
 use proptest::prelude::*;
@@ -129,6 +129,26 @@ fn a_carried_list_is_written_to_the_cache_and_a_factored_file_reads_it() {
     std::fs::create_dir(&upper).unwrap();
     std::fs::write(upper.join("0A1B2C3D.CAC"), w.list()).unwrap();
     DbdFile::open(&factored, Some(&upper)).unwrap();
+    // Mixed case, and the LZ4-compressed cache `.ccc` of newer gliders (in any case).
+    for name in ["0a1B2c3D.Cac", "0a1b2c3d.ccc", "0A1B2C3D.CCC"] {
+        let d = dir.join(format!("case-{name}"));
+        std::fs::create_dir(&d).unwrap();
+        let text = if name.to_ascii_lowercase().ends_with(".ccc") {
+            compress(w.list().as_bytes(), 64)
+        } else {
+            w.list().into_bytes()
+        };
+        std::fs::write(d.join(name), text).unwrap();
+        let file = DbdFile::open(&factored, Some(&d)).unwrap();
+        assert_eq!(file.sensors().cycle.len(), 5, "{name}");
+    }
+    // A compressed cache cut short is an error naming it.
+    let d = dir.join("cut-ccc");
+    std::fs::create_dir(&d).unwrap();
+    let c = compress(w.list().as_bytes(), 64);
+    std::fs::write(d.join("0a1b2c3d.ccc"), &c[..c.len() - 3]).unwrap();
+    let e = DbdFile::open(&factored, Some(&d)).unwrap_err().to_string();
+    assert!(e.contains("0a1b2c3d.ccc") && e.contains("the compressed cache file"), "{e}");
 }
 
 #[test]
@@ -174,35 +194,93 @@ fn cycle_offset(bytes: &[u8], k: usize) -> usize {
     pos
 }
 
+/// Whole data cycles in the first bytes of a plain file of `three_cycles`' sensors.
+fn cycles_in(prefix: &[u8]) -> usize {
+    let sizes = [8usize, 4, 1, 2, 8];
+    let mut pos = prefix.windows(2).position(|w| w == b"sa").unwrap() + 16;
+    let mut n = 0;
+    while pos + 3 <= prefix.len() && prefix[pos] == b'd' {
+        let st = [prefix[pos + 1], prefix[pos + 2]];
+        let mut len = 3;
+        for (i, size) in sizes.iter().enumerate() {
+            if (st[i / 4] >> (6 - 2 * (i % 4))) & 3 == 2 {
+                len += size;
+            }
+        }
+        if pos + len > prefix.len() {
+            break;
+        }
+        pos += len;
+        n += 1;
+    }
+    n
+}
+
+/// Every cycle's values of the sensors, the initial cycle included.
+fn cycles_of(p: &Path) -> Vec<Vec<f64>> {
+    let f = DbdFile::open(p, None).unwrap();
+    let mut out = Vec::new();
+    f.scan(&["m_pitch", "m_int1", "m_int2", "m_lat"], true, |v, _| {
+        out.push(v.to_vec());
+        Ok(())
+    })
+    .unwrap();
+    out
+}
+
+/// Nan-aware equality of cycle values.
+fn same(a: &[Vec<f64>], b: &[Vec<f64>]) -> bool {
+    a.len() == b.len()
+        && a.iter().zip(b).all(|(x, y)| x.iter().zip(y).all(|(u, v)| u == v || (u.is_nan() && v.is_nan())))
+}
+
 #[test]
-fn a_truncated_file_names_the_file_and_byte_offset() {
+fn a_partial_file_is_read_to_its_last_whole_cycle() {
     let dir = temp_dir("truncated");
     let w = three_cycles("m_present_time");
     let full = w.bytes("dbd");
+    let whole = dir.join("whole.dbd");
+    std::fs::write(&whole, &full).unwrap();
+    let all = cycles_of(&whole);
+    assert_eq!(all.len(), 3);
+    assert_eq!(DbdFile::open(&whole, None).unwrap().warning(), None);
     let p = dir.join("a.dbd");
-    // Cycle 2 writes m_present_time (8), m_int1 (1), m_int2 (2), m_lat (8); cut inside m_lat.
+    // Cycle 2 writes m_present_time (8), m_int1 (1), m_int2 (2), m_lat (8); cut inside m_lat:
+    // cycles 0 and 1 are read, and the file says where it was cut.
     std::fs::write(&p, &full[..full.len() - 4]).unwrap();
     let c2 = cycle_offset(&full, 2);
-    let e = Mission::open(std::slice::from_ref(&p), opts(None)).unwrap().series(&["m_pitch"]).unwrap_err();
+    let f = DbdFile::open(&p, None).unwrap();
+    assert_eq!(f.ending().cycles(), 2);
     assert_eq!(
-        e.to_string(),
+        f.warning().unwrap(),
         format!(
-            "{}: truncated at byte {c2}: data cycle 2 needs a 8-byte value of m_lat at byte {}",
+            "{}: cut at byte {c2} inside data cycle 2 (missing the 8-byte value of m_lat at byte {}): its 2 whole \
+             data cycles are read",
             p.display(),
             c2 + 3 + 8 + 1 + 2
         )
     );
-    // Cut after the last complete cycle: the end tag is missing.
+    assert!(same(&cycles_of(&p), &all[..2]));
+    let mut m = Mission::open(std::slice::from_ref(&p), opts(None)).unwrap();
+    assert_eq!(m.warnings(), vec![f.warning().unwrap().as_str()]);
+    assert_eq!(m.series(&["m_pitch"]).unwrap()[0].value, vec![0.25]);
+    // Cut after the last whole cycle: the end tag is missing, every cycle is read.
     std::fs::write(&p, &full[..full.len() - 1]).unwrap();
-    let e = DbdFile::open(&p, None).unwrap().time_span(false).unwrap_err();
+    let f = DbdFile::open(&p, None).unwrap();
     assert_eq!(
-        e.to_string(),
+        f.warning().unwrap(),
         format!(
-            "{}: truncated at byte {}: the file ends after 3 data cycles without the end tag `X`",
+            "{}: ends at byte {} after 3 whole data cycles without the end tag `X`: all 3 are read",
             p.display(),
             full.len() - 1
         )
     );
+    assert!(same(&cycles_of(&p), &all));
+    assert_eq!(f.time_span(false).unwrap(), (Some((101.0, 102.0)), 2));
+    // Cut inside the header is still an error.
+    let header_end = full.windows(2).position(|w| w == b"sa").unwrap();
+    std::fs::write(&p, &full[..header_end / 2]).unwrap();
+    assert!(DbdFile::open(&p, None).is_err());
 }
 
 #[test]
@@ -218,7 +296,8 @@ fn a_corrupt_tag_names_the_byte_and_bad_files_can_be_skipped() {
     good_w.segment = "unit-2026-001-0-1".into();
     let good = write(&dir, "good.dbd", &good_w);
     let files = vec![bad.clone(), good];
-    let e = Mission::open(&files, opts(None)).unwrap().series(&["m_pitch"]).unwrap_err();
+    // Found when the files are opened (each file's cycles are walked once then).
+    let e = Mission::open(&files, opts(None)).unwrap_err();
     assert_eq!(
         e.to_string(),
         format!(
@@ -236,12 +315,21 @@ fn a_corrupt_tag_names_the_byte_and_bad_files_can_be_skipped() {
 }
 
 #[test]
-fn a_truncated_lz4_block_names_the_compressed_offset() {
+fn a_compressed_file_cut_in_its_last_block_keeps_the_blocks_before() {
     let dir = temp_dir("lz4");
-    let bytes = compress(&three_cycles("m_present_time").bytes("dbd"), 300);
+    // Enough cycles for the data to span several 300-byte blocks.
+    let mut w = three_cycles("m_present_time");
+    for k in 0..60 {
+        let t = 103.0 + k as f64;
+        w = w.cycle(vec![Some(t), Some(0.01 * k as f64), Some(1.0), None, Some(5445.5 + k as f64)]);
+    }
+    let plain = w.bytes("dbd");
+    let bytes = compress(&plain, 300);
+    let whole = dir.join("whole.dcd");
+    std::fs::write(&whole, &bytes).unwrap();
+    let all = cycles_of(&whole);
     let p = dir.join("a.dcd");
     std::fs::write(&p, &bytes[..bytes.len() - 5]).unwrap();
-    let e = DbdFile::open(&p, None).unwrap_err();
     let last = {
         let mut pos = 0;
         let mut last = 0;
@@ -252,14 +340,29 @@ fn a_truncated_lz4_block_names_the_compressed_offset() {
         last
     };
     let size = u16::from_be_bytes([bytes[last], bytes[last + 1]]) as usize;
-    assert_eq!(
-        e.to_string(),
-        format!(
-            "{}: truncated at byte {last}: the LZ4 block of {size} bytes has only {} (compressed file)",
+    let f = DbdFile::open(&p, None).unwrap();
+    let w = f.warning().unwrap();
+    assert!(
+        w.starts_with(&format!(
+            "{}: its last LZ4 block is cut at byte {last} of the compressed file ({} of its {size} bytes); ",
             p.display(),
             size - 5
-        )
+        )),
+        "{w}"
     );
+    // The blocks before hold the first 300 k bytes of the plain file: the whole cycles within
+    // them are read, and the next one is cut.
+    let mut blocks = 0;
+    let mut pos = 0;
+    while pos < last {
+        pos += 2 + u16::from_be_bytes([bytes[pos], bytes[pos + 1]]) as usize;
+        blocks += 1;
+    }
+    let kept = cycles_of(&p);
+    assert!(kept.len() > 3 && kept.len() < all.len(), "{} of {} cycles", kept.len(), all.len());
+    assert_eq!(kept.len(), f.ending().cycles());
+    assert!(same(&kept, &all[..kept.len()]));
+    assert!(f.ending().cycles() == cycles_in(&plain[..300 * blocks]), "every whole cycle of the kept blocks");
 }
 
 #[test]
@@ -311,4 +414,59 @@ proptest! {
             prop_assert_eq!(s[0].time[k], k as f64);
         }
     }
+
+    /// Any prefix of a file (a glider that stopped writing anywhere): an error while its
+    /// header, sensor list or known-bytes cycle is incomplete; past them, exactly the whole
+    /// file's first cycles, as many as the prefix holds whole (compressed: as the whole blocks
+    /// hold), and a warning unless the prefix is the whole file.
+    #[test]
+    fn every_prefix_reads_its_whole_cycles(cut in 0.0f64..=1.0, compressed in any::<bool>()) {
+        let dir = temp_dir("prefix");
+        let mut w = three_cycles("m_present_time");
+        for k in 0..40 {
+            w = w.cycle(vec![Some(103.0 + k as f64), Some(0.01 * k as f64), None, Some(k as f64), Some(5445.5)]);
+        }
+        let plain = w.bytes("dbd");
+        let bytes = if compressed { compress(&plain, 300) } else { plain.clone() };
+        let whole = dir.join(if compressed { "whole.dcd" } else { "whole.dbd" });
+        std::fs::write(&whole, &bytes).unwrap();
+        let all = cycles_of(&whole);
+        let n = (cut * bytes.len() as f64).round() as usize;
+        let p = dir.join(if compressed { "p.dcd" } else { "p.dbd" });
+        std::fs::write(&p, &bytes[..n]).unwrap();
+        let data_start = plain.windows(2).position(|w| w == b"sa").unwrap() + 16;
+        match DbdFile::open(&p, None) {
+            Err(_) => {
+                // Only before the first data cycle.
+                let kept_plain = if compressed { kept_blocks(&bytes[..n]).min(plain.len()) } else { n };
+                prop_assert!(kept_plain < data_start, "{n} of {} bytes refused", bytes.len());
+            }
+            Ok(f) => {
+                let kept = cycles_of(&p);
+                let held = if compressed {
+                    cycles_in(&plain[..kept_blocks(&bytes[..n]).min(plain.len())])
+                } else {
+                    cycles_in(&plain[..n])
+                };
+                prop_assert_eq!(kept.len(), held);
+                prop_assert!(same(&kept, &all[..held]));
+                prop_assert_eq!(f.warning().is_none(), n == bytes.len());
+            }
+        }
+    }
+}
+
+/// Plain bytes held by the whole LZ4 blocks of a compressed prefix (blocks of 300 bytes).
+fn kept_blocks(prefix: &[u8]) -> usize {
+    let mut pos = 0;
+    let mut blocks = 0;
+    while pos + 2 <= prefix.len() {
+        let next = pos + 2 + u16::from_be_bytes([prefix[pos], prefix[pos + 1]]) as usize;
+        if next > prefix.len() {
+            break;
+        }
+        pos = next;
+        blocks += 1;
+    }
+    300 * blocks
 }

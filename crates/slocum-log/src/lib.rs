@@ -123,6 +123,9 @@ pub struct FlightLogTable {
     pub dropped_no_timestamp: usize,
     /// Files left out as unreadable (with `skip_bad_files`), with why.
     pub skipped_files: Vec<String>,
+    /// Partial files read to their last whole data cycle (no end tag, or cut inside a cycle),
+    /// one line each naming the file.
+    pub partial_files: Vec<String>,
     /// The files read.
     pub files: Vec<PathBuf>,
 }
@@ -215,6 +218,7 @@ pub fn build_log(files: &[PathBuf], options: &LogOptions) -> Result<FlightLogTab
         engine,
         dropped_no_timestamp: base.value.len() - keep.len(),
         skipped_files: m.skipped().iter().map(|e| e.to_string()).collect(),
+        partial_files: m.warnings().iter().map(|w| w.to_string()).collect(),
         files: m.paths().map(|p| p.to_path_buf()).collect(),
     })
 }

@@ -194,6 +194,7 @@ fn files_without_m_battpos_give_no_battery_column() {
         engine: "m_ballast_pumped".into(),
         dropped_no_timestamp: 0,
         skipped_files: vec![],
+        partial_files: vec![],
         files: vec![],
     };
     assert_eq!(

@@ -1,8 +1,8 @@
 //! `glider dbd`: what Slocum binary files hold (`info`) and their sensors as CSV (`export`).
 use crate::common::{Outputs, print_json, print_stdout};
 use anyhow::{Context, Result, bail};
-use serde_json::json;
-use slocum_dbd::{Computer, DbdFile, Mission, ReadOptions};
+use slocum_dbd::info::computer_name;
+use slocum_dbd::{Mission, ReadOptions};
 use std::fmt::Write;
 use std::path::PathBuf;
 
@@ -93,105 +93,57 @@ pub fn run(a: Args) -> Result<()> {
     }
 }
 
-/// Warnings for files left out, one line each, on stderr (the data stays on stdout).
+/// Warnings for files left out and for partial files read to their last whole cycle, one line
+/// each, on stderr (the data stays on stdout).
 pub fn report_skipped(m: &Mission) {
     for e in m.skipped() {
         eprintln!("warning: left out: {e}");
     }
+    for w in m.warnings() {
+        eprintln!("warning: {w}");
+    }
 }
 
 fn info(a: InfoArgs) -> Result<()> {
-    let options = a.read.options();
-    let m = Mission::open(&a.read.files, options.clone())?;
-    let mut files = Vec::new();
-    let mut bad: Vec<String> = m.skipped().iter().map(|e| e.to_string()).collect();
-    for f in m.files() {
-        let span = DbdFile::open(&f.path, options.cache_dir.as_deref())
-            .and_then(|opened| opened.time_span(options.keep_initial_cycle));
-        match span {
-            Ok((span, cycles)) => files.push((f, span, cycles)),
-            Err(e) if options.skip_bad_files => bad.push(e.to_string()),
-            Err(e) => return Err(e.into()),
-        }
-    }
-    // Sensors written by any file, by computer, in list order.
-    let mut sensors: Vec<(Computer, &slocum_dbd::Sensor)> = Vec::new();
-    for f in m.files() {
-        for &i in &f.sensors.cycle {
-            let s = &f.sensors.sensors[i];
-            if !sensors.iter().any(|(c, t)| *c == f.kind.computer && t.name == s.name) {
-                sensors.push((f.kind.computer, s));
-            }
-        }
-    }
-    let computer = |c: Computer| match c {
-        Computer::Flight => "flight",
-        Computer::Science => "science",
-    };
+    let r = slocum_dbd::info(&a.read.files, &a.read.options())?;
     if a.json {
-        let files_json: Vec<_> = files
-            .iter()
-            .map(|(f, span, cycles)| {
-                json!({
-                    "file": f.path.display().to_string(),
-                    "computer": computer(f.kind.computer),
-                    "compressed": f.kind.compressed,
-                    "segment": f.header.full_filename,
-                    "the8x3_filename": f.header.the8x3_filename,
-                    "mission": f.header.mission_name,
-                    "fileopen_time": f.header.fileopen_time,
-                    "sensor_list_crc": f.header.sensor_list_crc,
-                    "sensors_per_cycle": f.header.sensors_per_cycle,
-                    "data_cycles": cycles,
-                    "start_s": span.map(|s| s.0),
-                    "end_s": span.map(|s| s.1),
-                })
-            })
-            .collect();
-        let segments: Vec<_> = m
-            .segments()
-            .iter()
-            .map(|s| {
-                let names =
-                    |ix: &[usize]| ix.iter().map(|&i| m.files()[i].path.display().to_string()).collect::<Vec<_>>();
-                json!({"segment": s.name, "flight": names(&s.flight), "science": names(&s.science)})
-            })
-            .collect();
-        let sensors_json: Vec<_> = sensors
-            .iter()
-            .map(|(c, s)| json!({"name": s.name, "units": s.units, "bytes": s.bytes, "computer": computer(*c)}))
-            .collect();
-        return print_json(
-            &json!({"files": files_json, "segments": segments, "sensors": sensors_json, "skipped": bad}),
-        );
+        return print_json(&r.to_json());
     }
-    for e in &bad {
+    for e in &r.skipped {
         eprintln!("warning: left out: {e}");
+    }
+    for w in &r.warnings {
+        eprintln!("warning: {w}");
     }
     let mut t = String::new();
     writeln!(
         t,
-        "{:<40} {:<8} {:<24} {:>8} {:>18} {:>18}",
+        "{:<40} {:<8} {:<24} {:>8} {:>18} {:>18}  end",
         "file", "computer", "segment", "cycles", "start_s", "end_s"
     )?;
-    for (f, span, cycles) in &files {
+    for f in &r.files {
         let (s, e) =
-            span.map_or((String::from("-"), String::from("-")), |(s, e)| (format!("{s:.3}"), format!("{e:.3}")));
+            f.span.map_or((String::from("-"), String::from("-")), |(s, e)| (format!("{s:.3}"), format!("{e:.3}")));
+        let end = match &f.partial {
+            None => "tag",
+            Some(w) if w.contains(" cut ") => "cut (partial)",
+            Some(_) => "no tag (partial)",
+        };
         writeln!(
             t,
-            "{:<40} {:<8} {:<24} {:>8} {:>18} {:>18}",
+            "{:<40} {:<8} {:<24} {:>8} {:>18} {:>18}  {end}",
             f.path.display(),
-            computer(f.kind.computer),
-            f.header.full_filename,
-            cycles,
+            computer_name(f.computer),
+            f.segment,
+            f.data_cycles,
             s,
             e
         )?;
     }
-    writeln!(t, "\n{} segments, {} sensors written:", m.segments().len(), sensors.len())?;
+    writeln!(t, "\n{} segments, {} sensors written:", r.segments.len(), r.sensors.len())?;
     writeln!(t, "{:<8} {:<40} {:<12} {:>5}", "computer", "sensor", "units", "bytes")?;
-    for (c, s) in &sensors {
-        writeln!(t, "{:<8} {:<40} {:<12} {:>5}", computer(*c), s.name, s.units, s.bytes)?;
+    for (c, s) in &r.sensors {
+        writeln!(t, "{:<8} {:<40} {:<12} {:>5}", computer_name(*c), s.name, s.units, s.bytes)?;
     }
     print_stdout(&t)
 }

@@ -213,6 +213,9 @@ pub(crate) fn log_from(
     for e in &table.skipped_files {
         eprintln!("warning: left out {e}");
     }
+    for w in &table.partial_files {
+        eprintln!("warning: {w}");
+    }
     let name = format!("the {} --dbd files", d.dbd.len());
     let (log, report) = FlightLog::read(table.to_csv().as_bytes(), &name, &ColumnMap::default())?;
     Ok((log, report, name))

@@ -69,6 +69,9 @@ pub fn build_log(args: &LogArgs) -> Result<FlightLogTable> {
     for e in &log.skipped_files {
         eprintln!("warning: left out: {e}");
     }
+    for w in &log.partial_files {
+        eprintln!("warning: {w}");
+    }
     Ok(log)
 }
 
@@ -92,6 +95,7 @@ pub fn run(a: Args) -> Result<()> {
             "dropped_no_timestamp": log.dropped_no_timestamp,
             "files": log.files.len(),
             "skipped_files": log.skipped_files,
+            "partial_files": log.partial_files,
         }))
     } else {
         print_stdout(&format!(

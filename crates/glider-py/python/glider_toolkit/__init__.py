@@ -11,6 +11,7 @@ columns) whose content is not the documented format raises ``FileFormatError``, 
 See docs/python.md; ``glider_toolkit.fleet`` maps calibrations and designs over a Dask cluster.
 """
 from . import _native
+from ._dbd import dbd_info, flight_log, read_dbd
 from ._api import DEFAULT_OUTPUTS, SIX, design, fisher, flight_fit, hull, identify, simulate, steady
 from ._model import Schedule, Vehicle
 from ._native import FileFormatError, NotIdentifiableError
@@ -22,11 +23,14 @@ __all__ = [
     "SIX",
     "Schedule",
     "Vehicle",
+    "dbd_info",
     "design",
     "fisher",
+    "flight_log",
     "flight_fit",
     "hull",
     "identify",
+    "read_dbd",
     "simulate",
     "steady",
     "fleet",

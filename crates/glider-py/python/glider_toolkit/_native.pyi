@@ -73,3 +73,9 @@ def hull(
     tail_angle_deg: float, speed: float | None, density: float | None, viscosity: float | None, y_plus: float,
 ) -> dict[str, Any]:
     """`glider hull --json`."""
+
+def dbd_info(files: list[str], cache_dir: str | None, skip_bad_files: bool, keep_initial: bool, nmea: bool) -> dict: ...
+def read_dbd(files: list[str], sensors: list[str] | None, cache_dir: str | None, sync: str | None,
+             skip_bad_files: bool, keep_initial: bool, nmea: bool) -> dict: ...
+def flight_log(files: list[str], cache_dir: str | None, lon: float, lat: float, pitch_scale: float,
+               pitch_offset: float, engine: str | None, skip_bad_files: bool, keep_initial: bool) -> dict: ...
