@@ -203,3 +203,43 @@ mod tests {
         assert!(detect_profiles(&log_of(&[20.0; 100]), &ProfileRule::default()).is_empty());
     }
 }
+
+/// How a log is split for a per-segment fit (`flight-fit --per`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Split {
+    /// One segment per dive with the climb after it, the profiles found by the rule.
+    Profile(ProfileRule),
+    /// Consecutive periods of this many hours.
+    Hours(f64),
+}
+
+impl Split {
+    /// `profile` or `hours:N` (N > 0 hours). The error says what is wrong after the text, e.g.
+    /// "hours:x: `x` is not a number of hours", for the caller to put its flag's name before.
+    pub fn parse(text: &str, rule: ProfileRule) -> Result<Self, String> {
+        match text.trim() {
+            "profile" => Ok(Self::Profile(rule)),
+            t => {
+                let n = t.strip_prefix("hours:").ok_or_else(|| format!("{t}: expected `profile` or `hours:N`"))?;
+                let h: f64 = n.trim().parse().map_err(|_| format!("{t}: `{n}` is not a number of hours"))?;
+                if h.is_finite() && h > 0.0 {
+                    Ok(Self::Hours(h))
+                } else {
+                    Err(format!("hours: {h}: must be > 0 hours"))
+                }
+            }
+        }
+    }
+
+    /// The segments of `log`, and for [`Split::Profile`] the dives and climbs found.
+    pub fn segments(&self, log: &FlightLog) -> (Vec<Segment>, Option<(usize, usize)>) {
+        match self {
+            Self::Profile(rule) => {
+                let p = detect_profiles(log, rule);
+                let dives = p.iter().filter(|p| p.kind == ProfileKind::Dive).count();
+                (yo_segments(&p), Some((dives, p.len() - dives)))
+            }
+            Self::Hours(h) => (period_segments(log, *h), None),
+        }
+    }
+}

@@ -27,6 +27,7 @@ mod hull;
 mod identify;
 mod run;
 mod slocum;
+mod source;
 mod vehicle;
 
 pub(crate) use errors::{Done, Failure, bad, one_line, value, within};

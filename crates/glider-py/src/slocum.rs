@@ -2,16 +2,16 @@
 //! columns with battery_position_m), the report of `glider identify --model slocum --json` plus
 //! the per-sample trace as arrays and the fitted vehicle file.
 use crate::flight::columns_log;
+use crate::source::LogSource;
 use crate::{Done, bad, detached, read_file, value, within};
+use glider_flight::FlightLog;
 use glider_flight::rigid::{
     Output, PerDiveReport, RigidConfig, RigidParam, RigidReport, SlocumVehicle, identify_rigid,
     identify_rigid_per_dive, trace_csv,
 };
-use glider_flight::{ColumnMap, FlightLog};
 use lsq_solver::{FaerSvd, LagWindow, LeastSquares, NalgebraSvd};
 use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
-use std::path::PathBuf;
 
 /// The settings of one identification, as the Python side passes them.
 #[derive(Debug, Clone, FromPyObject)]
@@ -25,15 +25,7 @@ pub(crate) struct SlocumOptions {
     max_depth: f64,
     surface_depth: f64,
     rho0: f64,
-    column_map: Option<String>,
-    dbd: Option<Vec<String>>,
-    cache_dir: Option<String>,
-    lon: Option<f64>,
-    lat: Option<f64>,
-    pitch_scale: f64,
-    pitch_offset: f64,
-    engine: Option<String>,
-    skip_bad_files: bool,
+    source: LogSource,
     trace_csv: bool,
     per: Option<String>,
     adcp: Option<String>,
@@ -89,27 +81,6 @@ fn run<S: LeastSquares + Sync>(
     Ok(report)
 }
 
-/// The flight log of Slocum binary files, as `glider identify --dbd` makes it, its name, and the
-/// warnings for the files left out or read partially (the CLI prints them on stderr).
-fn dbd_log(files: &[String], o: &SlocumOptions) -> Done<(FlightLog, String, Vec<String>)> {
-    let (Some(lon), Some(lat)) = (o.lon, o.lat) else {
-        return Err(bad("dbd needs lon and lat (the deployment's position, for Absolute Salinity)".into()));
-    };
-    let mut options = slocum_log::LogOptions::at(lon, lat);
-    options.read.cache_dir = o.cache_dir.as_ref().map(PathBuf::from);
-    options.read.skip_bad_files = o.skip_bad_files;
-    options.pitch_scale = o.pitch_scale;
-    options.pitch_offset = o.pitch_offset;
-    options.engine = o.engine.clone();
-    let paths: Vec<PathBuf> = files.iter().map(PathBuf::from).collect();
-    let table = slocum_log::build_log(&paths, &options).map_err(|e| within("dbd flight log", e))?;
-    let name = format!("the {} --dbd files", files.len());
-    let (log, _) = FlightLog::read(table.to_csv().as_bytes(), &name, &ColumnMap::default()).map_err(value)?;
-    let warnings =
-        table.skipped_files.iter().map(|e| format!("left out {e}")).chain(table.partial_files.iter().cloned());
-    Ok((log, name, warnings.collect()))
-}
-
 /// Identifies the Slocum model on a log; returns the report, its `trace` and the `fitted`
 /// vehicle file's text.
 #[pyfunction]
@@ -122,23 +93,7 @@ pub(crate) fn identify_slocum(
 ) -> PyResult<Py<PyAny>> {
     let given = columns.as_deref().map(columns_log);
     detached(py, move || {
-        let mut file_warnings: Vec<String> = Vec::new();
-        let (mut log, source) = match (&path, given, &options.dbd) {
-            (Some(p), None, None) => {
-                let map = match &options.column_map {
-                    Some(text) => ColumnMap::parse(text).map_err(|e| within("columns", e))?,
-                    None => ColumnMap::default(),
-                };
-                (read_file(p, |f| FlightLog::read_path(f, &map).map(|(log, _)| log))?.0, p.clone())
-            }
-            (None, Some(log), None) => (log?, "data".to_string()),
-            (None, None, Some(files)) => {
-                let (log, name, partial) = dbd_log(files, &options)?;
-                file_warnings = partial;
-                (log, name)
-            }
-            _ => return Err(bad("give the log as a path, as columns or as dbd files (one of them)".into())),
-        };
+        let (mut log, source, file_warnings) = options.source.log(path.as_deref(), given)?;
         if let Some(a) = &options.adcp {
             let series = glider_flight::read_adcp(std::path::Path::new(a)).map_err(|e| within("adcp", e))?;
             if log.join_adcp(&series) == 0 {

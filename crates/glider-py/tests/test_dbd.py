@@ -91,3 +91,30 @@ def test_a_partial_file_is_read_to_its_last_whole_cycle_with_a_warning(tmp_path)
     with pytest.raises(ValueError):
         gt.read_dbd([cut], ["m_pitch"], cache_dir=CACHE)
     assert not math.isnan(full["m_pitch"][0])
+
+
+def test_flight_fit_per_profile_from_the_raw_files_equals_the_cli(tmp_path):
+    """flight_fit with per, dbd and columns: the CLI's `--per profile --dbd` report, and the
+    same fit from a CSV whose columns carry other names."""
+    flags = ["--fit", "cd0", "--per", "profile", "--set", "ah=3.8,cd1=10.5"]
+    cli = glider_json("flight-fit", "--dbd", *FILES, "--cache-dir", str(CACHE), "--lon", "15", "--lat", "54",
+                      "--pitch-scale", "0.86", "--pitch-offset", "-0.004", *flags)
+    py = gt.flight_fit(None, fit="cd0", per="profile", set={"ah": 3.8, "cd1": 10.5}, dbd=FILES, cache_dir=CACHE,
+                       lon=15, lat=54, pitch_scale=0.86, pitch_offset=-0.004)
+    py.pop("trace")
+    cli.pop("log")
+    assert py == cli
+    assert len(py["per_segment"]["segments"]) > 10 and py["profiles"]["dives"] > 10
+    out = tmp_path / "comet.csv"
+    assert run_glider("flight-log", *FILES, "--cache-dir", str(CACHE), "--lon", "15", "--lat", "54", "--pitch-scale",
+                      "0.86", "--pitch-offset", "-0.004", "--out", str(out)).returncode == 0
+    frame = read_exact(out).rename(columns={"pitch_rad": "m_pitch_rad"})
+    renamed = tmp_path / "renamed.csv"
+    frame.to_csv(renamed, index=False)
+    mapped = gt.flight_fit(renamed, fit="cd0", per="profile", set={"ah": 3.8, "cd1": 10.5},
+                           columns={"pitch_rad": "m_pitch_rad"})
+    assert mapped["fitted"] == py["fitted"]
+    with pytest.raises(ValueError, match="per hours: 0: must be > 0 hours"):
+        gt.flight_fit(renamed, per="hours:0", columns="pitch_rad=m_pitch_rad")
+    with pytest.raises(ValueError, match="per_param"):
+        gt.flight_fit(renamed, per="profile", per_param="cd0", columns="pitch_rad=m_pitch_rad")

@@ -7,7 +7,7 @@
 use crate::common::{Outputs, print_json};
 use crate::plot::{Format, flight_figure, segment_figure};
 use anyhow::{Context, Result, bail};
-use glider_flight::profiles::{ProfileKind, ProfileRule, Segment, detect_profiles, period_segments, yo_segments};
+use glider_flight::profiles::{ProfileRule, Split};
 use glider_flight::{
     Calibration, ChoiceError, ColumnMap, DynamicSettings, FitConfig, FlightFit, FlightLog, FlightParam, FlightParams,
     FlightReport, FlightTrace, KForm, LogReport, SlocumFlight, calibrate_segments_with, calibrate_with,
@@ -304,13 +304,8 @@ fn finite(flag: &str, v: f64, ok: bool, range: &str) -> Result<f64> {
     if v.is_finite() && ok { Ok(v) } else { bail!("{flag} {v}: must be {range}") }
 }
 
-/// How the log is split for a per-segment fit.
-enum Per {
-    Profile(ProfileRule),
-    Hours(f64),
-}
-
-fn parse_per(text: &str, rule: &ProfileRuleArgs) -> Result<Per> {
+/// How the log is split for a per-segment fit: `--per` with the profile rule's flags.
+fn parse_per(text: &str, rule: &ProfileRuleArgs) -> Result<Split> {
     let rule = ProfileRule {
         hysteresis_m: finite("--profile-hysteresis", rule.profile_hysteresis, rule.profile_hysteresis > 0.0, "> 0 m")?,
         min_range_m: finite("--profile-min-range", rule.profile_min_range, rule.profile_min_range >= 0.0, ">= 0 m")?,
@@ -321,14 +316,7 @@ fn parse_per(text: &str, rule: &ProfileRuleArgs) -> Result<Per> {
             ">= 0 s",
         )?,
     };
-    match text.trim() {
-        "profile" => Ok(Per::Profile(rule)),
-        t => {
-            let n = t.strip_prefix("hours:").with_context(|| format!("--per {t}: expected `profile` or `hours:N`"))?;
-            let h: f64 = n.trim().parse().with_context(|| format!("--per {t}: `{n}` is not a number of hours"))?;
-            Ok(Per::Hours(finite("--per hours:", h, h > 0.0, "> 0 hours")?))
-        }
-    }
+    Split::parse(text, rule).map_err(|e| anyhow::anyhow!("--per {e}"))
 }
 
 /// Runs the command.
@@ -408,7 +396,7 @@ fn fit_and_write(
     model: &SlocumFlight,
     a: &Args,
     config: FitConfig,
-    per: Option<Per>,
+    per: Option<Split>,
     per_param: FlightParam,
     mut outputs: Outputs,
     (figure_format, segment_format): (Option<Format>, Option<Format>),
@@ -419,15 +407,10 @@ fn fit_and_write(
     let result = match &per {
         None => calibrate_with(model, &log, &config, &NalgebraSvd::new()),
         Some(per) => {
-            let segments: Vec<Segment> = match per {
-                Per::Profile(rule) => {
-                    let p = detect_profiles(&log, rule);
-                    let dives = p.iter().filter(|p| p.kind == ProfileKind::Dive).count();
-                    profiles_found = Some((dives, p.len() - dives, *rule));
-                    yo_segments(&p)
-                }
-                Per::Hours(h) => period_segments(&log, *h),
-            };
+            let (segments, found) = per.segments(&log);
+            if let (Some((dives, climbs)), Split::Profile(rule)) = (found, per) {
+                profiles_found = Some((dives, climbs, *rule));
+            }
             calibrate_segments_with(model, &log, &config, per_param, &segments, &NalgebraSvd::new())
         }
     }

@@ -290,18 +290,11 @@ def _identify_slocum(vehicle, schedule, data, *, outputs, noise, estimate, min_d
         outputs = outputs.split(",")
     if isinstance(estimate, str):
         estimate = estimate.split(",")
+    dbd = _dbd_paths(data, dbd)
     if dbd is not None:
-        if data is not None:
-            raise ValueError("data and dbd: give the log either as data or as Slocum binary files")
-        dbd = [os.fspath(f) for f in ([dbd] if is_path(dbd) else dbd)]
         path, cols = None, None
     else:
         path, cols = (os.fspath(data), None) if is_path(data) else (None, arrays(data))
-    if columns is not None:
-        if path is None:
-            raise ValueError("columns: maps the column names of a CSV path given as data")
-        if isinstance(columns, Mapping):
-            columns = ",".join(f"{k}={v}" for k, v in columns.items())
     options = {
         "vehicle": None if vehicle is None else os.fspath(vehicle),
         "estimate": None if estimate is None else [str(p) for p in estimate],
@@ -309,10 +302,7 @@ def _identify_slocum(vehicle, schedule, data, *, outputs, noise, estimate, min_d
         "noise": None if noise is None else [float(x) for x in noise],
         "min_depth": float(min_depth), "max_depth": float(max_depth), "surface_depth": float(surface_depth),
         "rho0": float(rho0),
-        "column_map": None if columns is None else str(columns),
-        "dbd": dbd, "cache_dir": None if cache_dir is None else os.fspath(cache_dir),
-        "lon": _opt_float(lon), "lat": _opt_float(lat), "pitch_scale": float(pitch_scale),
-        "pitch_offset": float(pitch_offset), "engine": engine, "skip_bad_files": bool(skip_bad_files),
+        "source": _log_source(columns, dbd, cache_dir, lon, lat, pitch_scale, pitch_offset, engine, skip_bad_files),
         "trace_csv": out is not None, "per": None if per is None else str(per),
         "adcp": None if adcp is None else os.fspath(adcp), "max_iterations": int(max_iterations),
         "lags": lags, "solver": str(solver),
@@ -330,6 +320,27 @@ def _identify_slocum(vehicle, schedule, data, *, outputs, noise, estimate, min_d
     for k, v in trace.items():
         trace[k] = np.asarray(v, dtype=float)
     return done
+
+
+def _log_source(columns, dbd, cache_dir, lon, lat, pitch_scale, pitch_offset, engine, skip_bad_files) -> dict:
+    """The native side's log source: the column map (text or a dict), or the dbd files."""
+    if isinstance(columns, Mapping):
+        columns = ",".join(f"{k}={v}" for k, v in columns.items())
+    return {
+        "column_map": None if columns is None else str(columns),
+        "dbd": dbd, "cache_dir": None if cache_dir is None else os.fspath(cache_dir),
+        "lon": _opt_float(lon), "lat": _opt_float(lat), "pitch_scale": float(pitch_scale),
+        "pitch_offset": float(pitch_offset), "engine": engine, "skip_bad_files": bool(skip_bad_files),
+    }
+
+
+def _dbd_paths(data, dbd):
+    """`dbd` as a list of paths (None when the log is `data`); both given is an error."""
+    if dbd is None:
+        return None
+    if data is not None:
+        raise ValueError("data and dbd: give the log either as data or as Slocum binary files")
+    return [os.fspath(f) for f in ([dbd] if is_path(dbd) else dbd)]
 
 
 def _opt_float(x: float | None) -> float | None:
@@ -360,6 +371,20 @@ def flight_fit(
     k2: float | None = None,
     dt: float | None = None,
     surface_depth: float | None = None,
+    per: str | None = None,
+    per_param: str = "vg",
+    profile_hysteresis: float | None = None,
+    profile_min_range: float | None = None,
+    profile_min_duration: float | None = None,
+    columns: str | Mapping[str, str] | None = None,
+    dbd: Iterable[str | os.PathLike] | None = None,
+    cache_dir: str | os.PathLike | None = None,
+    lon: float | None = None,
+    lat: float | None = None,
+    pitch_scale: float = 1.0,
+    pitch_offset: float = 0.0,
+    engine: str | None = None,
+    skip_bad_files: bool = False,
 ) -> dict:
     """Flight-model calibration of a glider log (``glider flight-fit --json``; Merckelbach et
     al. 2019): `data` is a CSV path, a DataFrame or a dict of arrays with time_s,
@@ -371,16 +396,32 @@ def flight_fit(
     integrator) and `surface_depth` (0.5 m). Keys fitted, std_error, correlation,
     rms_vertical_speed, samples_used, parameters, k_l0, k_l, k_d0, k_d, adcp, identifiability,
     and ``trace``: the model along the log (time_s, w_observed, w_model, speed, in_window) as
-    arrays."""
+    arrays. ``per="profile"`` or ``"hours:N"`` fits `per_param` (vg or mg) per segment with the
+    `fit` constants shared (``--per``, the profile rule's ``profile_*`` thresholds; the report's
+    ``per_segment`` and ``profiles``); `columns` maps a CSV's column names; instead of `data`,
+    `dbd` (Slocum binary files) with `cache_dir`, `lon`, `lat`, `pitch_scale`, `pitch_offset`,
+    `engine`, `skip_bad_files` makes the log as ``--dbd`` does (the files' warnings are
+    ``UserWarning``s)."""
     if isinstance(fit, str):
         fit = fit.split(",")
-    path, cols = (os.fspath(data), None) if is_path(data) else (None, arrays(data))
-    return _native.flight_fit(
+    dbd = _dbd_paths(data, dbd)
+    if dbd is not None:
+        path, cols = None, None
+    else:
+        path, cols = (os.fspath(data), None) if is_path(data) else (None, arrays(data))
+    source = _log_source(columns, dbd, cache_dir, lon, lat, pitch_scale, pitch_offset, engine, skip_bad_files)
+    rule = {"per": None if per is None else str(per), "per_param": str(per_param),
+            "profile_hysteresis": _opt_float(profile_hysteresis), "profile_min_range": _opt_float(profile_min_range),
+            "profile_min_duration": _opt_float(profile_min_duration)}
+    done = _native.flight_fit(
         path, cols, [str(f) for f in fit], float(min_depth), float(max_depth), float(rho0),
         _assignments("set", set), _assignments("initial", initial),
         _opt_float(adcp_weight), int(max_iterations),
-        str(model), _opt_float(k1), _opt_float(k2), _opt_float(dt), _opt_float(surface_depth),
+        str(model), _opt_float(k1), _opt_float(k2), _opt_float(dt), _opt_float(surface_depth), source, rule,
     )
+    for w in done.pop("file_warnings"):
+        warnings.warn(w, UserWarning, stacklevel=2)
+    return done
 
 
 def hull(

@@ -61,9 +61,9 @@ def flight_fit(
     path: str | None, columns: list[tuple[str, NDArray[np.float64]]] | None, fit: list[str], min_depth: float,
     max_depth: float, rho0: float, set: list[tuple[str, float]], initial: list[tuple[str, float]],
     adcp_weight: float | None, max_iterations: int, model: str, k1: float | None, k2: float | None,
-    dt: float | None, surface_depth: float | None,
+    dt: float | None, surface_depth: float | None, source: dict[str, Any], per: dict[str, Any],
 ) -> dict[str, Any]:
-    """`glider flight-fit --json` plus the per-sample trace."""
+    """`glider flight-fit --json` plus the per-sample trace and `file_warnings`."""
 def identify_slocum(
     path: str | None, columns: list[tuple[str, NDArray[np.float64]]] | None, options: dict[str, Any],
 ) -> dict[str, Any]:
