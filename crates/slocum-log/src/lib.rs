@@ -20,8 +20,11 @@ use slocum_dbd::{DbdError, Mission, Outside, ReadOptions, interpolate};
 use std::fmt::Write;
 use std::path::PathBuf;
 
-/// The CTD's timestamp, the time of each row.
+/// The Sea-Bird CTD41CP's timestamp, the time of each row.
 pub const CTD_TIME: &str = "sci_ctd41cp_timestamp";
+/// The CTDs' timestamps, in the order they are tried: the Sea-Bird CTD41CP's, the RBR
+/// legato's (both CTDs write `sci_water_pressure`, `sci_water_cond`, `sci_water_temp`).
+pub const CTD_TIMES: [&str; 2] = [CTD_TIME, "sci_rbrctd_timestamp"];
 /// CTD pressure (bar).
 pub const PRESSURE: &str = "sci_water_pressure";
 /// CTD conductivity (S/m).
@@ -119,6 +122,8 @@ pub struct FlightLogTable {
     pub battery_position_m: Option<Vec<f64>>,
     /// The engine sensor used.
     pub engine: String,
+    /// The CTD timestamp the rows follow (one of [`CTD_TIMES`]).
+    pub ctd_timestamp: String,
     /// CTD cycles left out because their timestamp was not > 0.
     pub dropped_no_timestamp: usize,
     /// Files left out as unreadable (with `skip_bad_files`), with why.
@@ -172,9 +177,14 @@ pub fn build_log(files: &[PathBuf], options: &LogOptions) -> Result<FlightLogTab
         }
     }
     let mut m = Mission::open(files, options.read.clone())?;
-    // One pass over the files: the CTD, the pitch, the engine candidates and the battery
-    // (last, when logged) together.
-    let mut names = vec![CTD_TIME, PRESSURE, CONDUCTIVITY, TEMPERATURE, PITCH];
+    // One pass over the files: the CTD timestamps logged, the CTD, the pitch, the engine
+    // candidates and the battery (last, when logged) together.
+    let clocks: Vec<&str> = CTD_TIMES.iter().copied().filter(|c| m.source(c).is_some()).collect();
+    if clocks.is_empty() {
+        return Err(LogError::Read(DbdError::UnknownSensor { name: CTD_TIMES.join(" or ") }));
+    }
+    let mut names = clocks.clone();
+    names.extend([PRESSURE, CONDUCTIVITY, TEMPERATURE, PITCH]);
     match &options.engine {
         Some(e) => names.push(e.as_str()),
         None => names.extend(ENGINES.iter().filter(|e| m.source(e).is_some())),
@@ -184,6 +194,11 @@ pub fn build_log(files: &[PathBuf], options: &LogOptions) -> Result<FlightLogTab
         names.push(BATTERY);
     }
     let mut s = m.series(&names)?;
+    // The first CTD whose timestamp holds a sample (dbdreader's rule, get_CTD_sync).
+    let clock = (0..clocks.len()).find(|&k| s[k].value.iter().any(|&v| v > 0.0)).unwrap_or(0);
+    let ctd_timestamp = clocks[clock].to_string();
+    let mut s: Vec<slocum_dbd::Series> =
+        s.drain(..).enumerate().filter(|(k, _)| *k >= clocks.len() || *k == clock).map(|(_, x)| x).collect();
     let battery = if logs_battery { s.pop().filter(|b| !b.value.is_empty()) } else { None };
     let engine = match &options.engine {
         Some(e) => e.clone(),
@@ -216,6 +231,7 @@ pub fn build_log(files: &[PathBuf], options: &LogOptions) -> Result<FlightLogTab
         density_kg_m3: density,
         battery_position_m,
         engine,
+        ctd_timestamp,
         dropped_no_timestamp: base.value.len() - keep.len(),
         skipped_files: m.skipped().iter().map(|e| e.to_string()).collect(),
         partial_files: m.warnings().iter().map(|w| w.to_string()).collect(),

@@ -1,7 +1,7 @@
 //! The comet log made from the deployment's 20 raw files reproduces the log its author made
 //! (crates/glider-flight/tests/data/comet-2016-174/comet-2016-174.csv, from gliderflight 1.2.1; MIT).
 use slocum_dbd::{Mission, ReadOptions};
-use slocum_log::{FlightLogTable, LogOptions, build_log};
+use slocum_log::{CTD_TIME, FlightLogTable, LogOptions, build_log};
 use std::path::PathBuf;
 
 fn data() -> PathBuf {
@@ -192,6 +192,7 @@ fn files_without_m_battpos_give_no_battery_column() {
         density_kg_m3: vec![1004.5, 1005.0],
         battery_position_m: None,
         engine: "m_ballast_pumped".into(),
+        ctd_timestamp: "sci_ctd41cp_timestamp".into(),
         dropped_no_timestamp: 0,
         skipped_files: vec![],
         partial_files: vec![],
@@ -208,4 +209,37 @@ fn files_without_m_battpos_give_no_battery_column() {
         "time_s,pressure_bar,pitch_rad,buoyancy_change_cc,density_kg_m3,battery_position_m\n\
          1.0,0.5,-0.4,-200.0,1004.5,0.0127\n2.0,0.25,0.1,200.0,1005.0,-0.00254\n"
     );
+}
+
+/// A glider with an RBR legato CTD logs `sci_rbrctd_timestamp` where a Sea-Bird one logs
+/// `sci_ctd41cp_timestamp` (the water sensors are the same): the comet files with their
+/// sensor lists renamed so give the same log, its rows on the RBR timestamp.
+#[test]
+fn an_rbr_ctd_timestamp_gives_the_same_log() {
+    let dir = std::env::temp_dir().join(format!("slocum-log-rbr-{}", std::process::id()));
+    let cache = dir.join("cache");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&cache).unwrap();
+    for e in std::fs::read_dir(data().join("dbd/cache")).unwrap() {
+        let p = e.unwrap().path();
+        let text = std::fs::read_to_string(&p).unwrap();
+        std::fs::write(
+            cache.join(p.file_name().unwrap()),
+            text.replace("sci_ctd41cp_timestamp", "sci_rbrctd_timestamp"),
+        )
+        .unwrap();
+    }
+    let mut files = Vec::new();
+    for f in comet_files() {
+        let to = dir.join(f.file_name().unwrap());
+        std::fs::copy(&f, &to).unwrap();
+        files.push(to);
+    }
+    let seabird = build_log(&comet_files(), &comet_options()).unwrap();
+    let mut options = comet_options();
+    options.read.cache_dir = Some(cache);
+    let rbr = build_log(&files, &options).unwrap();
+    assert_eq!((seabird.ctd_timestamp.as_str(), rbr.ctd_timestamp.as_str()), (CTD_TIME, "sci_rbrctd_timestamp"));
+    assert_eq!(rbr.to_csv(), seabird.to_csv());
+    let _ = std::fs::remove_dir_all(&dir);
 }

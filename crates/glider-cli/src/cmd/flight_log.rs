@@ -92,6 +92,7 @@ pub fn run(a: Args) -> Result<()> {
             "start_s": start,
             "end_s": end,
             "engine": log.engine,
+            "ctd_timestamp": log.ctd_timestamp,
             "dropped_no_timestamp": log.dropped_no_timestamp,
             "files": log.files.len(),
             "skipped_files": log.skipped_files,
