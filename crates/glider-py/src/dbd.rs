@@ -124,7 +124,7 @@ fn every_sensor(m: &Mission) -> Vec<String> {
 }
 
 fn warnings(m: &Mission) -> Vec<String> {
-    m.skipped().iter().map(|e| format!("left out: {e}")).chain(m.warnings().iter().map(|w| w.to_string())).collect()
+    m.skipped().iter().map(|e| format!("left out: {e}")).chain(m.warnings()).collect()
 }
 
 /// `glider flight-log`: the log's columns (battery_position_m when the files log it).

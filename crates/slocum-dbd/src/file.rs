@@ -6,7 +6,7 @@ use crate::header::Header;
 use crate::sensors::{self, SensorList};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// Which computer wrote a file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -85,7 +85,7 @@ pub struct DbdFile {
     data: Vec<u8>,
     data_start: usize,
     order: ByteOrder,
-    ending: Ending,
+    ending: OnceLock<Ending>,
     lz4_cut: Option<String>,
 }
 
@@ -131,31 +131,45 @@ impl DbdFile {
             l
         };
         let (order, data_start) = decode::known_bytes(path, &data, pos)?;
-        // How the cycles end, found once (a partial file is read to its last whole cycle).
-        let ending = decode::scan(
-            path,
-            &data,
+        Ok(Self {
+            path: path.to_path_buf(),
+            kind,
+            header,
+            sensors,
+            data,
             data_start,
             order,
-            &sensors,
-            &vec![usize::MAX; sensors.cycle.len()],
+            ending: OnceLock::new(),
+            lz4_cut,
+        })
+    }
+
+    /// How its data cycles end: known after a [`DbdFile::scan`], else found by one pass over
+    /// the cycles (an error for a byte that is neither a cycle tag nor the end tag).
+    pub fn ending(&self) -> Result<&Ending> {
+        if let Some(e) = self.ending.get() {
+            return Ok(e);
+        }
+        let all = vec![usize::MAX; self.sensors.cycle.len()];
+        let e = decode::scan(
+            &self.path,
+            &self.data,
+            self.data_start,
+            self.order,
+            &self.sensors,
+            &all,
             0,
             |_, _, _| Ok(()),
         )?;
-        Ok(Self { path: path.to_path_buf(), kind, header, sensors, data, data_start, order, ending, lz4_cut })
-    }
-
-    /// How its data cycles end.
-    pub fn ending(&self) -> &Ending {
-        &self.ending
+        Ok(self.ending.get_or_init(|| e))
     }
 
     /// What a user is told about a partial file, naming it (`None` for a whole one): a file
     /// that ends without the end tag, or inside a data cycle, or (compressed) inside its last
     /// block, is read to its last whole data cycle.
-    pub fn warning(&self) -> Option<String> {
-        let parts: Vec<String> = self.lz4_cut.iter().cloned().chain(self.ending.warning()).collect();
-        (!parts.is_empty()).then(|| format!("{}: {}", self.path.display(), parts.join("; ")))
+    pub fn warning(&self) -> Result<Option<String>> {
+        let parts: Vec<String> = self.lz4_cut.iter().cloned().chain(self.ending()?.warning()).collect();
+        Ok((!parts.is_empty()).then(|| format!("{}: {}", self.path.display(), parts.join("; "))))
     }
 
     /// The file's path.
@@ -246,7 +260,7 @@ impl DbdFile {
                 visit(&v, &s)
             },
         )?;
-        debug_assert_eq!(ending, self.ending, "the same bytes end the same way");
+        let _ = self.ending.set(ending);
         Ok(())
     }
 

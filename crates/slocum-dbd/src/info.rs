@@ -68,10 +68,12 @@ pub fn info(paths: &[PathBuf], options: &ReadOptions) -> Result<MissionInfo> {
     let mut skipped: Vec<String> = m.skipped().iter().map(|e| e.to_string()).collect();
     let mut files = Vec::new();
     for f in m.files() {
-        let span = DbdFile::open(&f.path, options.cache_dir.as_deref())
-            .and_then(|opened| opened.time_span(options.keep_initial_cycle));
+        let span = DbdFile::open(&f.path, options.cache_dir.as_deref()).and_then(|opened| {
+            let (span, cycles) = opened.time_span(options.keep_initial_cycle)?;
+            Ok((span, cycles, opened.warning()?))
+        });
         match span {
-            Ok((span, cycles)) => files.push(FileInfo {
+            Ok((span, cycles, partial)) => files.push(FileInfo {
                 path: f.path.clone(),
                 computer: f.kind.computer,
                 compressed: f.kind.compressed,
@@ -83,7 +85,7 @@ pub fn info(paths: &[PathBuf], options: &ReadOptions) -> Result<MissionInfo> {
                 sensors_per_cycle: f.header.sensors_per_cycle,
                 data_cycles: cycles,
                 span,
-                partial: f.warning.clone(),
+                partial,
             }),
             Err(e) if options.skip_bad_files => skipped.push(e.to_string()),
             Err(e) => return Err(e),
@@ -108,7 +110,7 @@ pub fn info(paths: &[PathBuf], options: &ReadOptions) -> Result<MissionInfo> {
             science: s.science.iter().map(path).collect(),
         })
         .collect();
-    let warnings = m.warnings().iter().map(|w| w.to_string()).collect();
+    let warnings = files.iter().filter_map(|f| f.partial.clone()).collect();
     Ok(MissionInfo { files, segments, sensors, skipped, warnings })
 }
 

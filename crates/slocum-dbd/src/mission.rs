@@ -12,7 +12,7 @@ use crate::interp::{Outside, interpolate};
 use crate::nmea;
 use crate::sensors::SensorList;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// How files are read.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,10 +48,9 @@ pub struct Entry {
     pub header: Header,
     /// Its sensor list.
     pub sensors: Arc<SensorList>,
-    /// Whole data cycles (the initial one included).
-    pub cycles: usize,
-    /// For a partial file (no end tag, or cut inside a cycle): what is read of it, naming it.
-    pub warning: Option<String>,
+    /// For a partial file (no end tag, or cut inside a cycle): what is read of it, naming it;
+    /// known once the file is read ([`Mission::warnings`] reads what is not).
+    partial: OnceLock<Option<String>>,
 }
 
 /// The files of one segment (same `full_filename`), by computer (indices into
@@ -120,8 +119,7 @@ impl Mission {
                     kind: f.kind(),
                     header: f.header().clone(),
                     sensors: f.sensors_arc(),
-                    cycles: f.ending().cycles(),
-                    warning: f.warning(),
+                    partial: OnceLock::new(),
                 }),
                 Err(e) if options.skip_bad_files => skipped.push(e),
                 Err(e) => return Err(e),
@@ -146,9 +144,20 @@ impl Mission {
     }
 
     /// What is read of each partial file (one line per file, naming it): a file that ends
-    /// without the end tag or inside a data cycle is read to its last whole cycle.
-    pub fn warnings(&self) -> Vec<&str> {
-        self.files.iter().filter_map(|f| f.warning.as_deref()).collect()
+    /// without the end tag or inside a data cycle is read to its last whole cycle. Files not
+    /// read yet are walked once for it (one that cannot be decoded is reported when read).
+    pub fn warnings(&self) -> Vec<String> {
+        self.files
+            .iter()
+            .filter_map(|f| {
+                f.partial
+                    .get_or_init(|| {
+                        let opened = DbdFile::open(&f.path, self.options.cache_dir.as_deref()).ok()?;
+                        opened.warning().ok().flatten()
+                    })
+                    .clone()
+            })
+            .collect()
     }
 
     /// The files left out with [`ReadOptions::skip_bad_files`], with why.
@@ -231,7 +240,10 @@ impl Mission {
                     f.scan(&wanted, self.options.keep_initial_cycle, |v, s| {
                         visit(fi, columns, v, s);
                         Ok(())
-                    })
+                    })?;
+                    // The scan found how the file ends: its warning costs nothing now.
+                    let _ = self.files[fi].partial.set(f.warning()?);
+                    Ok(())
                 });
             match read {
                 Ok(()) => {}

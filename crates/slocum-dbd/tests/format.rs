@@ -243,16 +243,16 @@ fn a_partial_file_is_read_to_its_last_whole_cycle() {
     std::fs::write(&whole, &full).unwrap();
     let all = cycles_of(&whole);
     assert_eq!(all.len(), 3);
-    assert_eq!(DbdFile::open(&whole, None).unwrap().warning(), None);
+    assert_eq!(DbdFile::open(&whole, None).unwrap().warning().unwrap(), None);
     let p = dir.join("a.dbd");
     // Cycle 2 writes m_present_time (8), m_int1 (1), m_int2 (2), m_lat (8); cut inside m_lat:
     // cycles 0 and 1 are read, and the file says where it was cut.
     std::fs::write(&p, &full[..full.len() - 4]).unwrap();
     let c2 = cycle_offset(&full, 2);
     let f = DbdFile::open(&p, None).unwrap();
-    assert_eq!(f.ending().cycles(), 2);
+    assert_eq!(f.ending().unwrap().cycles(), 2);
     assert_eq!(
-        f.warning().unwrap(),
+        f.warning().unwrap().unwrap(),
         format!(
             "{}: cut at byte {c2} inside data cycle 2 (missing the 8-byte value of m_lat at byte {}): its 2 whole \
              data cycles are read",
@@ -262,13 +262,13 @@ fn a_partial_file_is_read_to_its_last_whole_cycle() {
     );
     assert!(same(&cycles_of(&p), &all[..2]));
     let mut m = Mission::open(std::slice::from_ref(&p), opts(None)).unwrap();
-    assert_eq!(m.warnings(), vec![f.warning().unwrap().as_str()]);
+    assert_eq!(m.warnings(), vec![f.warning().unwrap().unwrap()]);
     assert_eq!(m.series(&["m_pitch"]).unwrap()[0].value, vec![0.25]);
     // Cut after the last whole cycle: the end tag is missing, every cycle is read.
     std::fs::write(&p, &full[..full.len() - 1]).unwrap();
     let f = DbdFile::open(&p, None).unwrap();
     assert_eq!(
-        f.warning().unwrap(),
+        f.warning().unwrap().unwrap(),
         format!(
             "{}: ends at byte {} after 3 whole data cycles without the end tag `X`: all 3 are read",
             p.display(),
@@ -296,8 +296,7 @@ fn a_corrupt_tag_names_the_byte_and_bad_files_can_be_skipped() {
     good_w.segment = "unit-2026-001-0-1".into();
     let good = write(&dir, "good.dbd", &good_w);
     let files = vec![bad.clone(), good];
-    // Found when the files are opened (each file's cycles are walked once then).
-    let e = Mission::open(&files, opts(None)).unwrap_err();
+    let e = Mission::open(&files, opts(None)).unwrap().series(&["m_pitch"]).unwrap_err();
     assert_eq!(
         e.to_string(),
         format!(
@@ -341,7 +340,7 @@ fn a_compressed_file_cut_in_its_last_block_keeps_the_blocks_before() {
     };
     let size = u16::from_be_bytes([bytes[last], bytes[last + 1]]) as usize;
     let f = DbdFile::open(&p, None).unwrap();
-    let w = f.warning().unwrap();
+    let w = f.warning().unwrap().unwrap();
     assert!(
         w.starts_with(&format!(
             "{}: its last LZ4 block is cut at byte {last} of the compressed file ({} of its {size} bytes); ",
@@ -360,9 +359,9 @@ fn a_compressed_file_cut_in_its_last_block_keeps_the_blocks_before() {
     }
     let kept = cycles_of(&p);
     assert!(kept.len() > 3 && kept.len() < all.len(), "{} of {} cycles", kept.len(), all.len());
-    assert_eq!(kept.len(), f.ending().cycles());
+    assert_eq!(kept.len(), f.ending().unwrap().cycles());
     assert!(same(&kept, &all[..kept.len()]));
-    assert!(f.ending().cycles() == cycles_in(&plain[..300 * blocks]), "every whole cycle of the kept blocks");
+    assert!(f.ending().unwrap().cycles() == cycles_in(&plain[..300 * blocks]), "every whole cycle of the kept blocks");
 }
 
 #[test]
@@ -450,7 +449,7 @@ proptest! {
                 };
                 prop_assert_eq!(kept.len(), held);
                 prop_assert!(same(&kept, &all[..held]));
-                prop_assert_eq!(f.warning().is_none(), n == bytes.len());
+                prop_assert_eq!(f.warning().unwrap().is_none(), n == bytes.len());
             }
         }
     }

@@ -234,7 +234,7 @@ pub fn build_log(files: &[PathBuf], options: &LogOptions) -> Result<FlightLogTab
         ctd_timestamp,
         dropped_no_timestamp: base.value.len() - keep.len(),
         skipped_files: m.skipped().iter().map(|e| e.to_string()).collect(),
-        partial_files: m.warnings().iter().map(|w| w.to_string()).collect(),
+        partial_files: m.warnings(),
         files: m.paths().map(|p| p.to_path_buf()).collect(),
     })
 }
