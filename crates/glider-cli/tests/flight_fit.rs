@@ -354,3 +354,45 @@ fn the_static_pitch_relation_of_the_comet_log() {
         assert!((f.rms_rad.to_degrees() - rms_deg).abs() <= 1e-9 * rms_deg, "{}", f.rms_rad.to_degrees());
     }
 }
+
+/// `--segments-out`: the per-dive table as CSV, row for row the JSON's per-segment estimates
+/// (the same numbers read back exactly), with the shared C_d0 on every row.
+#[test]
+fn the_per_dive_table_is_written_as_csv() {
+    let out = std::env::temp_dir().join(format!("segments-{}.csv", std::process::id()));
+    let o = glider(&[
+        "flight-fit",
+        "--data",
+        &comet(),
+        "--fit",
+        "cd0",
+        "--per",
+        "profile",
+        "--set",
+        "ah=3.8,cd1=10.5",
+        "--json",
+        "--segments-out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next().unwrap(), "segment,start_s,end_s,samples,vg,vg_std_error,cd0,cd0_std_error,rms_w_m_s");
+    let segments = v["per_segment"]["segments"].as_array().unwrap();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), segments.len());
+    assert!(rows.len() > 10);
+    for (row, s) in rows.iter().zip(segments) {
+        let num = |k: usize| row[k].parse::<f64>().unwrap();
+        assert_eq!(row[0], s["label"].as_str().unwrap());
+        assert_eq!(num(4), s["value"].as_f64().unwrap());
+        assert_eq!(num(5), s["std_error"].as_f64().unwrap());
+        assert_eq!(num(6), v["fitted"]["cd0"].as_f64().unwrap());
+        assert_eq!(num(7), v["std_error"]["cd0"].as_f64().unwrap());
+    }
+    let _ = std::fs::remove_file(&out);
+    let o = glider(&["flight-fit", "--data", &comet(), "--segments-out", out.to_str().unwrap()]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--segments-out needs --per"));
+    assert!(!out.exists());
+}

@@ -77,6 +77,32 @@ pub struct FlightFit {
 }
 
 impl FlightFit {
+    /// The per-segment table as CSV (`None` without segments): one row per segment,
+    /// `segment,start_s,end_s,samples,<q>,<q>_std_error,` the shared fitted constants and their
+    /// standard errors (the same on every row), `rms_w_m_s`; numbers in the shortest form that
+    /// reads back to the same double (pandas, MATLAB's `readtable`).
+    pub fn segments_csv(&self) -> Option<String> {
+        use std::fmt::Write;
+        let (q, est) = self.per_segment.as_ref()?;
+        let mut s = format!("segment,start_s,end_s,samples,{q},{q}_std_error");
+        for n in &self.names {
+            let _ = write!(s, ",{n},{n}_std_error");
+        }
+        s.push_str(",rms_w_m_s\n");
+        for e in est {
+            let _ = write!(
+                s,
+                "{},{:?},{:?},{},{:?},{:?}",
+                e.label, e.time_s.0, e.time_s.1, e.samples, e.value, e.std_error
+            );
+            for (v, se) in self.values.iter().zip(&self.std_error) {
+                let _ = write!(s, ",{v:?},{se:?}");
+            }
+            let _ = writeln!(s, ",{:?}", e.rms_vertical_speed);
+        }
+        Some(s)
+    }
+
     /// One sentence per pair that cannot be separately identified, then the warnings.
     pub fn identifiability_notes(&self) -> Vec<String> {
         let pairs = self.unidentifiable_pairs.iter().map(|(a, b, r)| {

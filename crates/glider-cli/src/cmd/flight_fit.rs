@@ -89,6 +89,10 @@ pub struct Args {
     /// With --per: write the per-segment estimates with their standard errors as PNG or SVG.
     #[arg(long, value_name = "FILE")]
     segment_figure: Option<PathBuf>,
+    /// With --per: write the per-segment table as CSV (segment, start_s, end_s, samples, the
+    /// per-segment constant and its standard error, the shared constants and theirs, rms_w_m_s).
+    #[arg(long, value_name = "segments.csv")]
+    segments_out: Option<PathBuf>,
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
@@ -330,6 +334,7 @@ pub fn run(a: Args) -> Result<()> {
         ("--figure", a.figure.as_ref()),
         ("--svg", a.svg.as_ref()),
         ("--segment-figure", a.segment_figure.as_ref()),
+        ("--segments-out", a.segments_out.as_ref()),
     ])?;
     let moment: Vec<f64> = a
         .moment
@@ -368,6 +373,8 @@ pub fn run(a: Args) -> Result<()> {
         }
     } else if a.segment_figure.is_some() {
         bail!("--segment-figure needs --per");
+    } else if a.segments_out.is_some() {
+        bail!("--segments-out needs --per");
     }
     let mut initial = FlightParams::default();
     if let Some(s) = &a.set {
@@ -454,6 +461,9 @@ fn fit_and_write(
         let what = if *q == FlightParam::Vg { "V_g" } else { "m_g" };
         let t = format!("{what} per segment with +-1 standard error, {}", title.to_lowercase());
         outputs.put("--segment-figure", segment_figure(f, *q, est, &t)?);
+    }
+    if let (Some(_), Some(table)) = (&a.segments_out, result.segments_csv()) {
+        outputs.put("--segments-out", table.into_bytes());
     }
     outputs.commit()?;
     if a.json {
