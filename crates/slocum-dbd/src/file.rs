@@ -101,7 +101,18 @@ impl DbdFile {
         let kind = FileKind::of(path).ok_or_else(|| DbdError::UnknownKind { path: path.to_path_buf() })?;
         let raw = std::fs::read(path).map_err(|e| DbdError::io(path, e))?;
         let (data, lz4_cut) = if kind.compressed { crate::lz4::decompress(path, &raw)? } else { (raw, None) };
-        let (header, mut pos) = Header::parse(path, &data)?;
+        let (header, mut pos) = match (Header::parse(path, &data), &lz4_cut) {
+            (Ok(h), _) => h,
+            // A compressed file cut before its header's end: say so, not that the header is short.
+            (Err(_), Some(cut)) => {
+                return Err(DbdError::Truncated {
+                    path: path.to_path_buf(),
+                    offset: 0,
+                    what: format!("{cut}, and the blocks before it do not hold the whole header (compressed file)"),
+                });
+            }
+            (Err(e), None) => return Err(e),
+        };
         let crc = header.sensor_list_crc.as_ref().map(|c| c.to_ascii_lowercase());
         let sensors = if header.sensor_list_factored {
             let crc = crc.clone().ok_or_else(|| DbdError::Header {

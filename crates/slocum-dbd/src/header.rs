@@ -103,6 +103,18 @@ impl Header {
             },
             tags: tags.clone(),
         };
+        // The format of dbd_file_format.txt is version 5; a file of another version may lay out
+        // its cycles otherwise (dbdreader refuses it too).
+        if header.encoding_ver != 5 {
+            let line = get("encoding_ver").map_or(2, |(l, _)| l);
+            return Err(err(
+                line,
+                format!(
+                    "encoding_ver {}: only version 5 of the format is known (dbd_file_format.txt)",
+                    header.encoding_ver
+                ),
+            ));
+        }
         let needed = header.sensors_per_cycle.div_ceil(4);
         if header.state_bytes_per_cycle != needed {
             let line = get("state_bytes_per_cycle").map_or(0, |(l, _)| l);

@@ -469,3 +469,30 @@ fn kept_blocks(prefix: &[u8]) -> usize {
     }
     300 * blocks
 }
+
+/// A file of another format version is refused (its cycles may be laid out otherwise), and a
+/// compressed file cut before its header's end says so (dbdreader's test data hold both).
+#[test]
+fn another_encoding_and_a_header_cut_in_its_first_block_are_named() {
+    let dir = temp_dir("encoding");
+    let text = three_cycles("m_present_time").bytes("dbd");
+    let key = b"encoding_ver:    5";
+    let at = text.windows(key.len()).position(|w| w == key).unwrap() + key.len() - 1;
+    let mut bytes = text.clone();
+    bytes[at] = b'6';
+    let p = dir.join("v6.dbd");
+    std::fs::write(&p, &bytes).unwrap();
+    let e = DbdFile::open(&p, None).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        format!(
+            "{}: header line 2: encoding_ver 6: only version 5 of the format is known (dbd_file_format.txt)",
+            p.display()
+        )
+    );
+    let z = compress(&text, 4096);
+    let p = dir.join("cut.dcd");
+    std::fs::write(&p, &z[..z.len().min(100)]).unwrap();
+    let e = DbdFile::open(&p, None).unwrap_err().to_string();
+    assert!(e.contains("its last LZ4 block is cut at byte 0") && e.contains("do not hold the whole header"), "{e}");
+}
