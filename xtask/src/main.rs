@@ -9,6 +9,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
 
 mod bench;
+mod deployment;
 mod figures;
 mod fixture;
 mod identify;
@@ -52,6 +53,17 @@ enum Command {
         /// Only the benches whose id contains this text.
         filter: Option<String>,
     },
+    /// Write a long Slocum deployment for the whole-deployment benchmark: COPIES copies of the
+    /// comet files (20 each), one after the other in time, with their cache folder.
+    #[command(name = "make-deployment")]
+    MakeDeployment {
+        /// Copies of the 4.1-hour comet mission.
+        #[arg(long, value_name = "N", default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..=10_000))]
+        copies: u64,
+        /// Folder to write (created).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+    },
 }
 
 fn root() -> PathBuf {
@@ -88,6 +100,7 @@ fn run() -> Result<()> {
     match Cli::parse().command {
         Command::ReproduceTable1 { check, bless, runs } => reproduce(check, bless, runs as usize),
         Command::BenchSummary { filter } => bench::summary(&root(), filter.as_deref()),
+        Command::MakeDeployment { copies, out } => deployment::make(&root(), copies as usize, &out),
     }
 }
 
