@@ -95,3 +95,40 @@ fn shifted(bytes: &[u8], file: &DbdFile, dt: f64, k: usize) -> Result<Vec<u8>> {
     }
     Ok([renamed.as_bytes(), &data].concat())
 }
+
+#[cfg(test)]
+mod tests {
+    use slocum_dbd::{Mission, ReadOptions};
+
+    /// Two copies: every series twice, the second copy's times the first's plus the shift,
+    /// the values unchanged, and the segments distinct.
+    #[test]
+    fn copies_follow_each_other_with_the_same_values() {
+        let root = crate::root();
+        let out = std::env::temp_dir().join(format!("xtask-deployment-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&out);
+        super::make(&root, 2, &out).unwrap();
+        let read = |dir: &std::path::Path, cache: std::path::PathBuf| {
+            let files = slocum_dbd::files_in(dir).unwrap();
+            let mut m =
+                Mission::open(&files, ReadOptions { cache_dir: Some(cache), ..ReadOptions::default() }).unwrap();
+            (m.series(&["sci_water_pressure", "m_pitch"]).unwrap(), m.segments().len())
+        };
+        let dbd = root.join("tests/data/comet-2016-174/dbd");
+        let (one, segments) = read(&dbd, dbd.join("cache"));
+        let (two, segments2) = read(&out, out.join("cache"));
+        assert_eq!(segments2, 2 * segments);
+        for (a, b) in one.iter().zip(&two) {
+            let n = a.time.len();
+            assert_eq!(b.time.len(), 2 * n, "{}", a.name);
+            assert_eq!(&b.value[..n], &a.value[..]);
+            assert_eq!(&b.value[n..], &a.value[..]);
+            let shift = b.time[n] - a.time[0];
+            assert!(shift > a.time[n - 1] - a.time[0], "the second copy starts after the first ends");
+            for i in 0..n {
+                assert_eq!(b.time[n + i], a.time[i] + shift, "{} at {i}", a.name);
+            }
+        }
+        let _ = std::fs::remove_dir_all(&out);
+    }
+}
