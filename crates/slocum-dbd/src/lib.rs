@@ -15,7 +15,7 @@
 //! - the first data cycle of each file (every sensor's initial value) skipped unless asked;
 //! - NMEA positions (`dddmm.mmmm`) converted to decimal degrees, placeholders dropped;
 //! - many files merged in time order, each sensor from the computer that logs it;
-//! - [`info`]: what a set of files holds (with the `json` feature, its JSON form).
+//! - [`info()`](fn@info): what a set of files holds (with the `json` feature, its JSON form).
 //!
 //! ```no_run
 //! use slocum_dbd::{Mission, ReadOptions};
