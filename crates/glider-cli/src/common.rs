@@ -106,3 +106,33 @@ pub fn print_json(value: &serde_json::Value) -> Result<()> {
 pub fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>> {
     text.split(',').map(|s| s.trim().parse::<f64>().with_context(|| format!("{flag}: `{s}` is not a number"))).collect()
 }
+
+/// The progress bar of reading many Slocum files: on stderr when it is a terminal and the
+/// reading lasts more than a second (a pipe, a CI log or a quick read shows none; the data on
+/// stdout are never touched).
+pub fn reading_progress() -> Option<slocum_dbd::Progress> {
+    use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+    use std::io::IsTerminal as _;
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::hidden());
+    bar.set_style(
+        ProgressStyle::with_template("reading [{bar:40}] {pos}/{len} files, {elapsed} (eta {eta})")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    let started = std::time::Instant::now();
+    let mut shown = false;
+    Some(Box::new(move |done: usize, total: usize| {
+        if !shown && started.elapsed().as_secs_f64() > 1.0 {
+            bar.set_draw_target(ProgressDrawTarget::stderr());
+            shown = true;
+        }
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+        if done == total {
+            bar.finish_and_clear();
+        }
+    }))
+}

@@ -42,5 +42,5 @@ pub use file::{Computer, DbdFile, FileKind, files_in};
 pub use header::Header;
 pub use info::{FileInfo, MissionInfo, SegmentInfo, info};
 pub use interp::{Outside, interpolate};
-pub use mission::{Entry, Mission, ReadOptions, Rows, Segment, Series};
+pub use mission::{Entry, Mission, Progress, ReadOptions, Rows, Segment, Series};
 pub use sensors::{Sensor, SensorList};

@@ -93,13 +93,27 @@ pub struct Rows {
 /// One file's (time, value) pairs of one sensor: (file index, pairs).
 type FilePart = (usize, Vec<(f64, f64)>);
 
+/// What is told of the reading's progress: `(files read, files to read)` after each file.
+pub type Progress = Box<dyn FnMut(usize, usize) + Send>;
+
 /// Files opened for reading as one data set.
-#[derive(Debug)]
 pub struct Mission {
     files: Vec<Entry>,
     skipped: Vec<DbdError>,
     options: ReadOptions,
     lists: ListCache,
+    progress: Option<Progress>,
+}
+
+impl std::fmt::Debug for Mission {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Mission")
+            .field("files", &self.files)
+            .field("skipped", &self.skipped)
+            .field("options", &self.options)
+            .field("progress", &self.progress.as_ref().map(|_| "set"))
+            .finish_non_exhaustive()
+    }
 }
 
 impl Mission {
@@ -135,7 +149,13 @@ impl Mission {
         if files.is_empty() {
             return Err(DbdError::NoFiles);
         }
-        Ok(Self { files, skipped, options, lists })
+        Ok(Self { files, skipped, options, lists, progress: None })
+    }
+
+    /// Tells `progress` `(files read, files to read)` after each file a read goes through (a
+    /// progress bar over a long deployment).
+    pub fn set_progress(&mut self, progress: Progress) {
+        self.progress = Some(progress);
     }
 
     /// The files read, in order.
@@ -230,10 +250,16 @@ impl Mission {
     ) -> Result<Vec<usize>> {
         let plan = self.plan(names)?;
         let mut bad: Vec<usize> = Vec::new();
+        let total = plan.iter().filter(|c| !c.is_empty()).count();
+        let mut done = 0;
         for (fi, columns) in plan.iter().enumerate() {
             if columns.is_empty() {
                 continue;
             }
+            if let Some(p) = &mut self.progress {
+                p(done, total);
+            }
+            done += 1;
             let wanted: Vec<&str> = columns.iter().map(|&i| names[i]).collect();
             let read = DbdFile::open_with(&self.files[fi].path, self.options.cache_dir.as_deref(), &mut self.lists)
                 .and_then(|f| {
@@ -253,6 +279,9 @@ impl Mission {
                 }
                 Err(e) => return Err(e),
             }
+        }
+        if let Some(p) = &mut self.progress {
+            p(total, total);
         }
         Ok(bad)
     }

@@ -496,3 +496,22 @@ fn another_encoding_and_a_header_cut_in_its_first_block_are_named() {
     let e = DbdFile::open(&p, None).unwrap_err().to_string();
     assert!(e.contains("its last LZ4 block is cut at byte 0") && e.contains("do not hold the whole header"), "{e}");
 }
+
+/// A read tells its progress after each file: (0, n), (1, n), ... (n, n) for the n files that
+/// are the source of a requested sensor.
+#[test]
+fn a_read_tells_its_progress_file_by_file() {
+    let dir = temp_dir("progress");
+    let mut files = Vec::new();
+    for k in 0..3 {
+        let mut w = three_cycles("m_present_time");
+        w.segment = format!("unit-2026-001-0-{k}");
+        files.push(write(&dir, &format!("f{k}.dbd"), &w));
+    }
+    let seen = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+    let log = seen.clone();
+    let mut m = Mission::open(&files, opts(None)).unwrap();
+    m.set_progress(Box::new(move |done, total| log.lock().unwrap().push((done, total))));
+    m.series(&["m_pitch"]).unwrap();
+    assert_eq!(*seen.lock().unwrap(), vec![(0, 3), (1, 3), (2, 3), (3, 3)]);
+}

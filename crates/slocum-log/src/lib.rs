@@ -166,6 +166,15 @@ impl FlightLogTable {
 
 /// Makes the log from the glider's files (flight and science files together).
 pub fn build_log(files: &[PathBuf], options: &LogOptions) -> Result<FlightLogTable, LogError> {
+    build_log_with_progress(files, options, None)
+}
+
+/// [`build_log`], telling `progress` `(files read, files to read)` as the files are read.
+pub fn build_log_with_progress(
+    files: &[PathBuf],
+    options: &LogOptions,
+    progress: Option<slocum_dbd::Progress>,
+) -> Result<FlightLogTable, LogError> {
     for (name, value, lo, hi, range) in [
         ("lon", options.lon, -360.0, 360.0, "-360..=360 deg"),
         ("lat", options.lat, -90.0, 90.0, "-90..=90 deg"),
@@ -177,6 +186,9 @@ pub fn build_log(files: &[PathBuf], options: &LogOptions) -> Result<FlightLogTab
         }
     }
     let mut m = Mission::open(files, options.read.clone())?;
+    if let Some(p) = progress {
+        m.set_progress(p);
+    }
     // One pass over the files: the CTD timestamps logged, the CTD, the pitch, the engine
     // candidates and the battery (last, when logged) together.
     let clocks: Vec<&str> = CTD_TIMES.iter().copied().filter(|c| m.source(c).is_some()).collect();

@@ -166,6 +166,9 @@ fn export(a: ExportArgs) -> Result<()> {
     }
     let mut outputs = Outputs::plan(&[("--out", a.out.as_ref())])?;
     let mut m = Mission::open(&a.read.files, a.read.options())?;
+    if let Some(p) = crate::common::reading_progress() {
+        m.set_progress(p);
+    }
     let mut csv = String::new();
     match &a.sync {
         None => {

@@ -213,7 +213,8 @@ pub(crate) fn log_from(
     options.pitch_scale = d.pitch_scale.unwrap_or(1.0);
     options.pitch_offset = d.pitch_offset.unwrap_or(0.0);
     options.engine = d.engine.clone();
-    let table = slocum_log::build_log(&d.dbd, &options).context("--dbd flight log")?;
+    let table = slocum_log::build_log_with_progress(&d.dbd, &options, crate::common::reading_progress())
+        .context("--dbd flight log")?;
     for e in &table.skipped_files {
         eprintln!("warning: left out {e}");
     }

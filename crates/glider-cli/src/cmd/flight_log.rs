@@ -65,7 +65,8 @@ impl LogArgs {
 /// Makes the log from the files; files left out (with --skip-bad-files) are reported on
 /// stderr.
 pub fn build_log(args: &LogArgs) -> Result<FlightLogTable> {
-    let log = slocum_log::build_log(&args.read.files, &args.options()).context("flight log")?;
+    let log = slocum_log::build_log_with_progress(&args.read.files, &args.options(), crate::common::reading_progress())
+        .context("flight log")?;
     for e in &log.skipped_files {
         eprintln!("warning: left out: {e}");
     }
