@@ -208,6 +208,11 @@ impl Prior {
     }
 }
 
+/// The most prior samples of each kind (reported, searched) one robust design takes: each is a
+/// vehicle the design is propagated for, and with 10,000 the reported mean is known to 1 % of
+/// the samples' spread.
+pub const MAX_PRIOR_SAMPLES: usize = 10_000;
+
 /// How a robust design is run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RobustOptions {
@@ -271,6 +276,19 @@ pub fn design_robust(
             value: "0".into(),
             reason: "the reported statistics need at least 1 sample".into(),
         });
+    }
+    for (field, n) in [("samples", opt.samples), ("search_samples", opt.search_samples)] {
+        if n > MAX_PRIOR_SAMPLES {
+            return Err(DesignError::Invalid {
+                file: "<prior>".into(),
+                field: field.into(),
+                value: n.to_string(),
+                reason: format!(
+                    "at most {MAX_PRIOR_SAMPLES} (each sample is a vehicle the design is propagated for; with \
+                     {MAX_PRIOR_SAMPLES} the reported mean is known to 1 % of the spread)"
+                ),
+            });
+        }
     }
     with_threads(cfg, || {
         let problem = DesignProblem::observed(file, cfg, obs)?;

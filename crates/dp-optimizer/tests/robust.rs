@@ -36,6 +36,21 @@ fn robust_design_has_a_better_worst_sample_than_the_nominal_design() {
     assert!((worst - nc.worst).abs() <= 1e-12 * worst && (mean - nc.mean).abs() <= 1e-12 * mean);
 }
 
+/// More samples than a design can use are refused before any is drawn (10,000,001 used to
+/// allocate 8 GB and abort).
+#[test]
+fn too_many_prior_samples_are_refused_at_once() {
+    let file = VehicleFile::report();
+    let p = prior(&file);
+    for (samples, search_samples, field) in [(10_000_001, 0, "samples"), (100, 10_000_001, "search_samples")] {
+        let opts = RobustOptions { samples, search_samples, seed: 1 };
+        let e = design_robust(&file, &DesignConfig::default(), &Observation::default(), &p, &opts, &|_, _| {})
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(field) && e.contains("10000001") && e.contains("at most 10000"), "{e}");
+    }
+}
+
 /// Prior files: relative_sd fills in the estimated coefficients, a table sets one, a bad key
 /// or a negative sd is named.
 #[test]

@@ -256,4 +256,11 @@ fn robust_design_reports_both_designs_over_the_prior() {
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("prior.toml") && e.contains("names no coefficient"), "{e}");
+    // More samples than a design can use: one line naming the flag, before any work.
+    std::fs::write(&prior, "relative_sd = 0.2\n").unwrap();
+    for (flag, n) in [("--prior-samples", "10000001"), ("--prior-search-samples", "20000")] {
+        let o = glider(&["design", "--config", &p(&cfg), "--prior", &p(&prior), flag, n]);
+        assert!(!o.status.success());
+        assert_eq!(String::from_utf8_lossy(&o.stderr), format!("error: {flag} {n}: at most 10000\n"));
+    }
 }

@@ -68,7 +68,7 @@ pub struct Args {
     /// nominal cost of the robust and of the nominal design.
     #[arg(long, value_name = "prior.toml")]
     prior: Option<PathBuf>,
-    /// Coefficient samples of the reported mean and worst costs (with --prior).
+    /// Coefficient samples of the reported mean and worst costs (with --prior; at most 10,000).
     #[arg(long, value_name = "N", default_value_t = 100)]
     prior_samples: usize,
     /// Coefficient samples of the criterion the refinement minimises (with --prior): 0 (the
@@ -176,6 +176,12 @@ pub fn run(a: Args) -> Result<()> {
         Some(path) => {
             let estimated = obs.parameters.clone().unwrap_or_default();
             let prior = read_prior(path, &file, &estimated)?;
+            for (flag, n) in [("--prior-samples", a.prior_samples), ("--prior-search-samples", a.prior_search_samples)]
+            {
+                if n > dp_optimizer::MAX_PRIOR_SAMPLES {
+                    anyhow::bail!("{flag} {n}: at most {}", dp_optimizer::MAX_PRIOR_SAMPLES);
+                }
+            }
             let opts = RobustOptions { samples: a.prior_samples, search_samples: a.prior_search_samples, seed: a.seed };
             Some((design_robust(&file, &cfg, &obs, &prior, &opts, &progress)?, prior))
         }
