@@ -104,6 +104,12 @@ pub enum FlightError {
         /// The parameter.
         name: &'static str,
     },
+    /// An output listed twice among the fitted ones.
+    #[error("output `{name}` is listed twice")]
+    RepeatedOutput {
+        /// The output.
+        name: &'static str,
+    },
     /// A logged input outside what the vehicle file says the vehicle can do.
     #[error(
         "{source_name}: sample at time_s {time_s}: {column} = {value} {unit} is outside the vehicle's \

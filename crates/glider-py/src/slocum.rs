@@ -34,20 +34,6 @@ pub(crate) struct SlocumOptions {
     solver: String,
 }
 
-fn output(name: &str) -> Done<Output> {
-    Ok(match name.trim() {
-        "pitch" | "theta" => Output::Pitch,
-        "depth" => Output::Depth,
-        "speed" => Output::Speed,
-        "w" => Output::W,
-        other => {
-            return Err(bad(format!(
-                "outputs: `{other}` is not an output of the Slocum model (pitch, depth, speed, w)"
-            )));
-        }
-    })
-}
-
 fn run<S: LeastSquares + Sync>(
     log: &FlightLog,
     source: &str,
@@ -112,12 +98,11 @@ pub(crate) fn identify_slocum(
             None => RigidParam::DEFAULT.to_vec(),
         };
         let outputs = match &options.outputs {
-            Some(list) => list.iter().map(|s| output(s)).collect::<Done<Vec<_>>>()?,
-            None => vec![Output::Pitch, Output::Depth],
+            Some(list) => {
+                list.iter().map(|s| s.parse::<Output>().map_err(|e| within("outputs", e))).collect::<Done<Vec<_>>>()?
+            }
+            None => RigidConfig::default().outputs,
         };
-        if let Some(o) = outputs.iter().enumerate().find_map(|(i, o)| outputs[..i].contains(o).then_some(o)) {
-            return Err(bad(format!("outputs: `{}` is listed twice", o.name())));
-        }
         let config = RigidConfig {
             estimate,
             window: (options.min_depth, options.max_depth),

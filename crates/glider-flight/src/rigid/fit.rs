@@ -36,6 +36,25 @@ pub enum Output {
     W,
 }
 
+/// A name that is not an output of the Slocum model.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("`{0}` is not an output of the Slocum model (pitch, depth, speed, w)")]
+pub struct UnknownOutput(pub String);
+
+impl std::str::FromStr for Output {
+    type Err = UnknownOutput;
+    /// `pitch` (or `theta`), `depth`, `speed`, `w`.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim() {
+            "pitch" | "theta" => Ok(Self::Pitch),
+            "depth" => Ok(Self::Depth),
+            "speed" => Ok(Self::Speed),
+            "w" => Ok(Self::W),
+            other => Err(UnknownOutput(other.into())),
+        }
+    }
+}
+
 impl Output {
     /// Its name in reports.
     pub fn name(self) -> &'static str {
@@ -310,7 +329,7 @@ pub fn identify_rigid<S: LeastSquares>(
         if o == Output::Speed && log.u_adcp_m_s.is_none() {
             return Err(FlightError::Log(crate::LogError::MissingColumn {
                 source_name: source.into(),
-                column: "u_adcp_m_s (the speed output is the ADCP's speed through water)".into(),
+                column: "u_adcp_m_s (the speed output is the ADCP's speed through water: join one with --adcp, or adcp= in Python)".into(),
             }));
         }
         rows.push((o, samples));
@@ -378,6 +397,11 @@ fn check_config(c: &RigidConfig) -> Result<(), FlightError> {
     for (k, q) in c.estimate.iter().enumerate() {
         if c.estimate[..k].contains(q) {
             return Err(FlightError::Repeated { name: q.name() });
+        }
+    }
+    for (k, o) in c.outputs.iter().enumerate() {
+        if c.outputs[..k].contains(o) {
+            return Err(FlightError::RepeatedOutput { name: o.name() });
         }
     }
     if c.outputs.is_empty() {

@@ -13,7 +13,7 @@ mod trim;
 mod vehicle;
 
 pub use equations::Drive;
-pub use fit::{Output, OutputMisfit, RigidConfig, RigidEstimate, RigidFit, identify_rigid};
+pub use fit::{Output, OutputMisfit, RigidConfig, RigidEstimate, RigidFit, UnknownOutput, identify_rigid};
 pub use flight::{Flown, Logged, MAX_ESTIMATED, Plan, fly_plain};
 pub use per_dive::{DiveFit, DiveReport, PerDiveReport, Spread, identify_rigid_per_dive};
 pub use report::{

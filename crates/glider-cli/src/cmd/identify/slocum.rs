@@ -52,29 +52,6 @@ pub struct SlocumArgs {
     pub(crate) figure: Option<PathBuf>,
 }
 
-/// The outputs of `--outputs` for the Slocum model (default pitch,depth).
-fn outputs(text: Option<&str>, has_adcp: bool) -> Result<Vec<Output>> {
-    let Some(text) = text else { return Ok(vec![Output::Pitch, Output::Depth]) };
-    let mut out = Vec::new();
-    for item in text.split(',').map(str::trim) {
-        let o = match item {
-            "pitch" | "theta" => Output::Pitch,
-            "depth" => Output::Depth,
-            "speed" => Output::Speed,
-            "w" => Output::W,
-            other => bail!("--outputs: `{other}` is not an output of the Slocum model (pitch, depth, speed, w)"),
-        };
-        if out.contains(&o) {
-            bail!("--outputs: `{item}` is listed twice");
-        }
-        if o == Output::Speed && !has_adcp {
-            bail!("--outputs speed: the log has no ADCP speed (column u_adcp_m_s, or give --adcp)");
-        }
-        out.push(o);
-    }
-    Ok(out)
-}
-
 /// The ADCP speed of `path` joined to `log` by time stamp.
 fn join_adcp(log: &mut FlightLog, path: &Path) -> Result<usize> {
     let series = glider_flight::read_adcp(path).with_context(|| "--adcp")?;
@@ -114,7 +91,10 @@ pub fn run<S: LeastSquares + Sync>(a: &Args, solver: &S) -> Result<()> {
         }
         None => RigidParam::DEFAULT.to_vec(),
     };
-    let outputs = outputs(a.observe.outputs.as_deref(), log.u_adcp_m_s.is_some())?;
+    let outputs = match a.observe.outputs.as_deref() {
+        Some(text) => text.split(',').map(str::parse::<Output>).collect::<Result<Vec<_>, _>>().context("--outputs")?,
+        None => RigidConfig::default().outputs,
+    };
     let noise = a.noise.as_deref().map(|t| parse_list("--noise", t)).transpose()?;
     let config = RigidConfig {
         estimate,
