@@ -2,6 +2,7 @@
 //! whole data cycles, clock span and whether it is partial; the segments; every sensor
 //! written, by computer. With the `json` feature, the report's one JSON form.
 use crate::Result;
+use crate::decode::Ending;
 use crate::file::{Computer, DbdFile};
 use crate::mission::{Mission, ReadOptions};
 use crate::sensors::Sensor;
@@ -34,6 +35,8 @@ pub struct FileInfo {
     pub span: Option<(f64, f64)>,
     /// For a partial file, what is read of it.
     pub partial: Option<String>,
+    /// How its data cycles end.
+    pub ending: Ending,
 }
 
 /// One segment's files.
@@ -70,10 +73,10 @@ pub fn info(paths: &[PathBuf], options: &ReadOptions) -> Result<MissionInfo> {
     for f in m.files() {
         let span = DbdFile::open(&f.path, options.cache_dir.as_deref()).and_then(|opened| {
             let (span, cycles) = opened.time_span(options.keep_initial_cycle)?;
-            Ok((span, cycles, opened.warning()?))
+            Ok((span, cycles, opened.warning()?, opened.ending()?.clone()))
         });
         match span {
-            Ok((span, cycles, partial)) => files.push(FileInfo {
+            Ok((span, cycles, partial, ending)) => files.push(FileInfo {
                 path: f.path.clone(),
                 computer: f.kind.computer,
                 compressed: f.kind.compressed,
@@ -86,6 +89,7 @@ pub fn info(paths: &[PathBuf], options: &ReadOptions) -> Result<MissionInfo> {
                 data_cycles: cycles,
                 span,
                 partial,
+                ending,
             }),
             Err(e) if options.skip_bad_files => skipped.push(e.to_string()),
             Err(e) => return Err(e),

@@ -1,6 +1,7 @@
 //! `glider dbd`: what Slocum binary files hold (`info`) and their sensors as CSV (`export`).
 use crate::common::{Outputs, print_json, print_stdout};
 use anyhow::{Context, Result, bail};
+use slocum_dbd::decode::Ending;
 use slocum_dbd::info::computer_name;
 use slocum_dbd::{Mission, ReadOptions};
 use std::fmt::Write;
@@ -124,10 +125,10 @@ fn info(a: InfoArgs) -> Result<()> {
     for f in &r.files {
         let (s, e) =
             f.span.map_or((String::from("-"), String::from("-")), |(s, e)| (format!("{s:.3}"), format!("{e:.3}")));
-        let end = match &f.partial {
-            None => "tag",
-            Some(w) if w.contains(" cut ") => "cut (partial)",
-            Some(_) => "no tag (partial)",
+        let end = match f.ending {
+            Ending::EndTag { .. } => "tag",
+            Ending::NoEndTag { .. } => "no tag (partial)",
+            Ending::Cut { .. } => "cut (partial)",
         };
         writeln!(
             t,
