@@ -127,8 +127,14 @@ fn fit<M: SlocumModel, S: LeastSquares>(
     }
     let segment: Vec<usize> =
         window.iter().map(|&i| segment_of_sample.get(i).copied().flatten().unwrap_or(0)).collect();
+    let mut segment_samples = vec![0usize; per.map_or(0, |(_, s)| s.len())];
+    if per.is_some() {
+        for &k in &segment {
+            segment_samples[k] += 1;
+        }
+    }
     if let Some((_, segments)) = per
-        && let Some(k) = (0..segments.len()).find(|k| !segment.contains(k))
+        && let Some(k) = segment_samples.iter().position(|&count| count == 0)
     {
         return Err(FlightError::EmptySegment {
             label: segments[k].label.clone(),
@@ -178,11 +184,11 @@ fn fit<M: SlocumModel, S: LeastSquares>(
     };
     let (x, it2) = levenberg_marquardt_fit(&problem, solver, &names, x1, false, config.max_iterations)?;
     let ps = problem.params_at(&x)?;
-    let (r, j) = problem.residuals(&ps, true, false)?;
+    let (r, (a, b)) = problem.system(&ps, false)?;
     let flights = problem.flights(&ps, false, false)?;
     let cost = r.norm_squared();
     // Covariance from the Jacobian at the optimum (this solve also performs the rank test).
-    let final_step = solver.solve(&j, &(-&r), &names).map_err(|e| identifiability(e, unknowns))?;
+    let final_step = solver.solve(&a, &b, &names).map_err(|e| identifiability(e, unknowns))?;
     let s2 = cost / (r.len() - unknowns) as f64;
     let cov = &final_step.cov_unscaled * s2;
     let se_all: Vec<f64> = (0..unknowns).map(|k| cov[(k, k)].sqrt()).collect();
@@ -203,20 +209,20 @@ fn fit<M: SlocumModel, S: LeastSquares>(
     let mut params = ps[0];
     let (mut per_segment, mut segment_params) = (None, Vec::new());
     if let Some((q, segments)) = per {
+        let mut sq = vec![0.0; segments.len()];
+        for (i, &k) in problem.segment.iter().enumerate() {
+            sq[k] += r[i] * r[i];
+        }
         let estimates = segments
             .iter()
             .enumerate()
-            .map(|(k, s)| {
-                let rows: Vec<usize> = (0..m).filter(|&i| problem.segment[i] == k).collect();
-                let sq: f64 = rows.iter().map(|&i| r[i] * r[i]).sum();
-                SegmentEstimate {
-                    label: s.label.clone(),
-                    time_s: (log.time_s[s.start], log.time_s[s.end.min(log.len() - 1)]),
-                    samples: rows.len(),
-                    value: x[n + k],
-                    std_error: se_all[n + k],
-                    rms_vertical_speed: (sq / rows.len() as f64).sqrt(),
-                }
+            .map(|(k, s)| SegmentEstimate {
+                label: s.label.clone(),
+                time_s: (log.time_s[s.start], log.time_s[s.end.min(log.len() - 1)]),
+                samples: segment_samples[k],
+                value: x[n + k],
+                std_error: se_all[n + k],
+                rms_vertical_speed: (sq[k] / segment_samples[k] as f64).sqrt(),
             })
             .collect::<Vec<_>>();
         params.set(q, estimates.iter().map(|e| e.value).sum::<f64>() / estimates.len() as f64)?;

@@ -12,6 +12,9 @@
 //!   residuals, the sandwich `M^-1 [sum_ij A_i^T R_vv(i - j) A_j] M^-1` of Klein & Morelli over
 //!   `|i - j| <= L` lags with the Bartlett weights of Newey & West ([`LagWindow`],
 //!   [`colored_middle`]), for any number of outputs per sample.
+//! * [`BlockCompression`]: a tall system whose rows fall into blocks over few columns (the
+//!   arrow of a per-dive calibration) replaced, block by block, by its QR factors: the same
+//!   solution, singular values and covariance from a matrix with a few rows per block.
 //!
 //! Columns are scaled to unit norm before the decomposition (and the solution and covariance
 //! unscaled afterwards), so the rank threshold `rcond` does not depend on the units of the
@@ -30,6 +33,7 @@
 //! ```
 #![deny(missing_docs)]
 
+mod blocks;
 mod colored;
 mod damping;
 mod faer_backend;
@@ -39,6 +43,7 @@ mod nalgebra_backend;
 mod pipeline;
 mod solver;
 
+pub use blocks::BlockCompression;
 pub use colored::{LagWindow, colored_covariance, colored_middle};
 pub use damping::{Damping, marquardt_step};
 pub use faer_backend::FaerSvd;
