@@ -25,5 +25,5 @@ pub use engines::{EquivalentMass, TwinEngines};
 pub use error::ActuatorError;
 pub use fill::FillTrajectory;
 pub use number::show_number;
-pub use schedule::{Schedule, Stage};
+pub use schedule::{MAX_STAGES, Schedule, Stage};
 pub use text::{MAX_TEXT_BYTES, read_text};

@@ -6,6 +6,11 @@
 use crate::ActuatorError;
 use std::path::Path;
 
+/// The most stages a schedule may have: a million (a stage a second for eleven days; the
+/// designs have at most twelve). Beyond it a schedule is refused before it is held, so a
+/// wrong input cannot fill the memory.
+pub const MAX_STAGES: usize = 1_000_000;
+
 /// The CSV header of a schedule file.
 pub const HEADER: [&str; 4] = ["t_start_s", "fore_cmd_kg", "aft_cmd_kg", "max_rate_kg_per_s"];
 
@@ -34,6 +39,9 @@ impl Schedule {
     pub fn new(stages: Vec<Stage>, capacity: f64, source: &str) -> Result<Self, ActuatorError> {
         if stages.is_empty() {
             return Err(ActuatorError::Empty { file: source.to_string() });
+        }
+        if stages.len() > MAX_STAGES {
+            return Err(ActuatorError::TooManyStages { file: source.to_string(), line: MAX_STAGES + 2 });
         }
         for (i, s) in stages.iter().enumerate() {
             let line = i + 2;
@@ -103,6 +111,9 @@ impl Schedule {
         let mut stages = Vec::new();
         for (i, record) in reader.records().enumerate() {
             let line = i + 2;
+            if i == MAX_STAGES {
+                return Err(ActuatorError::TooManyStages { file: source.to_string(), line });
+            }
             let record = record
                 .map_err(|e| ActuatorError::Io { file: source.to_string(), message: format!("line {line}: {e}") })?;
             let mut values = [0.0; 4];
@@ -182,5 +193,25 @@ mod tests {
         assert!(e.contains("line 2"), "{e}");
         let e = err(&format!("{h}0,NaN,0.5,0.004\n"));
         assert!(e.contains("fore_cmd_kg"), "{e}");
+    }
+
+    /// Reliability round 2, item 1: a million and one stages are refused, from a CSV and from
+    /// stages given directly, naming the limit and the first line beyond it.
+    #[test]
+    fn more_than_a_million_stages_are_refused() {
+        let want =
+            "s.csv: the schedule has more than 1000000 stages, the limit of a schedule (line 1000002 is stage 1000001)";
+        let stages: Vec<Stage> = (0..=MAX_STAGES)
+            .map(|k| Stage { t_start: k as f64, fore_cmd: 0.5, aft_cmd: 0.5, max_rate: 0.004 })
+            .collect();
+        assert_eq!(Schedule::new(stages, 1.0, "s.csv").unwrap_err().to_string(), want);
+        let mut text = HEADER.join(",") + "\n";
+        for k in 0..=MAX_STAGES {
+            text += &format!("{k},0.5,0.5,0.004\n");
+        }
+        assert_eq!(Schedule::from_csv_str(&text, 1.0, "s.csv").unwrap_err().to_string(), want);
+        // A million are a schedule.
+        let cut = text.len() - format!("{MAX_STAGES},0.5,0.5,0.004\n").len();
+        assert_eq!(Schedule::from_csv_str(&text[..cut], 1.0, "s.csv").unwrap().stages().len(), MAX_STAGES);
     }
 }

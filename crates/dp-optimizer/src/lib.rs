@@ -67,5 +67,7 @@ pub use keyword::Keyword;
 pub use observation::Observation;
 pub use report::{DesignReport, ResultReport, StageRow, schedule_rows};
 pub use result::{DesignResult, Evaluation, StageRecord};
-pub use robust::{MAX_PRIOR_SAMPLES, Prior, PriorCosts, PriorEntry, RobustOptions, RobustResult, design_robust};
+pub use robust::{
+    MAX_PRIOR_COEFFICIENT, MAX_PRIOR_SAMPLES, Prior, PriorCosts, PriorEntry, RobustOptions, RobustResult, design_robust,
+};
 pub use space::Space;

@@ -20,6 +20,7 @@ use crate::result::DesignResult;
 use crate::search::finalists;
 use crate::threads::with_threads;
 use crate::{DesignConfig, DesignError, Observation, Space};
+use ballast_actuator::show_number;
 use glider_model::{Parameter, VehicleFile};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -156,6 +157,17 @@ impl Prior {
                     reason: "the mean must be finite and the sd finite and non-negative".into(),
                 });
             }
+            if e.mean.abs() + 4.0 * e.sd > MAX_PRIOR_COEFFICIENT {
+                return Err(DesignError::Invalid {
+                    file: source.into(),
+                    field: e.parameter.name().into(),
+                    value: format!("mean {}, sd {}", show_number(e.mean), show_number(e.sd)),
+                    reason: format!(
+                        "|mean| + 4 sd must be at most {MAX_PRIOR_COEFFICIENT:e}: beyond it the equations are so \
+                         stiff that every sample's run takes the whole step budget"
+                    ),
+                });
+            }
         }
         if self.entries.is_empty() {
             return Err(DesignError::Config { file: source.into(), message: "the prior names no coefficient".into() });
@@ -207,6 +219,12 @@ impl Prior {
         out
     }
 }
+
+/// The largest |mean| + 4 sd of a prior's coefficient (in the vehicle file's units; the
+/// report's largest, K_L, is 132.5): with K_L = 1e5 a single run of the design takes the whole
+/// 1,000,000-step budget, and a robust design makes thousands of runs (`[k_l] mean = 1e5` did
+/// not return).
+pub const MAX_PRIOR_COEFFICIENT: f64 = 1e4;
 
 /// The most prior samples of each kind (reported, searched) one robust design takes: each is a
 /// vehicle the design is propagated for, and with 10,000 the reported mean is known to 1 % of

@@ -74,3 +74,27 @@ fn prior_files_are_read_and_checked() {
     assert_eq!(pts.len(), 2);
     assert_eq!((pts[0].hydrodynamics.k_l, pts[1].hydrodynamics.k_l), (132.0, 128.0));
 }
+
+/// Reliability round 2, item 2: `[k_l] mean = 1e308, sd = 1` (and `mean = 1e5`, which never
+/// returned) is refused before any sample is drawn, with the bound and its reason.
+#[test]
+fn prior_means_and_sds_beyond_the_coefficient_range_are_refused() {
+    let file = VehicleFile::report();
+    for (text, value) in [
+        ("[k_l]\nmean = 1e308\nsd = 1\n", "mean 1e308, sd 1"),
+        ("[k_l]\nmean = 1e5\nsd = 1\n", "mean 100000, sd 1"),
+        ("[k_m]\nmean = -100\nsd = 2500\n", "mean -100, sd 2500"),
+    ] {
+        let e = Prior::from_toml_str(text, "p.toml", &file, &[]).unwrap_err().to_string();
+        let field = if text.contains("k_m") { "k_m" } else { "k_l" };
+        assert_eq!(
+            e,
+            format!(
+                "p.toml: {field} = {value}: |mean| + 4 sd must be at most 1e4: beyond it the equations are so stiff \
+                 that every sample's run takes the whole step budget"
+            )
+        );
+    }
+    let p = Prior::from_toml_str("[k_l]\nmean = 9000\nsd = 250\n", "p.toml", &file, &[]).unwrap();
+    assert_eq!(p.entries[0].mean + 4.0 * p.entries[0].sd, dp_optimizer::MAX_PRIOR_COEFFICIENT);
+}

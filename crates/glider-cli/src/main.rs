@@ -77,6 +77,7 @@ fn command() -> clap::Command {
 }
 
 fn main() {
+    outputs::install_signal_handler();
     let cli = Cli::from_arg_matches(&command().get_matches()).unwrap_or_else(|e| e.exit());
     let result = match cli.command {
         Command::Steady(a) => cmd::steady::run(a),

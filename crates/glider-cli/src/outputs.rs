@@ -25,17 +25,23 @@ fn remove_temporaries() {
     }
 }
 
-/// Remembers a temporary file for the signal handler (before it is created).
-fn register(path: &Path) {
+/// Installs the handler of SIGINT and SIGTERM (the `termination` feature of `ctrlc`): remove
+/// what is half written, then exit with 128 + SIGINT, as the shell reports an interrupted
+/// command. Called first thing in `main`, so a signal while the inputs are read exits the same
+/// way as one during the run or the final write.
+pub fn install_signal_handler() {
     static HANDLER: std::sync::Once = std::sync::Once::new();
     HANDLER.call_once(|| {
-        // SIGINT and SIGTERM (the `termination` feature): remove what is half written, then
-        // exit with 128 + SIGINT, as the shell reports an interrupted command.
         let _ = ctrlc::set_handler(|| {
             remove_temporaries();
             std::process::exit(130);
         });
     });
+}
+
+/// Remembers a temporary file for the signal handler (before it is created).
+fn register(path: &Path) {
+    install_signal_handler();
     if let Ok(mut t) = TEMPORARIES.lock() {
         t.push(path.to_path_buf());
     }

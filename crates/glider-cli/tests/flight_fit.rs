@@ -396,3 +396,55 @@ fn the_per_dive_table_is_written_as_csv() {
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--segments-out needs --per"));
     assert!(!out.exists());
 }
+
+/// Reliability round 2, item 4: files given twice (`dbd export A A`, `flight-log` of 2,000
+/// names repeating the 20 comet files, a file beside a copy of it) are read once, with one
+/// warning per repeat naming both files; the rows are those of the files given once.
+#[test]
+fn files_given_twice_are_read_once_with_a_warning() {
+    let (files, cache) = comet_dbd();
+    let once = temp("once.csv");
+    let twice = temp("twice.csv");
+    let ebd = files.iter().find(|f| f.ends_with(".ebd")).unwrap().clone();
+    let export = |paths: &[&str], out: &Path| {
+        let mut args = vec!["dbd", "export", "--cache-dir", &cache, "--sensors", "sci_water_pressure", "--out"];
+        let out = out.display().to_string();
+        args.push(&out);
+        args.extend(paths);
+        glider(&args)
+    };
+    let a = export(&[&ebd], &once);
+    assert!(a.status.success(), "{}", String::from_utf8_lossy(&a.stderr));
+    let b = export(&[&ebd, &ebd], &twice);
+    assert!(b.status.success(), "{}", String::from_utf8_lossy(&b.stderr));
+    assert!(std::fs::read(&once).unwrap() == std::fs::read(&twice).unwrap(), "the rows differ");
+    let warning = String::from_utf8_lossy(&b.stderr).into_owned();
+    assert_eq!(warning.matches("read once").count(), 1, "{warning}");
+    assert!(
+        warning.contains(&format!("{ebd} repeats segment "))
+            && warning.contains(&format!(" of {ebd} (the same computer and file kind): read once")),
+        "{warning}"
+    );
+    // A copy under another name is the same segment.
+    let copy = temp("copy-of.ebd");
+    std::fs::copy(&ebd, &copy).unwrap();
+    let c = export(&[&ebd, &copy.display().to_string()], &twice);
+    assert!(c.status.success());
+    assert!(std::fs::read(&once).unwrap() == std::fs::read(&twice).unwrap(), "the rows differ");
+    // 2,000 names for the 20 files: the flight log of the 20.
+    let log = |paths: &[String], out: &Path| {
+        let out = out.display().to_string();
+        let mut args: Vec<&str> =
+            vec!["flight-log", "--cache-dir", &cache, "--lon", "15", "--lat", "54", "--out", &out];
+        args.extend(paths.iter().map(String::as_str));
+        glider(&args)
+    };
+    let a = log(&files, &once);
+    assert!(a.status.success(), "{}", String::from_utf8_lossy(&a.stderr));
+    let many: Vec<String> = (0..100).flat_map(|_| files.iter().cloned()).collect();
+    assert_eq!(many.len(), 2000);
+    let b = log(&many, &twice);
+    assert!(b.status.success(), "{}", String::from_utf8_lossy(&b.stderr));
+    assert!(std::fs::read(&once).unwrap() == std::fs::read(&twice).unwrap(), "the rows differ");
+    assert_eq!(String::from_utf8_lossy(&b.stderr).matches("read once").count(), 1980);
+}

@@ -214,3 +214,41 @@ fn data_that_do_not_fit_the_run_are_errors() {
         &["--initial-fills", "t = 0 row"],
     );
 }
+
+/// Reliability round 2, item 4: `--data m.csv --data m.csv` (and a link to m.csv) fitted the
+/// same samples twice and understated the standard errors by sqrt(2); it is refused, naming
+/// both experiments.
+#[test]
+fn the_same_data_in_two_experiments_is_refused() {
+    let (guess, schedule, meas, _) = setup();
+    let link = tmp("meas-link.csv");
+    let _ = std::fs::remove_file(&link);
+    std::os::unix::fs::symlink(&meas, &link).unwrap();
+    let link = link.display().to_string();
+    for second in [&meas, &link] {
+        let out = glider(&[
+            "identify",
+            "--params",
+            &guess,
+            "--schedule",
+            &schedule,
+            "--data",
+            &meas,
+            "--schedule",
+            &schedule,
+            "--data",
+            second,
+            "--method",
+            "equation-error",
+        ]);
+        assert!(!out.status.success());
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(
+            e.trim_end(),
+            format!(
+                "error: experiments 1 and 2 have the same data ({meas} and {second} are one file): its samples would \
+                 be fitted twice and the standard errors understated; give each measurement file once"
+            )
+        );
+    }
+}

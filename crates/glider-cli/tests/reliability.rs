@@ -338,3 +338,71 @@ fn messages_name_the_real_cause() {
         assert!(stderr(&o).contains("above the surface"), "{}", stderr(&o));
     }
 }
+
+/// Reliability round 2, item 1: a CSV log whose header has 70 million columns (140 MB), and
+/// 1.1 GiB of NUL bytes (a sparse file), are refused by `flight-fit --data` and `flight-model
+/// --data` at the limits of a log (a line of 1 MiB, a file of 1 GiB) instead of aborting in
+/// the CSV reader at 2-3 GB.
+#[test]
+fn flight_logs_beyond_the_text_limits_are_refused() {
+    let comet = file("crates/glider-flight/tests/data/comet-2016-174/comet-2016-174.csv");
+    let params = tmp("round2-fit.toml").display().to_string();
+    let fit = glider(&["flight-fit", "--data", &comet, "--fit", "cd0,mg", "--toml-out", &params]);
+    assert!(fit.status.success(), "{}", stderr(&fit));
+    let wide = tmp("round2-wide.csv");
+    {
+        use std::io::Write;
+        let mut w = std::io::BufWriter::new(std::fs::File::create(&wide).unwrap());
+        for _ in 0..70_000_000 / 1000 {
+            w.write_all(&b"a,".repeat(1000)).unwrap();
+        }
+        w.write_all(b"\n1\n").unwrap();
+    }
+    let nul = tmp("round2-nul.csv");
+    std::fs::File::create(&nul).unwrap().set_len((1 << 30) + (1 << 30) / 10).unwrap();
+    let cases = [
+        (
+            &wide,
+            "cannot read: line 1 is longer than 1048576 bytes (1 MiB), the limit of a line of a log (is it a CSV file?)",
+        ),
+        (&nul, "cannot read: larger than 1073741824 bytes (1 GiB), the limit of a text input"),
+    ];
+    for (path, message) in cases {
+        let data = path.display().to_string();
+        let want = format!("error: {data}: {message}");
+        for args in [vec!["flight-fit", "--data", &data], vec!["flight-model", "--params", &params, "--data", &data]] {
+            let out = glider(&args);
+            fails_with(&out, &[&want]);
+        }
+    }
+    // Through a pipe the size is not known in advance: the line limit stops /dev/zero.
+    let out = glider(&["flight-fit", "--data", "/dev/zero"]);
+    fails_with(&out, &["error: /dev/zero: cannot read: line 1 is longer than 1048576 bytes (1 MiB)"]);
+    std::fs::remove_file(&wide).unwrap();
+    std::fs::remove_file(&nul).unwrap();
+}
+
+/// Reliability round 2, item 6: SIGINT and SIGTERM while an input is being read (a FIFO whose
+/// writer sends nothing) exit with 130 like a signal during the run, not by the signal.
+#[test]
+fn signals_while_reading_exit_130() {
+    for signal in ["-INT", "-TERM"] {
+        let fifo = tmp(&format!("round2-fifo{signal}.csv"));
+        let _ = std::fs::remove_file(&fifo);
+        assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+        let mut child = Command::new(env!("CARGO_BIN_EXE_glider"))
+            .args(["flight-fit", "--data", &fifo.display().to_string()])
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        // Opening the writer's end returns once the glider has opened the reader's: it is then
+        // reading (its handler was installed first thing).
+        let writer = std::fs::OpenOptions::new().write(true).open(&fifo).unwrap();
+        let pid = child.id().to_string();
+        assert!(Command::new("kill").args([signal, &pid]).status().unwrap().success());
+        let status = child.wait().unwrap();
+        drop(writer);
+        assert_eq!(status.code(), Some(130), "{signal}: {status:?}");
+        std::fs::remove_file(&fifo).unwrap();
+    }
+}

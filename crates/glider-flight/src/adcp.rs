@@ -1,5 +1,6 @@
 //! A speed-through-water series from its own file (an ADCP processed apart from the flight
 //! files), joined to a log by time stamp.
+use crate::bounded::Bounded;
 use crate::log::{FlightLog, LogError, header_name};
 use std::path::Path;
 
@@ -11,7 +12,9 @@ pub const MATCH_S: f64 = 1e-3;
 pub fn read_adcp(path: &Path) -> Result<Vec<(f64, f64)>, LogError> {
     let name = path.display().to_string();
     let io = |e: csv::Error| LogError::Io { source_name: name.clone(), message: e.to_string() };
-    let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_path(path).map_err(io)?;
+    let file = std::fs::File::open(path).map_err(|e| io(e.into()))?;
+    let mut reader =
+        csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(Bounded::new(std::io::BufReader::new(file)));
     let header = reader.headers().map_err(io)?.clone();
     let column = |c: &str| {
         header.iter().enumerate().position(|(k, h)| header_name(k, h) == c).ok_or_else(|| LogError::MissingColumn {

@@ -30,6 +30,10 @@ use nalgebra::DMatrix;
 /// A column-scaled Jacobian condition number above this gives a warning: a relative change of
 /// the data of 1e-6 may then move some combination of the parameters by order one.
 pub const CONDITION_WARNING: f64 = 1e6;
+/// The largest median |dh/dt| over the depth window a log may have (m/s): gliders fly at
+/// 0.05-0.3 m/s vertically. Beyond it the log's units are wrong (times scaled by 1e-9 gave
+/// C_d0 = 1.2e-19 without a word); single spikes of a pressure glitch do not move the median.
+pub const MAX_MEDIAN_SPEED: f64 = 2.0;
 /// |dh/dt| above which a window sample counts as moving (m/s) for the coverage checks (a
 /// glider's vertical speed is 0.05-0.3 m/s; the CTD's pressure noise gives a few mm/s).
 pub const MOVING_SPEED: f64 = 0.02;
@@ -141,6 +145,12 @@ fn fit<M: SlocumModel, S: LeastSquares>(
             min: config.min_depth,
             max: config.max_depth,
         });
+    }
+    let mut speeds: Vec<f64> = window.iter().map(|&i| w_all[i].abs()).collect();
+    let mid = speeds.len() / 2;
+    let median = *speeds.select_nth_unstable_by(mid, f64::total_cmp).1;
+    if median > MAX_MEDIAN_SPEED {
+        return Err(FlightError::ImplausibleSpeed { median });
     }
     let dives = window.iter().filter(|&&i| log.pitch_rad[i] < 0.0 && w_all[i] < -MOVING_SPEED).count();
     let climbs = window.iter().filter(|&&i| log.pitch_rad[i] > 0.0 && w_all[i] > MOVING_SPEED).count();

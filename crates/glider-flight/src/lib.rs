@@ -34,6 +34,7 @@
 //! assert!((w[1] + 100.0 / (1004.0 * 9.81)).abs() < 1e-12); // 100 Pa/s down
 //! ```
 mod adcp;
+mod bounded;
 mod calibration;
 mod choice;
 pub mod clean;
@@ -55,19 +56,20 @@ mod static_pitch;
 mod trace;
 
 pub use adcp::{MATCH_S, read_adcp};
+pub use bounded::{MAX_LINE_BYTES, MAX_LOG_BYTES};
 pub use calibration::{Calibration, CalibrationError};
 pub use choice::{ChoiceError, DynamicSettings, SlocumFlight};
 pub use config::FitConfig;
 pub use dynamic::DynamicSlocum;
 pub use fit::{
-    CONDITION_WARNING, MOVING_SPEED, SlocumModel, adcp_difference, calibrate, calibrate_segments,
+    CONDITION_WARNING, MAX_MEDIAN_SPEED, MOVING_SPEED, SlocumModel, adcp_difference, calibrate, calibrate_segments,
     calibrate_segments_with, calibrate_with, compare_adcp,
 };
 pub use flight_model::{FlightModel, SampleFlight, Series, SteadySlocum};
 pub use k_form::KForm;
 pub use log::{
-    ADCP_COLUMN, BATTERY_COLUMN, BATTERY_RANGE_M, ClockStep, ColumnMap, FlightLog, LogError, LogReport,
-    REQUIRED_COLUMNS,
+    ADCP_COLUMN, BATTERY_COLUMN, BATTERY_RANGE_M, ClockStep, ColumnMap, DENSITY_RANGE_KG_M3, FlightLog, LogError,
+    LogReport, MAX_BUOYANCY_CHANGE_CC, MAX_TIME_S, PRESSURE_RANGE_BAR, REQUIRED_COLUMNS,
 };
 pub use model::{FlightInput, FlightParam, FlightParams, SteadyFlight};
 pub use report::{
@@ -179,6 +181,15 @@ pub enum FlightError {
         samples: usize,
         /// rms of dh/dt over them (m/s).
         rms: f64,
+    },
+    /// The window's vertical speed is beyond any glider's: the log's units are wrong.
+    #[error(
+        "the median |dh/dt| over the depth window is {median:.3e} m/s, beyond any glider's (at most \
+         {MAX_MEDIAN_SPEED} m/s; they fly at 0.05-0.3 m/s): are time_s in seconds and pressure_bar in bar?"
+    )]
+    ImplausibleSpeed {
+        /// The median |dh/dt| over the window samples (m/s).
+        median: f64,
     },
     /// A per-segment fit with no segment (no dive found, or none with window samples).
     #[error("no segment to fit (no dive or climb was found, or none has a sample in the depth window)")]

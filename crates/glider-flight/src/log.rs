@@ -15,6 +15,7 @@
 //! of columns of numbers (`columns.rs`).
 use super::clean::{TimeEvent, monotonic_samples};
 use super::model::{FlightInput, G};
+use crate::bounded::{Bounded, MAX_LOG_BYTES};
 use std::io::Read;
 use std::path::Path;
 use thiserror::Error;
@@ -29,6 +30,16 @@ pub const BATTERY_COLUMN: &str = "battery_position_m";
 /// (comet: 1.6 to 36.7 mm forward), so a value beyond half a metre is a wrong unit (inches,
 /// millimetres) or a wrong column.
 pub const BATTERY_RANGE_M: std::ops::RangeInclusive<f64> = -0.5..=0.5;
+/// The largest |time_s| (s): 1e10 s is the year 2286 in Unix time. A larger stamp is a wrong
+/// unit or a corrupt cell (one `1e308` used to remove every later sample as a clock step).
+pub const MAX_TIME_S: f64 = 1e10;
+/// The pressures of a log (bar): a little below zero for a sensor's offset at the surface, up
+/// to the deepest ocean.
+pub const PRESSURE_RANGE_BAR: std::ops::RangeInclusive<f64> = -1.0..=1100.0;
+/// The largest |buoyancy_change_cc| (cm^3): ten litres, beyond any glider's pump.
+pub const MAX_BUOYANCY_CHANGE_CC: f64 = 1e4;
+/// The densities of a log (kg/m^3): far around fresh and sea water, a wrong column outside.
+pub const DENSITY_RANGE_KG_M3: std::ops::RangeInclusive<f64> = 500.0..=2000.0;
 
 /// Why a log cannot be read. Lines are 1-based and count the header.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -342,11 +353,29 @@ impl Assembler {
             };
         }
         let [t, p, pitch, dv, rho] = v;
+        if t.abs() > MAX_TIME_S {
+            return Err(Rejected {
+                col: idx[0],
+                expected: "is not a time in s (|t| must be at most 1e10 s, the year 2286 in Unix time)",
+            });
+        }
+        if !PRESSURE_RANGE_BAR.contains(&p) {
+            return Err(Rejected {
+                col: idx[1],
+                expected: "is not a pressure in bar (must be in -1..=1100 bar; the deepest ocean is 1100 bar)",
+            });
+        }
+        if dv.abs() > MAX_BUOYANCY_CHANGE_CC {
+            return Err(Rejected {
+                col: idx[3],
+                expected: "is not a buoyancy change in cm^3 (must be in -10000..=10000 cc; pumps move a few hundred)",
+            });
+        }
         if !(pitch.abs() < std::f64::consts::FRAC_PI_2) {
             return Err(Rejected { col: idx[2], expected: "must be in (-pi/2, pi/2) rad" });
         }
-        if !(rho > 0.0) {
-            return Err(Rejected { col: idx[4], expected: "must be > 0 kg/m^3" });
+        if !DENSITY_RANGE_KG_M3.contains(&rho) {
+            return Err(Rejected { col: idx[4], expected: "is not a water density (must be in 500..=2000 kg/m^3)" });
         }
         let battery = match battery {
             None => None,
@@ -421,16 +450,26 @@ impl FlightLog {
     /// Reads a log file through a column map, with the report of what was left out.
     pub fn read_path(path: &Path, columns: &ColumnMap) -> Result<(Self, LogReport), LogError> {
         let name = path.display().to_string();
-        let file = std::fs::File::open(path)
-            .map_err(|e| LogError::Io { source_name: name.clone(), message: e.to_string() })?;
+        let io = |message: String| LogError::Io { source_name: name.clone(), message };
+        let file = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
+        // A regular file is measured first; anything else (a pipe, /dev/zero) while it streams.
+        if let Ok(meta) = file.metadata()
+            && meta.is_file()
+            && meta.len() > MAX_LOG_BYTES
+        {
+            return Err(io(format!("larger than {MAX_LOG_BYTES} bytes (1 GiB), the limit of a text input")));
+        }
         Self::read(std::io::BufReader::new(file), &name, columns)
     }
 
     /// Reads CSV from `input` through a column map; `source_name` names it in errors.
     pub fn read<R: Read>(input: R, source_name: &str, columns: &ColumnMap) -> Result<(Self, LogReport), LogError> {
         let io = |message: String| LogError::Io { source_name: source_name.to_string(), message };
-        let mut reader =
-            csv::ReaderBuilder::new().has_headers(true).flexible(true).trim(csv::Trim::All).from_reader(input);
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .flexible(true)
+            .trim(csv::Trim::All)
+            .from_reader(Bounded::new(input));
         let header: Vec<String> = reader
             .headers()
             .map_err(|e| io(e.to_string()))?

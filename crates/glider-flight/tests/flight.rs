@@ -335,3 +335,25 @@ fn a_log_of_dives_only_warns() {
         Err(e) => assert!(matches!(e, FlightError::NotIdentifiable { .. }), "{e}"),
     }
 }
+
+/// Reliability round 2, item 4: the comet log with its times scaled by 1e-9 (a unit error)
+/// gave C_d0 = 1.2e-19 without a word; its median |dh/dt| of millions of m/s is an error.
+#[test]
+fn a_log_in_the_wrong_units_is_refused() {
+    let mut log = comet();
+    for t in &mut log.time_s {
+        *t *= 1e-9;
+    }
+    let e = calibrate(&log, &FitConfig::comet_reference(), &NalgebraSvd::new()).unwrap_err();
+    assert!(matches!(e, FlightError::ImplausibleSpeed { median } if median > 1e6), "{e:?}");
+    let text = e.to_string();
+    assert!(text.starts_with("the median |dh/dt| over the depth window is "), "{text}");
+    assert!(
+        text.ends_with(
+            " m/s, beyond any glider's (at most 2 m/s; they fly at 0.05-0.3 m/s): are time_s in seconds and pressure_bar in bar?"
+        ),
+        "{text}"
+    );
+    // The log as it is flies at a median of about 0.1 m/s.
+    assert!(calibrate(&comet(), &FitConfig::comet_reference(), &NalgebraSvd::new()).is_ok());
+}

@@ -208,3 +208,52 @@ fn bad_battery_positions_are_errors() {
         assert!(matches!(e, LogError::BadValue { line: 4, .. }), "{e:?}");
     }
 }
+
+/// Reliability round 2, item 4: values beyond what a log can hold are errors naming the line
+/// and the column: a time stamp of 1e308 (it removed every later sample as a clock step), a
+/// pressure of 1e308 bar (accepted), a buoyancy change of 1e308 cc ("no convergence after 200
+/// iterations") and densities that are no water's.
+#[test]
+fn values_beyond_a_log_s_ranges_are_errors() {
+    for (row, column, expected) in [
+        (
+            "1e308,0.3,-0.4,-200,1005,",
+            "time_s",
+            "`1e308` is not a time in s (|t| must be at most 1e10 s, the year 2286 in Unix time)",
+        ),
+        (
+            "-2e10,0.3,-0.4,-200,1005,",
+            "time_s",
+            "`-2e10` is not a time in s (|t| must be at most 1e10 s, the year 2286 in Unix time)",
+        ),
+        (
+            "3,1e308,-0.4,-200,1005,",
+            "pressure_bar",
+            "`1e308` is not a pressure in bar (must be in -1..=1100 bar; the deepest ocean is 1100 bar)",
+        ),
+        (
+            "3,1100.5,-0.4,-200,1005,",
+            "pressure_bar",
+            "`1100.5` is not a pressure in bar (must be in -1..=1100 bar; the deepest ocean is 1100 bar)",
+        ),
+        (
+            "3,-1.5,-0.4,-200,1005,",
+            "pressure_bar",
+            "`-1.5` is not a pressure in bar (must be in -1..=1100 bar; the deepest ocean is 1100 bar)",
+        ),
+        (
+            "3,0.3,-0.4,1e308,1005,",
+            "buoyancy_change_cc",
+            "`1e308` is not a buoyancy change in cm^3 (must be in -10000..=10000 cc; pumps move a few hundred)",
+        ),
+        ("3,0.3,-0.4,-200,1e308,", "density_kg_m3", "`1e308` is not a water density (must be in 500..=2000 kg/m^3)"),
+        ("3,0.3,-0.4,-200,1.005,", "density_kg_m3", "`1.005` is not a water density (must be in 500..=2000 kg/m^3)"),
+    ] {
+        let text = format!("{HEADER}1,0.1,-0.4,-200,1005,\n2,0.2,-0.4,-200,1005,\n{row}\n");
+        let e = read(&text).unwrap_err();
+        assert_eq!(e.to_string(), format!("log.csv: line 4, column `{column}`: {expected}"));
+    }
+    // The ends of the ranges are values.
+    let text = format!("{HEADER}-1e10,-1,-0.4,-1e4,500,\n0,0.2,-0.4,0,1005,\n1e10,1100,-0.4,1e4,2000,\n");
+    assert_eq!(read(&text).unwrap().0.len(), 3);
+}

@@ -132,6 +132,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(vehicle::vehicle_canonical, m)?)?;
     m.add_function(wrap_pyfunction!(vehicle::schedule_from_path, m)?)?;
     m.add_class::<vehicle::ScheduleData>()?;
+    m.add("MAX_SCHEDULE_STAGES", ballast_actuator::MAX_STAGES)?;
     m.add_function(wrap_pyfunction!(run::steady, m)?)?;
     m.add_function(wrap_pyfunction!(run::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(run::fisher, m)?)?;

@@ -70,6 +70,14 @@ def test_schedule_beyond_the_capacity_has_the_cli_message(tmp_path):
     assert str(e.value) == cli and "line 3" in cli
 
 
+def test_a_schedule_of_ten_million_rows_is_a_value_error():
+    # Reliability round 2, item 1: it used to take the interpreter's memory.
+    n = 10_000_000
+    t = np.arange(n, dtype=np.float64)
+    with raises(ValueError, "Schedule: 10000000 stages; a schedule has at most 1,000,000 stages"):
+        gt.Schedule(t, np.full(n, 0.5), np.full(n, 0.5), np.full(n, 0.004))
+
+
 def test_schedule_files_and_columns(tmp_path):
     with raises(OSError, "none.csv", "No such file"):
         gt.Schedule.from_csv(tmp_path / "none.csv")

@@ -196,6 +196,7 @@ impl IdentifyRequest {
         solver: &S,
         warn: &mut dyn FnMut(String),
     ) -> Result<Identified, IdentError> {
+        self.check_distinct_data()?;
         let (id, outputs, duration, state, starts) = match self.method {
             MethodChoice::EquationError => self.equation_error(file, solver)?,
             MethodChoice::OutputError => self.output_error(file, solver, warn)?,
@@ -226,6 +227,32 @@ impl IdentifyRequest {
             )));
         }
         Ok(Identified { report, fitted, source })
+    }
+
+    /// Refuses a data file given to two experiments (the same path, or a link to the same
+    /// file): its samples would be fitted twice and every standard error understated by
+    /// sqrt(2).
+    fn check_distinct_data(&self) -> Result<(), IdentError> {
+        let key = |e: &ExperimentInput| match &e.data {
+            Source::Path(p) => std::fs::canonicalize(p).ok().map(|c| (c, p.display().to_string())),
+            _ => None,
+        };
+        let keys: Vec<_> = self.experiments.iter().map(key).collect();
+        for (j, b) in keys.iter().enumerate() {
+            for (i, a) in keys[..j].iter().enumerate() {
+                if let (Some((ca, na)), Some((cb, nb))) = (a, b)
+                    && ca == cb
+                {
+                    return Err(IdentError::Request(format!(
+                        "experiments {} and {} have the same data ({na} and {nb} are one file): its samples would be \
+                         fitted twice and the standard errors understated; give each measurement file once",
+                        i + 1,
+                        j + 1
+                    )));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// The duration of an experiment whose data end at `last`: the request's, checked, or `last`.

@@ -100,6 +100,7 @@ pub type Progress = Box<dyn FnMut(usize, usize) + Send>;
 pub struct Mission {
     files: Vec<Entry>,
     skipped: Vec<DbdError>,
+    repeated: Vec<String>,
     options: ReadOptions,
     lists: ListCache,
     progress: Option<Progress>,
@@ -140,16 +141,34 @@ impl Mission {
             }
         }
         files.sort_by(|a, b| {
-            (&a.header.the8x3_filename, &a.header.full_filename, a.kind.computer).cmp(&(
+            (&a.header.the8x3_filename, &a.header.full_filename, a.kind.computer, a.kind.letter).cmp(&(
                 &b.header.the8x3_filename,
                 &b.header.full_filename,
                 b.kind.computer,
+                b.kind.letter,
             ))
         });
         if files.is_empty() {
             return Err(DbdError::NoFiles);
         }
-        Ok(Self { files, skipped, options, lists, progress: None })
+        // A segment's file given twice (the same path, a link or a copy, or the file and its
+        // compressed form) holds the same cycles: read once, and said.
+        let mut repeated = Vec::new();
+        files.dedup_by(|later, kept| {
+            let same = later.header.full_filename == kept.header.full_filename
+                && later.kind.computer == kept.kind.computer
+                && later.kind.letter == kept.kind.letter;
+            if same {
+                repeated.push(format!(
+                    "{} repeats segment {} of {} (the same computer and file kind): read once",
+                    later.path.display(),
+                    later.header.full_filename,
+                    kept.path.display()
+                ));
+            }
+            same
+        });
+        Ok(Self { files, skipped, repeated, options, lists, progress: None })
     }
 
     /// Tells `progress` `(files read, files to read)` after each file a read goes through (a
@@ -163,9 +182,16 @@ impl Mission {
         &self.files
     }
 
+    /// The files left out for repeating a segment another file holds (one line each, naming
+    /// both): the same path twice, a link or copy, or a file beside its compressed form.
+    pub fn repeated(&self) -> &[String] {
+        &self.repeated
+    }
+
     /// What is read of each partial file (one line per file, naming it): a file that ends
     /// without the end tag or inside a data cycle is read to its last whole cycle. Files not
     /// read yet are walked once for it (one that cannot be decoded is reported when read).
+    /// Then the [`repeated`](Self::repeated) files.
     pub fn warnings(&self) -> Vec<String> {
         self.files
             .iter()
@@ -177,6 +203,7 @@ impl Mission {
                     })
                     .clone()
             })
+            .chain(self.repeated.iter().cloned())
             .collect()
     }
 

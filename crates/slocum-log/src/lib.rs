@@ -129,7 +129,8 @@ pub struct FlightLogTable {
     /// Files left out as unreadable (with `skip_bad_files`), with why.
     pub skipped_files: Vec<String>,
     /// Partial files read to their last whole data cycle (no end tag, or cut inside a cycle),
-    /// one line each naming the file.
+    /// then files left out for repeating a segment another file holds: one line each naming
+    /// the file ([`slocum_dbd::Mission::warnings`]).
     pub partial_files: Vec<String>,
     /// The files read.
     pub files: Vec<PathBuf>,

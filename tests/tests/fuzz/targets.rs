@@ -166,7 +166,8 @@ pub fn design(t: &str) -> Result<String, String> {
     }
     let g = &cfg.grid;
     let candidates = cfg.decisions_per_stage() as usize;
-    let small = candidates * (1 + (g.stages - 1) * cfg.search.beam_width) <= 200
+    let runs = candidates * (1 + (g.stages - 1) * cfg.search.beam_width);
+    let small = runs <= 200
         && cfg.search.refine_iterations <= 3
         && cfg.search.polish_sweeps <= 3
         && cfg.search.starts <= 2
@@ -178,6 +179,10 @@ pub fn design(t: &str) -> Result<String, String> {
         return Ok("skipped: larger than the fuzzing budget".into());
     }
     let (opt, conv) = dp_optimizer::design(&file, &cfg, &|_, _| {}).map_err(text)?;
+    // The work is bounded by the sizes, not by the clock: the search evaluates at most its
+    // candidate runs (the refinement's iterations, sweeps and starts are bounded above, every
+    // run by the step budget).
+    assert!(opt.evaluations <= runs, "{} partial designs evaluated, at most {runs} allowed", opt.evaluations);
     Ok(format!("{} {} {:?} {:?}", opt.cost, conv.cost, opt.fim.crb_sd().ok(), conv.fim.crb_sd().ok()))
 }
 

@@ -134,6 +134,12 @@ class Schedule:
                 "Schedule: t_start, fore, aft and rate must be one-dimensional and of equal length, got "
                 + ", ".join(str(c.shape) for c in cols)
             )
+        if len(cols[0]) > _native.MAX_SCHEDULE_STAGES:
+            # Refused before the schedule's text is built (10 million rows took the memory).
+            raise ValueError(
+                f"Schedule: {len(cols[0])} stages; a schedule has at most "
+                f"{_native.MAX_SCHEDULE_STAGES:,} stages"
+            )
         lines = ["t_start_s,fore_cmd_kg,aft_cmd_kg,max_rate_kg_per_s"]
         lines += [",".join(repr(float(v)) for v in row) for row in zip(*cols)]
         self._set_state("\n".join(lines) + "\n", "schedule")
