@@ -42,13 +42,15 @@ pub enum ActuatorError {
         /// The file involved.
         file: String,
     },
-    /// A schedule with more stages than [`crate::schedule::MAX_STAGES`].
-    #[error("{file}: the schedule has more than {max} stages, the limit of a schedule (line {line} is stage {stage})", max = crate::schedule::MAX_STAGES, stage = .line - 1)]
+    /// A schedule with more stages than the limit of a schedule (`MAX_STAGES`).
+    #[error("{file}: the schedule has more than {max} stages, the limit of a schedule (line {line} is stage {stage})", stage = .line - 1)]
     TooManyStages {
         /// The file involved.
         file: String,
         /// The line of the first stage beyond the limit.
         line: usize,
+        /// The limit.
+        max: usize,
     },
     /// An invalid engine configuration.
     #[error("ballast.{field} = {}: {reason}", crate::show_number(*.value))]

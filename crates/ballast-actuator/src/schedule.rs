@@ -41,7 +41,11 @@ impl Schedule {
             return Err(ActuatorError::Empty { file: source.to_string() });
         }
         if stages.len() > MAX_STAGES {
-            return Err(ActuatorError::TooManyStages { file: source.to_string(), line: MAX_STAGES + 2 });
+            return Err(ActuatorError::TooManyStages {
+                file: source.to_string(),
+                line: MAX_STAGES + 2,
+                max: MAX_STAGES,
+            });
         }
         for (i, s) in stages.iter().enumerate() {
             let line = i + 2;
@@ -112,7 +116,7 @@ impl Schedule {
         for (i, record) in reader.records().enumerate() {
             let line = i + 2;
             if i == MAX_STAGES {
-                return Err(ActuatorError::TooManyStages { file: source.to_string(), line });
+                return Err(ActuatorError::TooManyStages { file: source.to_string(), line, max: MAX_STAGES });
             }
             let record = record
                 .map_err(|e| ActuatorError::Io { file: source.to_string(), message: format!("line {line}: {e}") })?;
