@@ -509,6 +509,30 @@ fn real_data_design_and_identify() {
         &["sim.csv"],
     );
     write_log(&s.path("sim.csv"), &s.path("log.csv"));
+    // A second flight of the same input with other noise: the second experiment of the joint fit.
+    s.run(
+        "real-simulate-log-2",
+        &[
+            "simulate",
+            "--schedule",
+            "opt.csv",
+            "--duration",
+            &duration,
+            "--output-interval",
+            "1",
+            "--no-initial-row",
+            "--noise",
+            "2e-3,0.02,0.01",
+            "--noise-columns",
+            "theta,z,speed",
+            "--seed",
+            "12",
+            "--out",
+            "sim2.csv",
+        ],
+        &["sim2.csv"],
+    );
+    write_log(&s.path("sim2.csv"), &s.path("log2.csv"));
     let identify = [
         &[
             "identify",
@@ -538,9 +562,10 @@ fn real_data_design_and_identify() {
         &[&identify[..], &["--glide-angle-deg", "-30", "--speed", "0.4", "--json"]].concat(),
         &[],
     );
-    // Two experiments fitted jointly (the same log twice: a depth offset each), and a known
-    // start whose attitude comes from the glide of the vehicle file (with its warning).
-    let twice = [&identify[..], &["--schedule", "opt.csv", "--data", "log.csv"]].concat();
+    // Two experiments fitted jointly (two flights of the input: a depth offset each; the same
+    // log twice is refused), and a known start whose attitude comes from the glide of the
+    // vehicle file (with its warning).
+    let twice = [&identify[..], &["--schedule", "opt.csv", "--data", "log2.csv"]].concat();
     s.run(
         "real-identify-two-json",
         &[&twice[..], &["--initial-state", "trim", "--initial-fills", "0.760028,0.310761", "--json"]].concat(),

@@ -169,10 +169,10 @@ def test_identify_from_the_equation_error_start():
 REAL = dict(outputs=("theta", "depth", "speed"), noise=(2e-3, 0.02, 0.01))
 
 
-def real_log():
+def real_log(case="real-simulate-log", name="sim.csv"):
     """The pitch-depth-speed log of the golden cases (`t,theta,depth,speed` from the simulated
     CSV, the numbers copied as they are, as the Rust golden test writes it)."""
-    sim = golden_csv("real-simulate-log", "sim.csv")
+    sim = golden_csv(case, name)
     return {"t": sim["t"], "theta": sim["theta"], "depth": sim["z"], "speed": sim["speed"]}
 
 
@@ -192,10 +192,13 @@ def test_identify_pitch_depth_speed_from_the_known_glide():
 
 
 def test_identify_two_experiments_jointly():
-    log = real_log()
+    log, log2 = real_log(), real_log("real-simulate-log-2", "sim2.csv")
     opt = GOLDEN / "real-design" / "opt.csv"
-    py = gt.identify(GUESS, [opt, opt], [log, log], initial_state="trim", initial_fills=(0.760028, 0.310761), **REAL)
+    py = gt.identify(GUESS, [opt, opt], [log, log2], initial_state="trim", initial_fills=(0.760028, 0.310761), **REAL)
     same(py, golden_json("real-identify-two-json"))
+    # The same log twice would fit its samples twice: refused.
+    with pytest.raises(ValueError, match="experiments 1 and 2 have the same data"):
+        gt.identify(GUESS, [opt, opt], [log, log], initial_state="trim", initial_fills=(0.760028, 0.310761), **REAL)
 
 
 def test_identify_warns_of_a_start_held_at_the_guess():

@@ -229,25 +229,36 @@ impl IdentifyRequest {
         Ok(Identified { report, fitted, source })
     }
 
-    /// Refuses a data file given to two experiments (the same path, or a link to the same
-    /// file): its samples would be fitted twice and every standard error understated by
-    /// sqrt(2).
+    /// Refuses the same data in two experiments (a path twice, a link to the same file, equal
+    /// text or equal columns): its samples would be fitted twice and every standard error
+    /// understated by sqrt(2).
     fn check_distinct_data(&self) -> Result<(), IdentError> {
-        let key = |e: &ExperimentInput| match &e.data {
-            Source::Path(p) => std::fs::canonicalize(p).ok().map(|c| (c, p.display().to_string())),
-            _ => None,
-        };
-        let keys: Vec<_> = self.experiments.iter().map(key).collect();
-        for (j, b) in keys.iter().enumerate() {
-            for (i, a) in keys[..j].iter().enumerate() {
-                if let (Some((ca, na)), Some((cb, nb))) = (a, b)
-                    && ca == cb
-                {
+        let files: Vec<Option<PathBuf>> = self
+            .experiments
+            .iter()
+            .map(|e| match &e.data {
+                Source::Path(p) => std::fs::canonicalize(p).ok(),
+                _ => None,
+            })
+            .collect();
+        for j in 0..self.experiments.len() {
+            for i in 0..j {
+                let (a, b) = (&self.experiments[i].data, &self.experiments[j].data);
+                let same = match (a, b) {
+                    (Source::Path(_), Source::Path(_)) => files[i].is_some() && files[i] == files[j],
+                    (Source::Text { text: x, .. }, Source::Text { text: y, .. }) => x == y,
+                    (Source::Columns { columns: x, .. }, Source::Columns { columns: y, .. }) => x == y,
+                    _ => false,
+                };
+                if same {
+                    let how = if matches!(a, Source::Path(_)) { "are one file" } else { "hold the same samples" };
                     return Err(IdentError::Request(format!(
-                        "experiments {} and {} have the same data ({na} and {nb} are one file): its samples would be \
-                         fitted twice and the standard errors understated; give each measurement file once",
+                        "experiments {} and {} have the same data ({} and {} {how}): its samples would be fitted \
+                         twice and the standard errors understated; give each measurement file once",
                         i + 1,
-                        j + 1
+                        j + 1,
+                        a.name(),
+                        b.name()
                     )));
                 }
             }
