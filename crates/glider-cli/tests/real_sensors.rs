@@ -205,8 +205,19 @@ fn two_experiments_are_fitted_jointly() {
         "--json",
     ];
     let a = json(&glider(&one));
+    // The same file twice is refused (its samples would count twice); a copy of it is a
+    // second experiment that happens to have the same samples, which makes the joint fit's
+    // arithmetic checkable: every standard error falls by exactly sqrt(2).
+    let mut same = one.to_vec();
+    same.extend(["--schedule", &schedule, "--data", &log]);
+    let refused = glider(&same);
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("experiments 1 and 2 have the same data"));
+    let copy = tmp("copy-of-log.csv");
+    std::fs::copy(&log, &copy).unwrap();
+    let copy = copy.display().to_string();
     let mut two = one.to_vec();
-    two.extend(["--schedule", &schedule, "--data", &log]);
+    two.extend(["--schedule", &schedule, "--data", &copy]);
     let b = json(&glider(&two));
     let names: Vec<&str> = b["parameters"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
     assert_eq!(names[6..], ["depth0[1]", "depth0[2]"]);
