@@ -208,7 +208,7 @@ fn bad_logs_are_clear_errors() {
 
     let text = format!("{HEADER}1,0.1,-0.4,-200,1005,\n2,0.2,-0.4,-200,-3,\n3,0.3,-0.4,-200,1005,\n");
     let e = FlightLog::from_csv_str(&text, "d.csv").unwrap_err().to_string();
-    assert!(e.contains("line 3, column `density_kg_m3`") && e.contains("> 0"), "{e}");
+    assert!(e.contains("line 3, column `density_kg_m3`") && e.contains("500..=2000 kg/m^3"), "{e}");
 
     // A window with no samples: the comet log never goes below 45 m.
     let mut cfg = FitConfig::comet_reference();
