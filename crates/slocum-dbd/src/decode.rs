@@ -5,6 +5,7 @@
 //! the new values in cycle order, and at the end the tag `X`.
 use crate::error::{DbdError, Result};
 use crate::sensors::SensorList;
+use crate::window::Window;
 use std::path::Path;
 
 /// Byte order of the multi-byte values, fixed by the known-bytes cycle.
@@ -35,6 +36,10 @@ pub enum Ending {
     EndTag {
         /// Whole data cycles.
         cycles: usize,
+        /// Bytes after the end tag, ignored (known for uncompressed files; 0 for compressed).
+        after: u64,
+        /// Offset of the end tag.
+        offset: usize,
     },
     /// The file ends after a whole data cycle, without the end tag (real files do: the
     /// glider stopped writing); every cycle is read.
@@ -59,14 +64,18 @@ impl Ending {
     /// The whole data cycles read.
     pub fn cycles(&self) -> usize {
         match self {
-            Self::EndTag { cycles } | Self::NoEndTag { cycles, .. } | Self::Cut { cycles, .. } => *cycles,
+            Self::EndTag { cycles, .. } | Self::NoEndTag { cycles, .. } | Self::Cut { cycles, .. } => *cycles,
         }
     }
 
-    /// What a user is told about a partial file (`None` at the end tag).
+    /// What a user is told about a partial file, or about bytes after the end tag (`None` for
+    /// a whole file).
     pub fn warning(&self) -> Option<String> {
         match self {
-            Self::EndTag { .. } => None,
+            Self::EndTag { after: 0, .. } => None,
+            Self::EndTag { cycles, after, offset } => Some(format!(
+                "{after} bytes follow its end tag `X` at byte {offset} (after {cycles} data cycles): they are ignored"
+            )),
             Self::NoEndTag { cycles, offset } => Some(format!(
                 "ends at byte {offset} after {cycles} whole data cycles without the end tag `X`: all {cycles} are read"
             )),
@@ -138,7 +147,7 @@ pub fn read_value(b: &[u8], order: ByteOrder) -> f64 {
 /// state, are errors.
 pub fn scan(
     path: &Path,
-    data: &[u8],
+    data: &mut Window,
     start: usize,
     order: ByteOrder,
     list: &SensorList,
@@ -151,13 +160,18 @@ pub fn scan(
     let state_bytes = n.div_ceil(4);
     let mut values = vec![f64::NAN; n_slots];
     let mut states = vec![State::NotUpdated; n_slots];
+    let mut state_bits = vec![0u8; state_bytes];
     let mut pos = start;
     for cycle in 0usize.. {
-        let Some(&tag) = data.get(pos) else {
+        data.release(pos);
+        let Some(tag) = data.byte(pos)? else {
             return Ok(Ending::NoEndTag { cycles: cycle, offset: pos });
         };
         match tag {
-            b'X' => return Ok(Ending::EndTag { cycles: cycle }),
+            b'X' => {
+                let after = data.file_len().map_or(0, |len| len.saturating_sub(pos as u64 + 1));
+                return Ok(Ending::EndTag { cycles: cycle, after, offset: pos });
+            }
             b'd' => {}
             other => {
                 return Err(DbdError::Corrupt {
@@ -172,11 +186,12 @@ pub fn scan(
         let cut = |what: String| Ending::Cut { cycles: cycle, offset: pos, what };
         let state_start = pos + 1;
         let mut cursor = state_start + state_bytes;
-        if cursor > data.len() {
+        if !data.ensure(cursor)? {
             return Ok(cut(format!("its {state_bytes} state bytes")));
         }
+        state_bits.copy_from_slice(data.get(state_start, cursor));
         states.fill(State::NotUpdated);
-        for (j, &byte) in data[state_start..state_start + state_bytes].iter().enumerate() {
+        for (j, &byte) in state_bits.iter().enumerate() {
             if byte == 0 {
                 continue;
             }
@@ -195,14 +210,14 @@ pub fn scan(
                     }
                     2 => {
                         let size = sizes[k];
-                        if cursor + size > data.len() {
+                        if !data.ensure(cursor + size)? {
                             return Ok(cut(format!(
                                 "the {size}-byte value of {} at byte {cursor}",
                                 list.sensors[list.cycle[k]].name
                             )));
                         }
                         if slot != usize::MAX {
-                            values[slot] = read_value(&data[cursor..cursor + size], order);
+                            values[slot] = read_value(data.get(cursor, cursor + size), order);
                             states[slot] = State::New;
                         }
                         cursor += size;

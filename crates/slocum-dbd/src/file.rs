@@ -4,6 +4,7 @@ use crate::decode::{self, ByteOrder, Ending, State};
 use crate::error::{DbdError, Result};
 use crate::header::Header;
 use crate::sensors::{self, SensorList};
+use crate::window::Window;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
@@ -75,18 +76,24 @@ pub fn files_in(dir: &Path) -> Result<Vec<PathBuf>> {
 /// Sensor lists already read, by CRC: the files of one mission share one or two lists.
 pub type ListCache = HashMap<String, Arc<SensorList>>;
 
-/// An opened file: header and sensor list parsed, data held in memory (uncompressed).
+/// The most bytes the header, the sensor list and the known-bytes cycle may take before the
+/// data cycles: 8 MiB (a header is about 1 KiB, a list of 3,000 sensors about 200 KiB).
+pub const MAX_PREFIX: usize = 8 << 20;
+
+/// An opened file: header and sensor list parsed; the data cycles are read from the file as
+/// they are walked ([`crate::window`]), so memory holds one chunk and one cycle, not the file.
 #[derive(Debug, Clone)]
 pub struct DbdFile {
     path: PathBuf,
     kind: FileKind,
     header: Header,
     sensors: Arc<SensorList>,
-    data: Vec<u8>,
     data_start: usize,
     order: ByteOrder,
     ending: OnceLock<Ending>,
-    lz4_cut: Option<String>,
+    /// For a compressed file: where its last block is cut, once the file has been read to its
+    /// end (`None` inside: a whole file, or one not yet read to its end).
+    lz4_cut: OnceLock<Option<String>>,
 }
 
 impl DbdFile {
@@ -99,9 +106,25 @@ impl DbdFile {
     /// [`DbdFile::open`], reusing (and adding to) the lists in `lists`.
     pub fn open_with(path: &Path, cache_dir: Option<&Path>, lists: &mut ListCache) -> Result<Self> {
         let kind = FileKind::of(path).ok_or_else(|| DbdError::UnknownKind { path: path.to_path_buf() })?;
-        let raw = std::fs::read(path).map_err(|e| DbdError::io(path, e))?;
-        let (data, lz4_cut) = if kind.compressed { crate::lz4::decompress(path, &raw)? } else { (raw, None) };
-        let (header, mut pos) = match (Header::parse(path, &data), &lz4_cut) {
+        let mut window = Window::open(path, kind.compressed)?;
+        window.ensure(MAX_PREFIX)?;
+        let whole = window.at_eof();
+        let lz4_cut = if whole { window.lz4_cut() } else { None };
+        let data = window.get(0, window.end().min(MAX_PREFIX));
+        // A file longer than the prefix whose header or list does not end inside it.
+        let beyond = |e: DbdError| match e {
+            DbdError::Truncated { .. } if !whole => DbdError::Corrupt {
+                path: path.to_path_buf(),
+                offset: 0,
+                what: format!(
+                    "the header, sensor list and known-bytes cycle do not end within the first {} MiB: this is not a \
+                     Slocum binary file",
+                    MAX_PREFIX >> 20
+                ),
+            },
+            e => e,
+        };
+        let (header, mut pos) = match (Header::parse(path, data).map_err(beyond), &lz4_cut) {
             (Ok(h), _) => h,
             // A compressed file cut before its header's end: say so, not that the header is short.
             (Err(_), Some(cut)) => {
@@ -141,17 +164,20 @@ impl DbdFile {
             }
             l
         };
-        let (order, data_start) = decode::known_bytes(path, &data, pos)?;
+        let (order, data_start) = decode::known_bytes(path, data, pos).map_err(beyond)?;
+        let cut = OnceLock::new();
+        if whole {
+            let _ = cut.set(lz4_cut);
+        }
         Ok(Self {
             path: path.to_path_buf(),
             kind,
             header,
             sensors,
-            data,
             data_start,
             order,
             ending: OnceLock::new(),
-            lz4_cut,
+            lz4_cut: cut,
         })
     }
 
@@ -162,16 +188,12 @@ impl DbdFile {
             return Ok(e);
         }
         let all = vec![usize::MAX; self.sensors.cycle.len()];
-        let e = decode::scan(
-            &self.path,
-            &self.data,
-            self.data_start,
-            self.order,
-            &self.sensors,
-            &all,
-            0,
-            |_, _, _| Ok(()),
-        )?;
+        let mut window = Window::open(&self.path, self.kind.compressed)?;
+        let e =
+            decode::scan(&self.path, &mut window, self.data_start, self.order, &self.sensors, &all, 0, |_, _, _| {
+                Ok(())
+            })?;
+        self.note_cut(&window);
         Ok(self.ending.get_or_init(|| e))
     }
 
@@ -179,7 +201,9 @@ impl DbdFile {
     /// that ends without the end tag, or inside a data cycle, or (compressed) inside its last
     /// block, is read to its last whole data cycle.
     pub fn warning(&self) -> Result<Option<String>> {
-        let parts: Vec<String> = self.lz4_cut.iter().cloned().chain(self.ending()?.warning()).collect();
+        let ending = self.ending()?;
+        let cut = self.lz4_cut.get().cloned().flatten();
+        let parts: Vec<String> = cut.into_iter().chain(ending.warning()).collect();
         Ok((!parts.is_empty()).then(|| format!("{}: {}", self.path.display(), parts.join("; "))))
     }
 
@@ -247,9 +271,10 @@ impl DbdFile {
         let n_slots = names.len() + 1;
         let mut v = vec![f64::NAN; n_slots];
         let mut s = vec![State::NotUpdated; n_slots];
+        let mut window = Window::open(&self.path, self.kind.compressed)?;
         let ending = decode::scan(
             &self.path,
-            &self.data,
+            &mut window,
             self.data_start,
             self.order,
             &self.sensors,
@@ -271,8 +296,15 @@ impl DbdFile {
                 visit(&v, &s)
             },
         )?;
+        self.note_cut(&window);
         let _ = self.ending.set(ending);
         Ok(())
+    }
+
+    /// Keeps where a compressed file's last block is cut, once `window` has read it to its end
+    /// (a walk that stopped at the end tag leaves the blocks after it unread and uncounted).
+    fn note_cut(&self, window: &Window) {
+        let _ = self.lz4_cut.set(if window.at_eof() { window.lz4_cut() } else { None });
     }
 
     /// First and last clock value and the number of data cycles passed by [`DbdFile::scan`].

@@ -35,6 +35,7 @@ pub mod lz4;
 pub mod mission;
 pub mod nmea;
 pub mod sensors;
+pub mod window;
 
 pub use decode::{ByteOrder, State};
 pub use error::{DbdError, Result};
