@@ -448,3 +448,50 @@ fn files_given_twice_are_read_once_with_a_warning() {
     assert!(std::fs::read(&once).unwrap() == std::fs::read(&twice).unwrap(), "the rows differ");
     assert_eq!(String::from_utf8_lossy(&b.stderr).matches("read once").count(), 1980);
 }
+
+/// Reliability round 2, item 4: a science file with another segment's flight file gave rows
+/// with the flight sensors held across 50 minutes, and with `--skip-bad-files` a left-out
+/// flight file's science samples took the flight values across the gap. CTD samples with no
+/// flight cycle within 60 s are now left out and counted, and none at all is an error.
+#[test]
+fn science_samples_without_flight_cycles_are_left_out() {
+    let (files, cache) = comet_dbd();
+    let find = |name: &str| files.iter().find(|f| f.ends_with(name)).unwrap().clone();
+    let out = temp("no-flight.csv").display().to_string();
+    let log = |paths: &[String], extra: &[&str]| {
+        let mut args: Vec<&str> =
+            vec!["flight-log", "--cache-dir", &cache, "--lon", "15", "--lat", "54", "--out", &out];
+        args.extend(extra);
+        args.extend(paths.iter().map(String::as_str));
+        glider(&args)
+    };
+    let o = log(&[find("05-000.ebd"), find("05-003.dbd")], &[]);
+    assert!(!o.status.success());
+    assert_eq!(
+        String::from_utf8_lossy(&o.stderr).trim_end(),
+        "error: flight log: none of the 907 CTD samples has a flight-computer cycle within 60 s: the science and \
+         flight files given are of different segments (give each science file with its own flight file)"
+    );
+    // The first segment's flight file unreadable and left out: its science samples go with it.
+    let dir = temp("skip-dir");
+    std::fs::create_dir_all(&dir).unwrap();
+    let broken = dir.join("comet-2016-174-05-000.dbd");
+    std::fs::write(&broken, b"dbd_label: not a file\n").unwrap();
+    let paths = [broken.display().to_string(), find("05-000.ebd"), find("05-001.dbd"), find("05-001.ebd")];
+    let o = log(&paths, &["--skip-bad-files"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains(
+            "warning: 854 CTD cycles left out: no flight-computer cycle within 60 s, so their pitch, pump and battery \
+             are unknown (a science file without its segment's flight file, or a flight file left out)"
+        ),
+        "{stderr}"
+    );
+    let rows = std::fs::read_to_string(&out).unwrap().lines().count() - 1;
+    let whole = log(&[find("05-001.dbd"), find("05-001.ebd")], &[]);
+    assert!(whole.status.success());
+    let alone = std::fs::read_to_string(&out).unwrap().lines().count() - 1;
+    // What is left of the first segment is its last minute, next to the second's flight cycles.
+    assert_eq!(rows, alone + 53, "{rows} vs {alone}");
+}

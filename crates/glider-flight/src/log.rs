@@ -208,6 +208,27 @@ impl LogReport {
     pub fn missing_total(&self) -> usize {
         self.missing.iter().map(|(_, n)| n).sum()
     }
+
+    /// One line per repair (empty cells, repeated stamps, clock steps), as the commands print
+    /// them.
+    pub fn notes(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        if self.missing_total() > 0 {
+            let cols: Vec<String> =
+                self.missing.iter().filter(|(_, n)| *n > 0).map(|(c, n)| format!("{c} {n}")).collect();
+            out.push(format!("{} samples left out for empty or NaN cells ({})", self.missing_total(), cols.join(", ")));
+        }
+        if self.duplicate_times > 0 {
+            out.push(format!("{} samples left out for repeating the previous time stamp", self.duplicate_times));
+        }
+        for s in &self.clock_steps {
+            out.push(format!(
+                "clock stepped back at line {} from {} s to {} s: {} samples removed",
+                s.line, s.before_s, s.after_s, s.removed
+            ));
+        }
+        out
+    }
 }
 
 /// A clock step backwards and what was removed for it.

@@ -162,12 +162,13 @@ pub(crate) fn flight_log(
             order.push("battery_position_m");
         }
         let warnings: Vec<String> =
-            t.skipped_files.iter().map(|e| format!("left out: {e}")).chain(t.partial_files.iter().cloned()).collect();
+            t.skipped_files.iter().map(|e| format!("left out: {e}")).chain(t.warnings()).collect();
         Ok(json!({
             "columns": Value::Object(columns),
             "order": order,
             "engine": t.engine,
             "dropped_no_timestamp": t.dropped_no_timestamp,
+            "dropped_bad_time": t.dropped_bad_time,
             "files": t.files.len(),
             "warnings": warnings,
         }))

@@ -33,8 +33,10 @@ impl LogSource {
                     Some(text) => ColumnMap::parse(text).map_err(|e| within("columns", e))?,
                     None => ColumnMap::default(),
                 };
-                let log = read_file(p, |f| FlightLog::read_path(f, &map).map(|(log, _)| log))?.0;
-                Ok((log, p.to_string(), Vec::new()))
+                let (log, report) = read_file(p, |f| FlightLog::read_path(f, &map))?.0;
+                // What the reader left out is said, as the command says it on stderr.
+                let notes = report.notes().into_iter().map(|n| format!("{p}: {n}")).collect();
+                Ok((log, p.to_string(), notes))
             }
             (None, Some(log), None) => {
                 if self.column_map.is_some() {
@@ -65,8 +67,7 @@ impl LogSource {
         let table = slocum_log::build_log(&paths, &options).map_err(|e| within("dbd flight log", e))?;
         let name = format!("the {} --dbd files", files.len());
         let (log, _) = FlightLog::read(table.to_csv().as_bytes(), &name, &ColumnMap::default()).map_err(value)?;
-        let warnings =
-            table.skipped_files.iter().map(|e| format!("left out {e}")).chain(table.partial_files.iter().cloned());
+        let warnings = table.skipped_files.iter().map(|e| format!("left out {e}")).chain(table.warnings());
         Ok((log, name, warnings.collect()))
     }
 }

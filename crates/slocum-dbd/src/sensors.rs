@@ -51,6 +51,13 @@ impl SensorList {
             sensors.push(parse_line(text).map_err(|m| err(line_no, m))?);
             pos += end + 1;
         }
+        // A name listed twice would be read from the first line whatever the second says.
+        let mut seen: std::collections::HashMap<&str, usize> = std::collections::HashMap::with_capacity(sensors.len());
+        for (i, s) in sensors.iter().enumerate() {
+            if let Some(first) = seen.insert(s.name.as_str(), i + 1) {
+                return Err(err(i + 1, format!("sensor {} is listed again (first on line {first})", s.name)));
+            }
+        }
         let mut cycle: Vec<usize> = (0..sensors.len()).filter(|&i| sensors[i].index.is_some()).collect();
         cycle.sort_by_key(|&i| sensors[i].index);
         if cycle.len() != sensors_per_cycle {
@@ -158,7 +165,19 @@ pub fn read_cache(data_file: &Path, dir: &Path, crc: &str, count: usize, per_cyc
             }
         }
     };
-    Ok(SensorList::parse(&path, &bytes, count, per_cycle)?.0)
+    let (list, end) = SensorList::parse(&path, &bytes, count, per_cycle)?;
+    // A cache holds the list and nothing else: more lines than the header counts are not ignored.
+    if let Some(extra) = bytes[end..].split(|&b| b == b'\n').position(|l| !l.iter().all(u8::is_ascii_whitespace)) {
+        return Err(DbdError::SensorList {
+            path,
+            line: count + 1 + extra,
+            message: format!(
+                "the cache has more lines than the {count} sensors of the header's total_num_sensors (the data file {})",
+                data_file.display()
+            ),
+        });
+    }
+    Ok(list)
 }
 
 /// Writes `lines` (a file's own sensor list, as it stands in the file) as the cache file

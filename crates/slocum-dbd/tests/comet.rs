@@ -55,3 +55,41 @@ fn values_agree_with_dbdreader() {
 fn number(v: &serde_json::Value) -> f64 {
     v.as_str().unwrap().parse().unwrap()
 }
+
+/// Reliability round 2, item 4: a cache naming one sensor twice was accepted (and the first
+/// line's column exported under the name); lines beyond `total_num_sensors` were ignored. Both
+/// are errors naming the cache file and the line.
+#[test]
+fn a_cache_that_names_a_sensor_twice_or_has_extra_lines_is_refused() {
+    let src = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/comet-2016-174/dbd");
+    let dir = std::env::temp_dir().join(format!("dbd-cache-check-{}", std::process::id()));
+    let cache = dir.join("cache");
+    std::fs::create_dir_all(&cache).unwrap();
+    let ebd = dir.join("comet-2016-174-05-000.ebd");
+    std::fs::copy(src.join("comet-2016-174-05-000.ebd"), &ebd).unwrap();
+    let text = std::fs::read_to_string(src.join("cache/9e3250d8.cac")).unwrap();
+    let cac = cache.join("9e3250d8.cac");
+    let open = || slocum_dbd::DbdFile::open(&ebd, Some(&cache)).map(|_| ()).map_err(|e| e.to_string());
+    // Line 3 renamed to the sensor of line 2.
+    let twice = text.replace("sci_badd_n_tries_to_connect nodim", "sci_badd_finished nodim");
+    std::fs::write(&cac, &twice).unwrap();
+    assert_eq!(
+        open().unwrap_err(),
+        format!("{}: sensor list line 3: sensor sci_badd_finished is listed again (first on line 2)", cac.display())
+    );
+    let last = text.lines().last().unwrap();
+    std::fs::write(&cac, format!("{text}{last}\n")).unwrap();
+    assert_eq!(
+        open().unwrap_err(),
+        format!(
+            "{}: sensor list line 85: the cache has more lines than the 84 sensors of the header's total_num_sensors \
+             (the data file {})",
+            cac.display(),
+            ebd.display()
+        )
+    );
+    // Trailing blank lines are not lines of a list; the cache as shipped reads.
+    std::fs::write(&cac, format!("{text}\n\n")).unwrap();
+    assert_eq!(open(), Ok(()));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

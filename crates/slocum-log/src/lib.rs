@@ -58,6 +58,15 @@ pub enum LogError {
     /// The CTD gave no sample with a timestamp > 0.
     #[error("no CTD sample with sci_ctd41cp_timestamp > 0 in these files")]
     NoSamples,
+    /// No CTD sample has a flight-computer cycle near it.
+    #[error(
+        "none of the {samples} CTD samples has a flight-computer cycle within {MAX_FLIGHT_GAP_S} s: the science and \
+         flight files given are of different segments (give each science file with its own flight file)"
+    )]
+    NoFlightCycles {
+        /// The CTD samples with a timestamp.
+        samples: usize,
+    },
     /// A sample's density cannot be computed.
     #[error("CTD sample at {time_s} s (row {row}): {source}")]
     Density {
@@ -126,6 +135,12 @@ pub struct FlightLogTable {
     pub ctd_timestamp: String,
     /// CTD cycles left out because their timestamp was not > 0.
     pub dropped_no_timestamp: usize,
+    /// CTD cycles left out because their timestamp is beyond [`MAX_TIME_S`] or not after the
+    /// latest kept one (a clock stepped back: the overlap is removed, as the CSV reader does).
+    pub dropped_bad_time: usize,
+    /// CTD cycles left out because no flight-computer cycle is within [`MAX_FLIGHT_GAP_S`]:
+    /// their pitch, pump and battery would be held across the gap.
+    pub dropped_no_flight: usize,
     /// Files left out as unreadable (with `skip_bad_files`), with why.
     pub skipped_files: Vec<String>,
     /// Partial files read to their last whole data cycle (no end tag, or cut inside a cycle),
@@ -162,6 +177,48 @@ impl FlightLogTable {
             };
         }
         s
+    }
+}
+
+/// The flight computer's clock: its cycles say when the flight sensors were read.
+pub const FLIGHT_CLOCK: &str = "m_present_time";
+/// The farthest a CTD cycle may be from a flight cycle (s): the flight computer writes a cycle
+/// every few seconds while it runs, so a longer gap is a file that is not there.
+pub const MAX_FLIGHT_GAP_S: f64 = 60.0;
+
+/// Whether a time of the increasing `times` is within `gap` of `t`.
+fn near(times: &[f64], t: f64, gap: f64) -> bool {
+    let k = times.partition_point(|&x| x < t);
+    let after = times.get(k).is_some_and(|&x| x - t <= gap);
+    let before = k > 0 && t - times[k - 1] <= gap;
+    after || before
+}
+
+/// The largest CTD timestamp kept (s): 1e10 s is the year 2286 in Unix time (a corrupt
+/// `1e308` would otherwise become the time of a row).
+pub const MAX_TIME_S: f64 = 1e10;
+
+impl FlightLogTable {
+    /// Everything a user is told about how the rows differ from the files as given: the
+    /// partial and repeated files ([`FlightLogTable::partial_files`]), then the CTD cycles
+    /// left out for their timestamps.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut out = self.partial_files.clone();
+        if self.dropped_bad_time > 0 {
+            out.push(format!(
+                "{} CTD cycles left out: their {} is beyond 1e10 s or not after the latest kept one (a clock \
+                 stepped back: the overlap is removed)",
+                self.dropped_bad_time, self.ctd_timestamp
+            ));
+        }
+        if self.dropped_no_flight > 0 {
+            out.push(format!(
+                "{} CTD cycles left out: no flight-computer cycle within {MAX_FLIGHT_GAP_S} s, so their pitch, pump \
+                 and battery are unknown (a science file without its segment's flight file, or a flight file left out)",
+                self.dropped_no_flight
+            ));
+        }
+        out
     }
 }
 
@@ -206,7 +263,12 @@ pub fn build_log_with_progress(
     if logs_battery {
         names.push(BATTERY);
     }
+    let has_flight_clock = m.source(FLIGHT_CLOCK).is_some();
+    if has_flight_clock {
+        names.push(FLIGHT_CLOCK);
+    }
     let mut s = m.series(&names)?;
+    let flight_cycles: Option<Vec<f64>> = if has_flight_clock { s.pop().map(|c| c.time) } else { None };
     // The first CTD whose timestamp holds a sample (dbdreader's rule, get_CTD_sync).
     let clock = (0..clocks.len()).find(|&k| s[k].value.iter().any(|&v| v > 0.0)).unwrap_or(0);
     let ctd_timestamp = clocks[clock].to_string();
@@ -220,7 +282,17 @@ pub fn build_log_with_progress(
     let k = 5 + s[5..].iter().position(|x| x.name == engine).expect("the engine was read");
     s.swap(5, k);
     let base = &s[0];
-    let keep: Vec<usize> = (0..base.value.len()).filter(|&i| base.value[i] > 0.0).collect();
+    let (mut keep, dropped_no_timestamp, dropped_bad_time) = usable_times(&base.value);
+    // A CTD cycle far from every flight cycle would take the flight sensors held across the
+    // gap (a science file with another segment's flight file, a flight file left out).
+    let before = keep.len();
+    if let Some(cycles) = &flight_cycles {
+        keep.retain(|&i| near(cycles, base.time[i], MAX_FLIGHT_GAP_S));
+    }
+    let dropped_no_flight = before - keep.len();
+    if keep.is_empty() && dropped_no_flight > 0 {
+        return Err(LogError::NoFlightCycles { samples: dropped_no_flight });
+    }
     if keep.is_empty() {
         return Err(LogError::NoSamples);
     }
@@ -245,11 +317,32 @@ pub fn build_log_with_progress(
         battery_position_m,
         engine,
         ctd_timestamp,
-        dropped_no_timestamp: base.value.len() - keep.len(),
+        dropped_no_timestamp,
+        dropped_bad_time,
+        dropped_no_flight,
         skipped_files: m.skipped().iter().map(|e| e.to_string()).collect(),
         partial_files: m.warnings(),
         files: m.paths().map(|p| p.to_path_buf()).collect(),
     })
+}
+
+/// The CTD cycles whose timestamps make the rows: those > 0, at most [`MAX_TIME_S`] and after
+/// the latest kept one; with the numbers left out without a timestamp and for a bad one.
+fn usable_times(stamps: &[f64]) -> (Vec<usize>, usize, usize) {
+    let mut latest = f64::NEG_INFINITY;
+    let (mut none, mut bad) = (0, 0);
+    let mut keep = Vec::with_capacity(stamps.len());
+    for (i, &t) in stamps.iter().enumerate() {
+        if !(t > 0.0) {
+            none += 1;
+        } else if t <= MAX_TIME_S && t > latest {
+            latest = t;
+            keep.push(i);
+        } else {
+            bad += 1;
+        }
+    }
+    (keep, none, bad)
 }
 
 /// The first of the engine sensors read (in the order of [`ENGINES`]) whose values change.
@@ -267,4 +360,28 @@ fn choose_engine(read: &[slocum_dbd::Series]) -> Result<String, LogError> {
         found.push(format!("{name} {} values, constant", s.value.len()));
     }
     Err(LogError::NoEngine { found: found.join(", ") })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Reliability round 2, item 4: a reversed or a 1e308 CTD timestamp gave decreasing or 1e308
+    /// `time_s`; such cycles are left out and counted, as the CSV reader removes a clock step.
+    #[test]
+    fn bad_ctd_timestamps_are_left_out_and_counted() {
+        assert_eq!(usable_times(&[1.0, 2.0, 1e308, 3.0, 0.0, 4.0]), (vec![0, 1, 3, 5], 1, 1));
+        // A clock stepped back: the overlap until it passes the latest kept time is removed.
+        assert_eq!(usable_times(&[10.0, 11.0, 12.0, 9.0, 10.5, 12.0, 13.0]), (vec![0, 1, 2, 6], 0, 3));
+        // Reversed: only the first is after every earlier one.
+        assert_eq!(usable_times(&[5.0, 4.0, 3.0]), (vec![0], 0, 2));
+        assert_eq!(usable_times(&[f64::NAN, -1.0, 1e10, 1.0000000001e10]), (vec![2], 2, 1));
+    }
+
+    #[test]
+    fn a_time_is_near_the_flight_cycles_within_the_gap() {
+        let cycles = [100.0, 104.0, 200.0];
+        assert!(near(&cycles, 102.0, 60.0) && near(&cycles, 150.0, 60.0) && near(&cycles, 260.0, 60.0));
+        assert!(!near(&cycles, 30.0, 60.0) && !near(&cycles, 261.0, 60.0) && !near(&[], 1.0, 60.0));
+    }
 }

@@ -194,6 +194,8 @@ fn files_without_m_battpos_give_no_battery_column() {
         engine: "m_ballast_pumped".into(),
         ctd_timestamp: "sci_ctd41cp_timestamp".into(),
         dropped_no_timestamp: 0,
+        dropped_bad_time: 0,
+        dropped_no_flight: 0,
         skipped_files: vec![],
         partial_files: vec![],
         files: vec![],

@@ -218,7 +218,7 @@ pub(crate) fn log_from(
     for e in &table.skipped_files {
         eprintln!("warning: left out {e}");
     }
-    for w in &table.partial_files {
+    for w in table.warnings() {
         eprintln!("warning: {w}");
     }
     let name = format!("the {} --dbd files", d.dbd.len());
@@ -265,21 +265,7 @@ pub fn report_json(r: &LogReport) -> Value {
 
 /// One line per repair, for the table output.
 pub fn report_lines(r: &LogReport) -> Vec<String> {
-    let mut out = Vec::new();
-    if r.missing_total() > 0 {
-        let cols: Vec<String> = r.missing.iter().filter(|(_, n)| *n > 0).map(|(c, n)| format!("{c} {n}")).collect();
-        out.push(format!("{} samples left out for empty or NaN cells ({})", r.missing_total(), cols.join(", ")));
-    }
-    if r.duplicate_times > 0 {
-        out.push(format!("{} samples left out for repeating the previous time stamp", r.duplicate_times));
-    }
-    for s in &r.clock_steps {
-        out.push(format!(
-            "clock stepped back at line {} from {} s to {} s: {} samples removed",
-            s.line, s.before_s, s.after_s, s.removed
-        ));
-    }
-    out
+    r.notes()
 }
 
 /// Applies `name=value,...` to `p`. `--set` names constants that are not fitted; `--initial`

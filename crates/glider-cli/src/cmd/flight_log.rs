@@ -70,7 +70,7 @@ pub fn build_log(args: &LogArgs) -> Result<FlightLogTable> {
     for e in &log.skipped_files {
         eprintln!("warning: left out: {e}");
     }
-    for w in &log.partial_files {
+    for w in log.warnings() {
         eprintln!("warning: {w}");
     }
     Ok(log)
@@ -95,6 +95,7 @@ pub fn run(a: Args) -> Result<()> {
             "engine": log.engine,
             "ctd_timestamp": log.ctd_timestamp,
             "dropped_no_timestamp": log.dropped_no_timestamp,
+            "dropped_bad_time": log.dropped_bad_time,
             "files": log.files.len(),
             "skipped_files": log.skipped_files,
             "partial_files": log.partial_files,

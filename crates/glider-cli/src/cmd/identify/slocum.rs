@@ -77,7 +77,12 @@ pub fn run<S: LeastSquares + Sync>(a: &Args, solver: &S) -> Result<()> {
         ("--out-params", a.out_params.as_ref()),
     ])?;
     let figure_format = s.figure.as_ref().map(|p| Format::of("--figure", p)).transpose()?;
-    let (mut log, _, name) = log_from(a.data.first().map(PathBuf::as_path), &a.columns, &a.dbd)?;
+    let (mut log, log_report, name) = log_from(a.data.first().map(PathBuf::as_path), &a.columns, &a.dbd)?;
+    // What the reader left out (empty cells, repeated stamps, clock steps) is said, not dropped
+    // in silence.
+    for line in log_report.notes() {
+        eprintln!("warning: {name}: {line}");
+    }
     if let Some(path) = &s.adcp {
         join_adcp(&mut log, path)?;
     }
