@@ -191,7 +191,10 @@ def test_flight_fit_arguments(tmp_path):
     path = tmp_path / "nan.csv"
     nan.to_csv(path, index=False, float_format="%.17g")
     assert path.read_text().splitlines()[6].split(",")[list(nan.columns).index("density_kg_m3")] == ""
-    assert gt.flight_fit(nan)["fitted"] == gt.flight_fit(str(path))["fitted"]
+    # The file's reader says what it left out (reliability round 2: no sample dropped in silence).
+    with pytest.warns(UserWarning, match=r"nan.csv: 1 samples left out for empty or NaN cells \(density_kg_m3 1\)"):
+        from_file = gt.flight_fit(str(path))
+    assert gt.flight_fit(nan)["fitted"] == from_file["fitted"]
     with raises(OSError, "cannot read"):
         gt.flight_fit(str(tmp_path / "log.csv"))
     with pytest.raises(TypeError):
