@@ -155,7 +155,11 @@ mod tests {
         let back = [3.0, 2.0, 1.0, 0.0];
         let mut decreasing = good;
         decreasing[0].1 = &back;
-        assert_eq!(error(&decreasing), "data: 1 usable samples (need at least 3; 0 left out for empty or NaN cells)");
+        assert_eq!(
+            error(&decreasing),
+            "data: 1 usable samples (need at least 3; 0 left out for empty or NaN cells, 0 for repeating a time \
+             stamp, 3 after the clock stepped back)"
+        );
 
         let steep = [-0.4, -0.4, 1.6, -0.4];
         let mut bad = good;

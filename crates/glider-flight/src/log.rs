@@ -87,7 +87,10 @@ pub enum LogError {
         expected: &'static str,
     },
     /// Fewer than three usable samples (central differences need three).
-    #[error("{source_name}: {rows} usable samples (need at least 3; {excluded} left out for empty or NaN cells)")]
+    #[error(
+        "{source_name}: {rows} usable samples (need at least 3; {excluded} left out for empty or NaN cells, \
+         {repeated} for repeating a time stamp, {stepped} after the clock stepped back)"
+    )]
     TooShort {
         /// File name.
         source_name: String,
@@ -95,6 +98,10 @@ pub enum LogError {
         rows: usize,
         /// Samples left out for missing values.
         excluded: usize,
+        /// Samples left out for repeating the latest time stamp.
+        repeated: usize,
+        /// Samples removed after clock steps backwards (time going backwards).
+        stepped: usize,
     },
     /// A required column is absent from the columns given as numbers ([`FlightLog::from_columns`]).
     #[error(
@@ -451,6 +458,8 @@ impl Assembler {
                 source_name: source_name.to_string(),
                 rows: log.len(),
                 excluded: report.missing_total(),
+                repeated: report.duplicate_times,
+                stepped: report.clock_steps.iter().map(|c| c.removed).sum(),
             });
         }
         Ok((log, report))

@@ -40,7 +40,19 @@ fn empty_and_nan_cells_leave_the_sample_out_and_are_counted() {
     let e = read(&format!("{HEADER}{ROWS}5,0.5,abc,-200,1005,\n")).unwrap_err();
     assert_eq!(e.to_string(), "log.csv: line 6, column `pitch_rad`: `abc` is not a number");
     let e = read(&format!("{HEADER}1,0.1,-0.4,-200,1005,\n2,,-0.4,-200,1005,\n3,0.3,-0.4,-200,,\n")).unwrap_err();
-    assert_eq!(e.to_string(), "log.csv: 1 usable samples (need at least 3; 2 left out for empty or NaN cells)");
+    assert_eq!(
+        e.to_string(),
+        "log.csv: 1 usable samples (need at least 3; 2 left out for empty or NaN cells, 0 for repeating a time stamp, \
+         0 after the clock stepped back)"
+    );
+    // Reliability round 2, item 5: time going backwards said only "1 usable samples".
+    let back =
+        format!("{HEADER}5,0.1,-0.4,-200,1005,\n4,0.2,-0.4,-200,1005,\n3,0.3,-0.4,-200,1005,\n3,0.4,-0.4,-200,1005,\n");
+    assert_eq!(
+        read(&back).unwrap_err().to_string(),
+        "log.csv: 1 usable samples (need at least 3; 0 left out for empty or NaN cells, 0 for repeating a time stamp, \
+         3 after the clock stepped back)"
+    );
 }
 
 #[test]

@@ -1,6 +1,7 @@
 """Every error path of the bindings once: the exception type, and the CLI's message where the
 CLI has the same input (library messages are shared; where the CLI names a flag, the bindings
 name the keyword)."""
+import json
 import os
 
 import numpy as np
@@ -277,3 +278,33 @@ def test_a_file_that_is_not_its_format_raises_file_format_error_with_where(tmp_p
     with pytest.raises(ValueError) as e:
         gt.steady(None, 5.0, speed=0.4)
     assert not isinstance(e.value, gt.FileFormatError)
+
+
+def test_keywords_are_checked_and_named():
+    # Reliability round 2, item 5: lags=-1 named an internal struct, max_iterations=-1 raised
+    # OverflowError, max_iterations=0 "no convergence after 0 iterations", outputs="omega2" was
+    # split into letters, True was taken as an angle and complex numbers lost their imaginary part.
+    meas = {"t": [0.0, 1.0, 2.0], "omega2": [0.0, 0.0, 0.0], "v1": [0.3, 0.3, 0.3], "v3": [0.1, 0.1, 0.1]}
+    with raises(ValueError, "lags = -1: must be in 0..=10000000"):
+        gt.identify(None, PULSES, meas, lags=-1)
+    with raises(ValueError, "max_iterations = -1: must be in 1..=10000"):
+        gt.identify(None, PULSES, meas, max_iterations=-1)
+    with raises(ValueError, "max_iterations = 0: must be in 1..=10000"):
+        gt.identify(None, PULSES, meas, max_iterations=0)
+    with raises(TypeError, "max_iterations: expected a whole number, got float 2.5"):
+        gt.identify(None, PULSES, meas, max_iterations=2.5)
+    with raises(TypeError, "glide_angle_deg: expected a real number, got bool True"):
+        gt.steady(None, True)
+    with raises(TypeError, "glide_angle_deg: expected a real number, got complex (-30+1j)"):
+        gt.steady(None, -30 + 1j)
+    with raises(TypeError, "glide_angle_deg: expected a real number, got str '-30'"):
+        gt.steady(None, "-30")
+    assert gt.steady(None, np.float32(-30.0), speed=0.4) == gt.steady(None, -30.0, speed=0.4)
+    # A string of outputs is a list of names, not of letters.
+    one = gt.fisher(None, PULSES, 250, outputs="omega2,v1,v3")
+    other = gt.fisher(None, PULSES, 250, outputs=("omega2", "v1", "v3"))
+    assert json.dumps(one, default=list) == json.dumps(other, default=list)
+    # A hull error about the nose does not start with the tail angle.
+    with pytest.raises(ValueError) as e:
+        gt.hull(-0.1, 1.0, 0.5, 0.2, 2.0, 25.0)
+    assert not str(e.value).startswith("tail_angle_deg"), str(e.value)

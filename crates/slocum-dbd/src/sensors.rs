@@ -138,6 +138,31 @@ pub fn find_cache(dir: &Path, crc: &str) -> Option<PathBuf> {
     found.into_iter().next()
 }
 
+/// Why no cache file of `crc` was found in `dir`: an entry of its name that is not a regular
+/// file is named (a folder, a FIFO, a link to nothing), else the cache is missing.
+fn not_a_cache(data_file: &Path, dir: &Path, crc: &str) -> DbdError {
+    let lo = crc.to_ascii_lowercase();
+    let odd = std::fs::read_dir(dir).ok().into_iter().flatten().filter_map(|e| e.ok().map(|e| e.path())).find(|p| {
+        let name = p.file_name().and_then(|n| n.to_str()).map(str::to_ascii_lowercase);
+        name == Some(format!("{lo}.cac")) || name == Some(format!("{lo}.ccc"))
+    });
+    let Some(p) = odd else {
+        return DbdError::MissingCache { path: data_file.to_path_buf(), crc: lo, dir: dir.to_path_buf() };
+    };
+    let what = match std::fs::symlink_metadata(&p) {
+        Ok(m) if m.file_type().is_symlink() && std::fs::metadata(&p).is_err() => "a link to nothing",
+        _ => match std::fs::metadata(&p) {
+            Ok(m) if m.is_dir() => "a folder",
+            _ => "not a regular file",
+        },
+    };
+    let source = std::io::Error::other(format!(
+        "the sensor-list cache of {} (sensor_list_crc {lo}) is {what}, not a cache file",
+        data_file.display()
+    ));
+    DbdError::Io { path: p, source }
+}
+
 /// Whether a cache file is the plain `.cac` (not the compressed `.ccc`).
 fn is_plain(p: &Path) -> bool {
     p.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("cac"))
@@ -145,11 +170,10 @@ fn is_plain(p: &Path) -> bool {
 
 /// Reads the cache file of `crc` from `dir`.
 pub fn read_cache(data_file: &Path, dir: &Path, crc: &str, count: usize, per_cycle: usize) -> Result<SensorList> {
-    let path = find_cache(dir, crc).ok_or_else(|| DbdError::MissingCache {
-        path: data_file.to_path_buf(),
-        crc: crc.to_ascii_lowercase(),
-        dir: dir.to_path_buf(),
-    })?;
+    let path = match find_cache(dir, crc) {
+        Some(p) => p,
+        None => return Err(not_a_cache(data_file, dir, crc)),
+    };
     let bytes = std::fs::read(&path).map_err(|e| DbdError::io(&path, e))?;
     let bytes = if is_plain(&path) {
         bytes
@@ -165,7 +189,15 @@ pub fn read_cache(data_file: &Path, dir: &Path, crc: &str, count: usize, per_cyc
             }
         }
     };
-    let (list, end) = SensorList::parse(&path, &bytes, count, per_cycle)?;
+    // The counts come from the data file's header, not from the cache.
+    let (list, end) = SensorList::parse(&path, &bytes, count, per_cycle).map_err(|e| match e {
+        DbdError::SensorList { path, line, message } if message.contains("the header says") => DbdError::SensorList {
+            path,
+            line,
+            message: message.replace("the header says", &format!("the header of {} says", data_file.display())),
+        },
+        e => e,
+    })?;
     // A cache holds the list and nothing else: more lines than the header counts are not ignored.
     if let Some(extra) = bytes[end..].split(|&b| b == b'\n').position(|l| !l.iter().all(u8::is_ascii_whitespace)) {
         return Err(DbdError::SensorList {

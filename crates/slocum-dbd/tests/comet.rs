@@ -56,17 +56,24 @@ fn number(v: &serde_json::Value) -> f64 {
     v.as_str().unwrap().parse().unwrap()
 }
 
+/// A folder `tag` with a copy of the first comet science file and an empty cache folder: the
+/// shipped files' folder, the copy, the cache folder and the folder.
+fn science_copy(tag: &str) -> (PathBuf, PathBuf, PathBuf, PathBuf) {
+    let src = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/comet-2016-174/dbd");
+    let dir = std::env::temp_dir().join(format!("dbd-{tag}-{}", std::process::id()));
+    let cache = dir.join("cache");
+    std::fs::create_dir_all(&cache).unwrap();
+    let ebd = dir.join("comet-2016-174-05-000.ebd");
+    std::fs::copy(src.join("comet-2016-174-05-000.ebd"), &ebd).unwrap();
+    (src, ebd, cache, dir)
+}
+
 /// Reliability round 2, item 4: a cache naming one sensor twice was accepted (and the first
 /// line's column exported under the name); lines beyond `total_num_sensors` were ignored. Both
 /// are errors naming the cache file and the line.
 #[test]
 fn a_cache_that_names_a_sensor_twice_or_has_extra_lines_is_refused() {
-    let src = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/comet-2016-174/dbd");
-    let dir = std::env::temp_dir().join(format!("dbd-cache-check-{}", std::process::id()));
-    let cache = dir.join("cache");
-    std::fs::create_dir_all(&cache).unwrap();
-    let ebd = dir.join("comet-2016-174-05-000.ebd");
-    std::fs::copy(src.join("comet-2016-174-05-000.ebd"), &ebd).unwrap();
+    let (src, ebd, cache, dir) = science_copy("cache-check");
     let text = std::fs::read_to_string(src.join("cache/9e3250d8.cac")).unwrap();
     let cac = cache.join("9e3250d8.cac");
     let open = || slocum_dbd::DbdFile::open(&ebd, Some(&cache)).map(|_| ()).map_err(|e| e.to_string());
@@ -91,5 +98,47 @@ fn a_cache_that_names_a_sensor_twice_or_has_extra_lines_is_refused() {
     // Trailing blank lines are not lines of a list; the cache as shipped reads.
     std::fs::write(&cac, format!("{text}\n\n")).unwrap();
     assert_eq!(open(), Ok(()));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Reliability round 2, item 5: a cache entry that is a folder, a FIFO or a link to nothing
+/// said the cache "is not in" the folder, and a header's wrong `sensors_per_cycle` was blamed
+/// on the cache; both now name what is wrong and where.
+#[test]
+fn cache_entries_that_are_not_files_and_header_counts_are_named() {
+    let (src, ebd, cache, dir) = science_copy("cache-kinds");
+    let cac = cache.join("9e3250d8.cac");
+    let open = |file: &PathBuf| slocum_dbd::DbdFile::open(file, Some(&cache)).map(|_| ()).map_err(|e| e.to_string());
+    let want = |what: &str| {
+        format!(
+            "{}: the sensor-list cache of {} (sensor_list_crc 9e3250d8) is {what}, not a cache file",
+            cac.display(),
+            ebd.display()
+        )
+    };
+    std::fs::create_dir(&cac).unwrap();
+    assert_eq!(open(&ebd).unwrap_err(), want("a folder"));
+    std::fs::remove_dir(&cac).unwrap();
+    std::os::unix::fs::symlink(dir.join("nowhere.cac"), &cac).unwrap();
+    assert_eq!(open(&ebd).unwrap_err(), want("a link to nothing"));
+    std::fs::remove_file(&cac).unwrap();
+    assert!(std::process::Command::new("mkfifo").arg(&cac).status().unwrap().success());
+    assert_eq!(open(&ebd).unwrap_err(), want("not a regular file"));
+    std::fs::remove_file(&cac).unwrap();
+    // The header says 83 written sensors where the cache marks 84.
+    std::fs::copy(src.join("cache/9e3250d8.cac"), &cac).unwrap();
+    let mut bytes = std::fs::read(&ebd).unwrap();
+    let at = bytes.windows(22).position(|w| w == b"sensors_per_cycle:    ").unwrap() + 22;
+    bytes[at..at + 2].copy_from_slice(b"83");
+    let wrong = dir.join("wrong-count.ebd");
+    std::fs::write(&wrong, &bytes).unwrap();
+    assert_eq!(
+        open(&wrong).unwrap_err(),
+        format!(
+            "{}: sensor list line 84: 84 sensors are marked as written (T) but the header of {} says 83 per cycle",
+            cac.display(),
+            wrong.display()
+        )
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -78,7 +78,7 @@ pub enum LogError {
         source: SeawaterError,
     },
     /// An option out of range.
-    #[error("{name} = {value} is outside {range}")]
+    #[error("{name} = {} is outside {range}", shown(*.value))]
     Option {
         /// The option.
         name: &'static str,
@@ -178,6 +178,12 @@ impl FlightLogTable {
         }
         s
     }
+}
+
+/// `v` as a person writes it: plain between 1e-4 and 1e15, in exponent form outside (`1e308`,
+/// not 309 digits).
+fn shown(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e15).contains(&v.abs()) { format!("{v}") } else { format!("{v:e}") }
 }
 
 /// The flight computer's clock: its cycles say when the flight sensors were read.
@@ -376,6 +382,15 @@ mod tests {
         // Reversed: only the first is after every earlier one.
         assert_eq!(usable_times(&[5.0, 4.0, 3.0]), (vec![0], 0, 2));
         assert_eq!(usable_times(&[f64::NAN, -1.0, 1e10, 1.0000000001e10]), (vec![2], 2, 1));
+    }
+
+    /// Reliability round 2, item 5: `--pitch-scale 1e308` printed 309 digits.
+    #[test]
+    fn options_out_of_range_print_short_numbers() {
+        let e = LogError::Option { name: "pitch-scale", value: 1e308, range: "0.1..=10" };
+        assert_eq!(e.to_string(), "pitch-scale = 1e308 is outside 0.1..=10");
+        let e = LogError::Option { name: "lat", value: 95.5, range: "-90..=90 deg" };
+        assert_eq!(e.to_string(), "lat = 95.5 is outside -90..=90 deg");
     }
 
     #[test]

@@ -10,7 +10,7 @@ from typing import Any, Iterable, Mapping
 import numpy as np
 
 from . import _native
-from ._convert import arrays, is_path, write_atomic
+from ._convert import arrays, count, is_path, names, real, write_atomic
 from ._model import Schedule, Vehicle
 
 #: The outputs observed by `fisher` (and fitted by `identify`) in this version.
@@ -38,8 +38,8 @@ def _schedule(s: Schedule | str | os.PathLike) -> Schedule:
 
 
 def _outputs(outputs: Iterable[str]) -> None:
-    if tuple(outputs) != DEFAULT_OUTPUTS:
-        raise ValueError(f"outputs {','.join(outputs)}: this version observes omega2, v1, v3 (the default)")
+    if tuple(names(outputs)) != DEFAULT_OUTPUTS:
+        raise ValueError(f"outputs {','.join(names(outputs))}: this version observes omega2, v1, v3 (the default)")
 
 
 def steady(
@@ -50,7 +50,7 @@ def steady(
 ) -> dict:
     """The steady glide at the glide-path angle [deg] with the speed [m/s] or the excess mass
     [kg] (``glider steady --json``)."""
-    return _native.steady(_vehicle(vehicle)._arg, float(glide_angle_deg), speed, excess_mass)
+    return _native.steady(_vehicle(vehicle)._arg, real("glide_angle_deg", glide_angle_deg), speed, excess_mass)
 
 
 def simulate(
@@ -76,8 +76,8 @@ def simulate(
     omega1, omega3 with ``model="six-dof"``)."""
     sched = None if schedule is None else _schedule(schedule)._arg
     pairs = _native.simulate(
-        _vehicle(vehicle)._arg, sched, float(duration), float(dt), model, integrator, step,
-        float(rtol), float(atol), float(glide_angle_deg), float(speed), float(rp2), float(heading_deg),
+        _vehicle(vehicle)._arg, sched, real("duration", duration), real("dt", dt), model, integrator, step,
+        real("rtol", rtol), real("atol", atol), real("glide_angle_deg", glide_angle_deg), real("speed", speed), real("rp2", rp2), real("heading_deg", heading_deg),
     )
     return dict(pairs)
 
@@ -111,12 +111,12 @@ def fisher(
     outputs, the offset depth0 is an extra unknown)."""
     v, s = _vehicle(vehicle), _schedule(schedule)
     options = {
-        "sample_interval": float(sample_interval), "outputs": ",".join(outputs),
-        "noise": None if noise is None else [float(x) for x in noise], "parameters": list(parameters),
-        "initial_state": str(initial_state), "initial_depth": None if initial_depth is None else float(initial_depth),
-        "glide_angle_deg": float(glide_angle_deg), "speed": float(speed), "rtol": float(rtol), "atol": float(atol),
+        "sample_interval": real("sample_interval", sample_interval), "outputs": ",".join(names(outputs)),
+        "noise": None if noise is None else [real("noise", x) for x in noise], "parameters": list(parameters),
+        "initial_state": str(initial_state), "initial_depth": None if initial_depth is None else real("initial_depth", initial_depth),
+        "glide_angle_deg": real("glide_angle_deg", glide_angle_deg), "speed": real("speed", speed), "rtol": real("rtol", rtol), "atol": real("atol", atol),
     }
-    return _native.fisher(v._arg, s._arg, float(duration), options)
+    return _native.fisher(v._arg, s._arg, real("duration", duration), options)
 
 
 def design(
@@ -143,9 +143,9 @@ def design(
         if not isinstance(keys, Mapping):
             raise ValueError(f"{section}: an override section takes a dict of keys, e.g. search={{'beam_width': 8}}")
     r = _native.design(
-        _vehicle(vehicle)._arg, cfg, json.dumps(overrides), ",".join(outputs),
-        None if noise is None else [float(x) for x in noise], str(initial_state),
-        None if initial_depth is None else float(initial_depth), list(estimate),
+        _vehicle(vehicle)._arg, cfg, json.dumps(overrides), ",".join(names(outputs)),
+        None if noise is None else [real("noise", x) for x in noise], str(initial_state),
+        None if initial_depth is None else real("initial_depth", initial_depth), list(estimate),
     )
     for which in ("optimal", "conventional"):
         part = r[which]
@@ -257,18 +257,18 @@ def identify(
         experiments.append((_schedule(s)._arg, path, cols))
     fills = None
     if initial_fills is not None:
-        fills = tuple(float(x) for x in initial_fills)
+        fills = tuple(real("initial_fills", x) for x in initial_fills)
         if len(fills) != 2:
             raise ValueError("initial_fills: expected two values (fore, aft) [kg]")
     options = {
-        "method": method, "outputs": [str(o) for o in outputs],
-        "noise": None if noise is None else [float(x) for x in noise],
+        "method": method, "outputs": names(outputs),
+        "noise": None if noise is None else [real("noise", x) for x in noise],
         "estimate": [str(p) for p in estimate], "initial_state": initial_state,
-        "initial_theta_deg": None if initial_theta_deg is None else float(initial_theta_deg),
-        "initial_fills": fills, "initial_depth": None if initial_depth is None else float(initial_depth),
-        "duration": duration, "glide_angle_deg": float(glide_angle_deg), "speed": float(speed), "start": start,
-        "rtol": float(rtol), "atol": float(atol), "max_iterations": int(max_iterations),
-        "sg_half_width": int(sg_half_width), "sg_degree": int(sg_degree), "theta": theta, "lags": lags,
+        "initial_theta_deg": None if initial_theta_deg is None else real("initial_theta_deg", initial_theta_deg),
+        "initial_fills": fills, "initial_depth": None if initial_depth is None else real("initial_depth", initial_depth),
+        "duration": duration, "glide_angle_deg": real("glide_angle_deg", glide_angle_deg), "speed": real("speed", speed), "start": start,
+        "rtol": real("rtol", rtol), "atol": real("atol", atol), "max_iterations": count("max_iterations", max_iterations, 1, 10_000),
+        "sg_half_width": count("sg_half_width", sg_half_width, 1, 1000), "sg_degree": count("sg_degree", sg_degree, 1, 6), "theta": theta, "lags": None if lags is None else count("lags", lags, 0, 10_000_000),
         "solver": solver,
     }
     done = _native.identify(_vehicle(vehicle)._arg, experiments, options)
@@ -286,8 +286,6 @@ def _identify_slocum(vehicle, schedule, data, *, outputs, noise, estimate, min_d
         raise ValueError("schedule: the Slocum model is driven by the logged pump and battery; give schedule=None")
     if vehicle is not None and not is_path(vehicle):
         raise ValueError("vehicle: for model=\"slocum\" give the path of a Slocum vehicle file (or None for comet)")
-    if isinstance(outputs, str):
-        outputs = outputs.split(",")
     if isinstance(estimate, str):
         estimate = estimate.split(",")
     dbd = _dbd_paths(data, dbd)
@@ -298,14 +296,14 @@ def _identify_slocum(vehicle, schedule, data, *, outputs, noise, estimate, min_d
     options = {
         "vehicle": None if vehicle is None else os.fspath(vehicle),
         "estimate": None if estimate is None else [str(p) for p in estimate],
-        "outputs": None if outputs is None else [str(o) for o in outputs],
-        "noise": None if noise is None else [float(x) for x in noise],
-        "min_depth": float(min_depth), "max_depth": float(max_depth), "surface_depth": float(surface_depth),
-        "rho0": float(rho0),
+        "outputs": None if outputs is None else names(outputs),
+        "noise": None if noise is None else [real("noise", x) for x in noise],
+        "min_depth": real("min_depth", min_depth), "max_depth": real("max_depth", max_depth), "surface_depth": real("surface_depth", surface_depth),
+        "rho0": real("rho0", rho0),
         "source": _log_source(columns, dbd, cache_dir, lon, lat, pitch_scale, pitch_offset, engine, skip_bad_files),
         "trace_csv": out is not None, "per": None if per is None else str(per),
-        "adcp": None if adcp is None else os.fspath(adcp), "max_iterations": int(max_iterations),
-        "lags": lags, "solver": str(solver),
+        "adcp": None if adcp is None else os.fspath(adcp), "max_iterations": count("max_iterations", max_iterations, 1, 10_000),
+        "lags": None if lags is None else count("lags", lags, 0, 10_000_000), "solver": str(solver),
     }
     done = _native.identify_slocum(path, cols, options)
     for w in done["warnings"]:
@@ -329,8 +327,8 @@ def _log_source(columns, dbd, cache_dir, lon, lat, pitch_scale, pitch_offset, en
     return {
         "column_map": None if columns is None else str(columns),
         "dbd": dbd, "cache_dir": None if cache_dir is None else os.fspath(cache_dir),
-        "lon": _opt_float(lon), "lat": _opt_float(lat), "pitch_scale": float(pitch_scale),
-        "pitch_offset": float(pitch_offset), "engine": engine, "skip_bad_files": bool(skip_bad_files),
+        "lon": _opt_float("lon", lon), "lat": _opt_float("lat", lat), "pitch_scale": real("pitch_scale", pitch_scale),
+        "pitch_offset": real("pitch_offset", pitch_offset), "engine": engine, "skip_bad_files": bool(skip_bad_files),
     }
 
 
@@ -343,8 +341,8 @@ def _dbd_paths(data, dbd):
     return [os.fspath(f) for f in ([dbd] if is_path(dbd) else dbd)]
 
 
-def _opt_float(x: float | None) -> float | None:
-    return None if x is None else float(x)
+def _opt_float(name: str, x: float | None) -> float | None:
+    return None if x is None else real(name, x)
 
 
 def _assignments(what: str, values: Mapping[str, float] | None) -> list[tuple[str, float]]:
@@ -352,7 +350,7 @@ def _assignments(what: str, values: Mapping[str, float] | None) -> list[tuple[st
         return []
     if not isinstance(values, Mapping):
         raise ValueError(f"{what}: expected a dict of name: value, e.g. {{'ah': 3.8}}")
-    return [(str(k), float(v)) for k, v in values.items()]
+    return [(str(k), real(str(k), v)) for k, v in values.items()]
 
 
 def flight_fit(
@@ -411,13 +409,13 @@ def flight_fit(
         path, cols = (os.fspath(data), None) if is_path(data) else (None, arrays(data))
     source = _log_source(columns, dbd, cache_dir, lon, lat, pitch_scale, pitch_offset, engine, skip_bad_files)
     rule = {"per": None if per is None else str(per), "per_param": str(per_param),
-            "profile_hysteresis": _opt_float(profile_hysteresis), "profile_min_range": _opt_float(profile_min_range),
-            "profile_min_duration": _opt_float(profile_min_duration)}
+            "profile_hysteresis": _opt_float("profile_hysteresis", profile_hysteresis), "profile_min_range": _opt_float("profile_min_range", profile_min_range),
+            "profile_min_duration": _opt_float("profile_min_duration", profile_min_duration)}
     done = _native.flight_fit(
-        path, cols, [str(f) for f in fit], float(min_depth), float(max_depth), float(rho0),
+        path, cols, [str(f) for f in fit], real("min_depth", min_depth), real("max_depth", max_depth), real("rho0", rho0),
         _assignments("set", set), _assignments("initial", initial),
-        _opt_float(adcp_weight), int(max_iterations),
-        str(model), _opt_float(k1), _opt_float(k2), _opt_float(dt), _opt_float(surface_depth), source, rule,
+        _opt_float("adcp_weight", adcp_weight), count("max_iterations", max_iterations, 1, 10_000),
+        str(model), _opt_float("k1", k1), _opt_float("k2", k2), _opt_float("dt", dt), _opt_float("surface_depth", surface_depth), source, rule,
     )
     for w in done.pop("file_warnings"):
         warnings.warn(w, UserWarning, stacklevel=2)
@@ -439,6 +437,6 @@ def hull(
     """The Myring hull (``glider hull --json``): lengths [m], tail half-angle [deg]; with speed
     [m/s], density [kg/m^3] and viscosity [kg/(m s)] also the ITTC meshing numbers."""
     return _native.hull(
-        float(nose_length), float(body_length), float(tail_length), float(diameter), float(nose_index),
-        float(tail_angle_deg), speed, density, viscosity, float(y_plus),
+        real("nose_length", nose_length), real("body_length", body_length), real("tail_length", tail_length), real("diameter", diameter), real("nose_index", nose_index),
+        real("tail_angle_deg", tail_angle_deg), speed, density, viscosity, real("y_plus", y_plus),
     )

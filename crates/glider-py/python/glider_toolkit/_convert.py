@@ -67,3 +67,35 @@ def write_atomic(path: str | os.PathLike, text: str) -> None:
         if os.path.exists(tmp):
             os.remove(tmp)
         raise
+
+
+def real(name: str, value: Any) -> float:
+    """`value` given as keyword `name` as a float. Booleans, complex numbers and text are
+    refused: ``float(True)`` would take a flag as 1 and ``complex`` would lose its imaginary
+    part."""
+    bad = isinstance(value, (bool, np.bool_, complex, np.complexfloating, str, bytes))
+    if not bad:
+        try:
+            return float(value)
+        except (TypeError, ValueError):
+            pass
+    raise TypeError(f"{name}: expected a real number, got {type(value).__name__} {value!r}")
+
+
+def count(name: str, value: Any, lo: int, hi: int) -> int:
+    """`value` given as keyword `name` as a whole number in ``lo..=hi`` (the flag's range)."""
+    if isinstance(value, (float, np.floating)) and float(value).is_integer():
+        value = int(value)
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name}: expected a whole number, got {type(value).__name__} {value!r}")
+    if not lo <= int(value) <= hi:
+        raise ValueError(f"{name} = {int(value)}: must be in {lo}..={hi}")
+    return int(value)
+
+
+def names(value: Any) -> list[str]:
+    """A list of names: a comma-separated string (``"omega2"``, ``"pitch,depth"``) or an
+    iterable of strings (a single string is not split into its letters)."""
+    if isinstance(value, str):
+        return [s.strip() for s in value.split(",") if s.strip()]
+    return [str(x) for x in value]
