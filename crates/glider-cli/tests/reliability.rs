@@ -406,3 +406,16 @@ fn signals_while_reading_exit_130() {
         std::fs::remove_file(&fifo).unwrap();
     }
 }
+
+/// Reliability round 2, item 5: a fit's vehicle file with a bad `[std_error]` entry, given to
+/// `design --prior`, was reported as a prior file's error at line 1 ("unknown field
+/// `aft_position`, expected `mean` or `sd`"); it is the vehicle file's own error now.
+#[test]
+fn a_prior_vehicle_file_reports_its_own_error() {
+    let text = std::fs::read_to_string(root().join("params/report-glider.toml")).unwrap();
+    let prior = write("round2-prior.toml", &format!("{text}\n[std_error]\nk_l = -1.0\n"));
+    fails_with(
+        &glider(&["design", "--prior", &prior]),
+        &[&format!("error: {prior}: std_error.k_l = -1: a standard error must be finite and >= 0")],
+    );
+}

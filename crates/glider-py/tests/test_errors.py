@@ -308,3 +308,15 @@ def test_keywords_are_checked_and_named():
     with pytest.raises(ValueError) as e:
         gt.hull(-0.1, 1.0, 0.5, 0.2, 2.0, 25.0)
     assert not str(e.value).startswith("tail_angle_deg"), str(e.value)
+
+
+def test_a_text_column_the_reader_needs_is_named():
+    # Reliability round 2, item 5: a string column was reported as missing.
+    frame = pd.read_csv(COMET)
+    frame["density_kg_m3"] = frame["density_kg_m3"].map(lambda v: f"{v} kg/m3")
+    with raises(ValueError, "data: column `density_kg_m3` is not numeric (object): the reader needs numbers"):
+        gt.flight_fit(frame)
+    # An extra text column is left out, as a CSV's is.
+    frame = pd.read_csv(COMET)
+    frame["note"] = "calm"
+    assert gt.flight_fit(frame)["fitted"] == gt.flight_fit(pd.read_csv(COMET))["fitted"]

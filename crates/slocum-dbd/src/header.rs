@@ -52,8 +52,31 @@ impl Header {
                 offset: pos,
                 what: format!("header line {line_no} of {wanted} has no end"),
             })?;
-            let text = std::str::from_utf8(&bytes[pos..pos + end])
-                .map_err(|_| err(line_no, "not ASCII text: this is not a Slocum binary file".into()))?;
+            let text = std::str::from_utf8(&bytes[pos..pos + end]).map_err(|_| {
+                let what = if line_no > 3 {
+                    format!(
+                        "not text: the header ends after {} of its num_ascii_tags = {wanted} lines (a line is \
+                             missing), or this is not a Slocum binary file",
+                        line_no - 1
+                    )
+                } else {
+                    "not ASCII text: this is not a Slocum binary file".into()
+                };
+                err(line_no, what)
+            })?;
+            // A sensor line where a tag belongs: the header lost a line (the list would be read
+            // one line late and blamed for it).
+            if line_no > 3 && text.starts_with("s:") {
+                return Err(err(
+                    line_no,
+                    format!(
+                        "`{}` is a sensor-list line: the header ends after {} of its num_ascii_tags = {wanted} lines \
+                         (a line is missing)",
+                        text.trim(),
+                        line_no - 1
+                    ),
+                ));
+            }
             let (key, value) =
                 text.split_once(':').ok_or_else(|| err(line_no, format!("`{}` is not `key: value`", text.trim())))?;
             let (key, value) = (key.trim().to_string(), value.trim().to_string());
@@ -149,6 +172,27 @@ mod tests {
         assert_eq!(h.sensors_per_cycle, 5);
         assert_eq!(&TEXT[end..], "rest");
         assert!(!h.sensor_list_factored);
+    }
+
+    /// Reliability round 2, item 5: a header that lost a line was read into the sensor list
+    /// (or the binary part), and the list was blamed.
+    #[test]
+    fn a_header_that_lost_a_line_says_so() {
+        let short = TEXT.replace("state_bytes_per_cycle:    2\nrest", "s: T    0    0 4 m_present_time timestamp\n");
+        let e = Header::parse(Path::new("x.dbd"), short.as_bytes()).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "x.dbd: header line 6: `s: T    0    0 4 m_present_time timestamp` is a sensor-list line: the header ends \
+             after 5 of its num_ascii_tags = 6 lines (a line is missing)"
+        );
+        let mut binary = TEXT.replace("state_bytes_per_cycle:    2\nrest", "").into_bytes();
+        binary.extend([b's', b'a', 0x12, 0x34, 0xff, 0xfe, b'\n']);
+        let e = Header::parse(Path::new("x.dbd"), &binary).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "x.dbd: header line 6: not text: the header ends after 5 of its num_ascii_tags = 6 lines (a line is \
+             missing), or this is not a Slocum binary file"
+        );
     }
 
     #[test]

@@ -107,10 +107,18 @@ fn read_prior(
         return Ok(Prior::from_estimates(&names, &mean, &sd, &source)?);
     }
     // A vehicle file with a [std_error] section (`glider identify --out-params`): its values
-    // as means, its standard errors as standard deviations.
-    if let Ok(fit) = glider_model::VehicleFile::from_toml_str(&text, &source)
-        && let Some(se) = &fit.std_error
-    {
+    // as means, its standard errors as standard deviations. A file with a [vehicle] or
+    // [std_error] table is read as one, so its own errors are reported (not as a prior's).
+    let tables: Option<toml::Table> = text.parse().ok();
+    let is_vehicle = tables.is_some_and(|t| t.contains_key("vehicle") || t.contains_key("std_error"));
+    if is_vehicle {
+        let fit = glider_model::VehicleFile::from_toml_str(&text, &source)?;
+        let Some(se) = &fit.std_error else {
+            anyhow::bail!(
+                "{source}: a vehicle file without a [std_error] section is no prior (give the fit of `glider identify \
+                 --out-params`, its --json, or a prior file)"
+            );
+        };
         let names: Vec<String> = se.keys().cloned().collect();
         let mean: Vec<f64> = names
             .iter()

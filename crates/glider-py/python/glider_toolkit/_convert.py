@@ -8,6 +8,13 @@ from typing import Any, Mapping
 import numpy as np
 
 
+#: The columns the readers read by these names: the flight log's and the measurements'.
+READ_COLUMNS = frozenset(
+    "time_s pressure_bar pitch_rad buoyancy_change_cc density_kg_m3 u_adcp_m_s battery_position_m "
+    "t x z depth theta omega2 v1 v3 alpha speed fore_fill aft_fill".split()
+)
+
+
 def _numeric_columns(data: Any, what: str) -> list[tuple[str, np.ndarray]]:
     """Named one-dimensional float64 columns of `data`: a pandas DataFrame, a mapping of name to
     array, or a numpy structured array. Columns that are not numeric (text, dates) are left out,
@@ -28,6 +35,12 @@ def _numeric_columns(data: Any, what: str) -> list[tuple[str, np.ndarray]]:
         try:
             arr = np.asarray(values, dtype=np.float64)
         except (TypeError, ValueError):
+            # Extra text columns are left out, as the CSV readers ignore them; a column the
+            # readers read is named (it used to be reported as missing).
+            if name in READ_COLUMNS:
+                raise ValueError(
+                    f"{what}: column `{name}` is not numeric ({np.asarray(values).dtype}): the reader needs numbers"
+                ) from None
             continue
         if arr.ndim != 1:
             raise ValueError(f"{what}: column `{name}` must be one-dimensional, got shape {arr.shape}")
