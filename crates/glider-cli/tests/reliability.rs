@@ -363,7 +363,7 @@ fn flight_logs_beyond_the_text_limits_are_refused() {
     let cases = [
         (
             &wide,
-            "cannot read: line 1 is longer than 1048576 bytes (1 MiB), the limit of a line of a log (is it a CSV file?)",
+            "cannot read: line 1 is longer than 1048576 bytes (1 MiB), the limit of a line of a text input (is it the right file?)",
         ),
         (&nul, "cannot read: larger than 1073741824 bytes (1 GiB), the limit of a text input"),
     ];

@@ -63,7 +63,7 @@ impl<R> Bounded<R> {
             return Err(io::Error::new(
                 io::ErrorKind::InvalidData,
                 format!(
-                    "line {} is longer than {} bytes ({}), the limit of a line of a log (is it a CSV file?)",
+                    "line {} is longer than {} bytes ({}), the limit of a line of a text input (is it the right file?)",
                     self.line,
                     self.max_line,
                     binary(self.max_line)
@@ -101,7 +101,7 @@ mod tests {
         let bad = format!("a,b\n1,2\n{}\n", "x".repeat(MAX_LINE_BYTES as usize + 1));
         assert_eq!(
             read_all(bad.as_bytes()).unwrap_err(),
-            "line 3 is longer than 1048576 bytes (1 MiB), the limit of a line of a log (is it a CSV file?)"
+            "line 3 is longer than 1048576 bytes (1 MiB), the limit of a line of a text input (is it the right file?)"
         );
     }
 
@@ -110,7 +110,7 @@ mod tests {
         // /dev/zero as a log: no newline ever comes.
         assert_eq!(
             read_all(io::repeat(0)).unwrap_err(),
-            "line 1 is longer than 1048576 bytes (1 MiB), the limit of a line of a log (is it a CSV file?)"
+            "line 1 is longer than 1048576 bytes (1 MiB), the limit of a line of a text input (is it the right file?)"
         );
     }
 

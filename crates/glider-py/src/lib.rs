@@ -32,18 +32,25 @@ mod vehicle;
 
 pub(crate) use errors::{Done, Failure, bad, one_line, value, within};
 
-/// Reads the file at `path` through the library reader `read` (which validates it) and returns
-/// the value and the file's text. A file that cannot be read is an `OSError` with the
-/// library's message.
-pub(crate) fn read_file<T, E: Error + 'static>(path: &str, read: impl Fn(&Path) -> Result<T, E>) -> Done<(T, String)> {
+/// Reads the file at `path` through the library reader `read` (which validates it and bounds
+/// what it reads). A file that cannot be opened (or is a folder) is an `OSError` with the
+/// library's message, anything else a `ValueError`.
+pub(crate) fn open_file<T, E: Error + 'static>(path: &str, read: impl Fn(&Path) -> Result<T, E>) -> Done<T> {
     let p = Path::new(path);
-    match std::fs::read_to_string(p) {
-        Ok(text) => Ok((read(p).map_err(value)?, text)),
-        Err(io) => Err(Failure::Io(match read(p) {
-            Err(e) => one_line(&e),
-            Ok(_) => format!("{path}: cannot read: {io}"),
-        })),
+    match read(p) {
+        Ok(v) => Ok(v),
+        Err(e) if p.is_dir() || std::fs::File::open(p).is_err() => Err(Failure::Io(one_line(&e))),
+        Err(e) => Err(value(e)),
     }
+}
+
+/// [`open_file`], and the file's text (at most the 1 GiB of a text input: the file is never
+/// read whole before its reader has accepted it, so `/dev/zero` cannot fill the memory).
+pub(crate) fn read_file<T, E: Error + 'static>(path: &str, read: impl Fn(&Path) -> Result<T, E>) -> Done<(T, String)> {
+    let v = open_file(path, read)?;
+    let text =
+        ballast_actuator::read_text(Path::new(path)).map_err(|e| Failure::Io(format!("{path}: cannot read: {e}")))?;
+    Ok((v, text))
 }
 
 /// A report as a JSON value (the form `--json` prints).

@@ -3,7 +3,7 @@
 //! the per-sample trace as arrays and the fitted vehicle file.
 use crate::flight::columns_log;
 use crate::source::LogSource;
-use crate::{Done, bad, detached, read_file, value, within};
+use crate::{Done, bad, detached, open_file, value, within};
 use glider_flight::FlightLog;
 use glider_flight::rigid::{
     Output, PerDiveReport, RigidConfig, RigidParam, RigidReport, SlocumVehicle, identify_rigid,
@@ -87,7 +87,7 @@ pub(crate) fn identify_slocum(
             }
         }
         let vehicle = match &options.vehicle {
-            Some(p) => read_file(p, SlocumVehicle::from_path)?.0,
+            Some(p) => open_file(p, SlocumVehicle::from_path)?,
             None => SlocumVehicle::comet(),
         };
         let estimate = match &options.estimate {

@@ -1,7 +1,7 @@
 //! Where a flight log comes from, for the functions that take one: a CSV path (its columns
 //! mapped as `--columns` maps them), float64 columns, or Slocum binary files (the log
 //! `--dbd` makes), with the warnings the commands print on stderr for those files.
-use crate::{Done, bad, read_file, value, within};
+use crate::{Done, bad, open_file, value, within};
 use glider_flight::{ColumnMap, FlightLog};
 use pyo3::prelude::*;
 use std::path::PathBuf;
@@ -33,7 +33,7 @@ impl LogSource {
                     Some(text) => ColumnMap::parse(text).map_err(|e| within("columns", e))?,
                     None => ColumnMap::default(),
                 };
-                let (log, report) = read_file(p, |f| FlightLog::read_path(f, &map))?.0;
+                let (log, report) = open_file(p, |f| FlightLog::read_path(f, &map))?;
                 // What the reader left out is said, as the command says it on stderr.
                 let notes = report.notes().into_iter().map(|n| format!("{p}: {n}")).collect();
                 Ok((log, p.to_string(), notes))

@@ -111,7 +111,7 @@ impl ObservedData {
     /// Reads a measurement file with the columns `t` and `outputs`.
     pub fn from_csv_path(path: &std::path::Path, outputs: &OutputSet) -> Result<Self, IdentError> {
         let source = path.display().to_string();
-        let text = std::fs::read_to_string(path)
+        let text = ballast_actuator::read_text(path)
             .map_err(|e| IdentError::Io { file: source.clone(), message: e.to_string() })?;
         Self::from_csv_str(&text, &source, outputs)
     }

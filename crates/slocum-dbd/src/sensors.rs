@@ -163,6 +163,10 @@ fn not_a_cache(data_file: &Path, dir: &Path, crc: &str) -> DbdError {
     DbdError::Io { path: p, source }
 }
 
+/// The longest sensor-list cache file read: 8 MiB, the prefix a file's own list may take (a
+/// list of 3,000 sensors is about 200 KiB).
+pub const MAX_CACHE_BYTES: usize = 8 << 20;
+
 /// Whether a cache file is the plain `.cac` (not the compressed `.ccc`).
 fn is_plain(p: &Path) -> bool {
     p.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("cac"))
@@ -174,7 +178,18 @@ pub fn read_cache(data_file: &Path, dir: &Path, crc: &str, count: usize, per_cyc
         Some(p) => p,
         None => return Err(not_a_cache(data_file, dir, crc)),
     };
-    let bytes = std::fs::read(&path).map_err(|e| DbdError::io(&path, e))?;
+    // A cache is a few hundred KiB: read at most the prefix a file's own list may take.
+    let mut bytes = Vec::new();
+    let file = std::fs::File::open(&path).map_err(|e| DbdError::io(&path, e))?;
+    std::io::Read::read_to_end(&mut std::io::Read::take(file, MAX_CACHE_BYTES as u64 + 1), &mut bytes)
+        .map_err(|e| DbdError::io(&path, e))?;
+    if bytes.len() > MAX_CACHE_BYTES {
+        return Err(DbdError::Corrupt {
+            path,
+            offset: 0,
+            what: format!("longer than {} MiB: this is not a sensor-list cache file", MAX_CACHE_BYTES >> 20),
+        });
+    }
     let bytes = if is_plain(&path) {
         bytes
     } else {

@@ -92,7 +92,7 @@ fn read_prior(
     estimated: &[glider_model::Parameter],
 ) -> Result<Prior> {
     let source = path.display().to_string();
-    let text = std::fs::read_to_string(path).with_context(|| format!("{source}: cannot read the prior"))?;
+    let text = ballast_actuator::read_text(path).with_context(|| format!("{source}: cannot read the prior"))?;
     if text.trim_start().starts_with('{') {
         let v: Value = serde_json::from_str(&text).with_context(|| format!("{source}: not valid JSON"))?;
         let list = |key: &str| -> Result<Vec<Value>> {

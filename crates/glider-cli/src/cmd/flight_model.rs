@@ -40,7 +40,7 @@ pub fn run(a: Args) -> Result<()> {
     let format = a.figure.as_ref().map(|p| Format::of("--figure", p)).transpose()?;
     let mut outputs = Outputs::plan(&[("--out", a.out.as_ref()), ("--figure", a.figure.as_ref())])?;
     let shown = a.params.display().to_string();
-    let text = std::fs::read_to_string(&a.params).with_context(|| format!("{shown}: cannot read"))?;
+    let text = ballast_actuator::read_text(&a.params).with_context(|| format!("{shown}: cannot read"))?;
     let c = Calibration::from_toml_str(&text, &shown)?;
     let (log, report) = read_log(&a.data, &a.columns)?;
     let set_of = vec![0; log.len()];

@@ -307,8 +307,14 @@ impl SlocumVehicle {
     /// Reads a vehicle file.
     pub fn from_path(path: &Path) -> Result<Self, VehicleError> {
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| VehicleError::Io { source_name: name.clone(), message: e.to_string() })?;
+        // Bounded as a log is (1 GiB, 1 MiB a line): a wrong path cannot fill the memory.
+        let io = |e: std::io::Error| VehicleError::Io { source_name: name.clone(), message: e.to_string() };
+        let mut text = String::new();
+        std::io::Read::read_to_string(
+            &mut crate::bounded::Bounded::new(std::fs::File::open(path).map_err(io)?),
+            &mut text,
+        )
+        .map_err(io)?;
         Self::from_toml_str(&text, &name)
     }
 
