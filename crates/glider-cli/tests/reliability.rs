@@ -363,7 +363,7 @@ fn flight_logs_beyond_the_text_limits_are_refused() {
     let cases = [
         (
             &wide,
-            "cannot read: line 1 is longer than 1048576 bytes (1 MiB), the limit of a line of a text input (is it the right file?)",
+            "cannot read: the line starting at byte 0 is longer than 1048576 bytes (1 MiB), the limit of a line of a text input (is it the right file?)",
         ),
         (&nul, "cannot read: larger than 1073741824 bytes (1 GiB), the limit of a text input"),
     ];
@@ -377,7 +377,10 @@ fn flight_logs_beyond_the_text_limits_are_refused() {
     }
     // Through a pipe the size is not known in advance: the line limit stops /dev/zero.
     let out = glider(&["flight-fit", "--data", "/dev/zero"]);
-    fails_with(&out, &["error: /dev/zero: cannot read: line 1 is longer than 1048576 bytes (1 MiB)"]);
+    fails_with(
+        &out,
+        &["error: /dev/zero: cannot read: the line starting at byte 0 is longer than 1048576 bytes (1 MiB)"],
+    );
     std::fs::remove_file(&wide).unwrap();
     std::fs::remove_file(&nul).unwrap();
 }

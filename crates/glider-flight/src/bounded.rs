@@ -15,11 +15,10 @@ pub(crate) struct Bounded<R> {
     inner: R,
     max_total: u64,
     max_line: u64,
+    /// Bytes read so far.
     total: u64,
-    /// Bytes since the last newline.
-    line_len: u64,
-    /// 1-based number of the current line.
-    line: u64,
+    /// Offset of the first byte of the current line.
+    line_start: u64,
 }
 
 impl<R: Read> Bounded<R> {
@@ -28,7 +27,7 @@ impl<R: Read> Bounded<R> {
     }
 
     fn with_limits(inner: R, max_total: u64, max_line: u64) -> Self {
-        Self { inner, max_total, max_line, total: 0, line_len: 0, line: 1 }
+        Self { inner, max_total, max_line, total: 0, line_start: 0 }
     }
 }
 
@@ -36,6 +35,7 @@ impl<R: Read> Read for Bounded<R> {
     fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
         let n = self.inner.read(buf)?;
         let chunk = &buf[..n];
+        let start = self.total;
         self.total += n as u64;
         if self.total > self.max_total {
             return Err(io::Error::new(
@@ -43,28 +43,36 @@ impl<R: Read> Read for Bounded<R> {
                 format!("larger than {} bytes ({}), the limit of a text input", self.max_total, binary(self.max_total)),
             ));
         }
-        let mut rest = chunk;
-        while let Some(k) = rest.iter().position(|&b| b == b'\n') {
-            self.check(k as u64)?;
-            self.line += 1;
-            self.line_len = 0;
-            rest = &rest[k + 1..];
+        let Some(last) = chunk.iter().rposition(|&b| b == b'\n') else {
+            return self.check(self.total).map(|()| n);
+        };
+        if n as u64 <= self.max_line {
+            // Every line that starts and ends inside the chunk is shorter than the chunk, so
+            // within the limit: only the line the chunk continues needs a check (two short
+            // scans, from either end; no pass over the whole chunk).
+            let first = chunk.iter().position(|&b| b == b'\n').unwrap_or(last);
+            self.check(start + first as u64)?;
+        } else {
+            for (k, _) in chunk.iter().enumerate().filter(|(_, b)| **b == b'\n') {
+                self.check(start + k as u64)?;
+                self.line_start = start + k as u64 + 1;
+            }
         }
-        self.check(rest.len() as u64)?;
-        self.line_len += rest.len() as u64;
+        self.line_start = start + last as u64 + 1;
         Ok(n)
     }
 }
 
 impl<R> Bounded<R> {
-    /// Whether the current line, grown by `more` bytes, stays within the limit.
-    fn check(&self, more: u64) -> io::Result<()> {
-        if self.line_len + more > self.max_line {
+    /// Whether the current line, reaching offset `end`, stays within the limit.
+    fn check(&self, end: u64) -> io::Result<()> {
+        if end - self.line_start > self.max_line {
             return Err(io::Error::new(
                 io::ErrorKind::InvalidData,
                 format!(
-                    "line {} is longer than {} bytes ({}), the limit of a line of a text input (is it the right file?)",
-                    self.line,
+                    "the line starting at byte {} is longer than {} bytes ({}), the limit of a line of a text input \
+                     (is it the right file?)",
+                    self.line_start,
                     self.max_line,
                     binary(self.max_line)
                 ),
@@ -101,7 +109,8 @@ mod tests {
         let bad = format!("a,b\n1,2\n{}\n", "x".repeat(MAX_LINE_BYTES as usize + 1));
         assert_eq!(
             read_all(bad.as_bytes()).unwrap_err(),
-            "line 3 is longer than 1048576 bytes (1 MiB), the limit of a line of a text input (is it the right file?)"
+            "the line starting at byte 8 is longer than 1048576 bytes (1 MiB), the limit of a line of a text input \
+             (is it the right file?)"
         );
     }
 
@@ -110,8 +119,35 @@ mod tests {
         // /dev/zero as a log: no newline ever comes.
         assert_eq!(
             read_all(io::repeat(0)).unwrap_err(),
-            "line 1 is longer than 1048576 bytes (1 MiB), the limit of a line of a text input (is it the right file?)"
+            "the line starting at byte 0 is longer than 1048576 bytes (1 MiB), the limit of a line of a text input \
+             (is it the right file?)"
         );
+    }
+
+    #[test]
+    fn line_offsets_and_limits_hold_across_small_reads() {
+        // Reads of at most the line limit take the short path: the offset in the message is
+        // that of the whole input.
+        struct Trickle<'a>(&'a [u8]);
+        impl Read for Trickle<'_> {
+            fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+                let n = self.0.len().min(buf.len()).min(5);
+                buf[..n].copy_from_slice(&self.0[..n]);
+                self.0 = &self.0[n..];
+                Ok(n)
+            }
+        }
+        let text = b"ab\ncd\nefghijklmn\nxy\n";
+        let mut out = Vec::new();
+        let e = Bounded::with_limits(Trickle(text), 1 << 20, 8).read_to_end(&mut out).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "the line starting at byte 6 is longer than 8 bytes (8 bytes), the limit of a line of a text input (is it \
+             the right file?)"
+        );
+        let mut out = Vec::new();
+        Bounded::with_limits(Trickle(text), 1 << 20, 10).read_to_end(&mut out).unwrap();
+        assert_eq!(out, text);
     }
 
     #[test]
