@@ -486,53 +486,17 @@ fn real_data_design_and_identify() {
     let design = [&["design"], &sensors[..], &["--initial-state", "trim", "--out-optimal", "opt.csv"]].concat();
     let report = s.run("real-design", &design, &["opt.csv"]);
     let duration = design_duration(&report);
-    s.run(
-        "real-simulate-log",
-        &[
-            "simulate",
-            "--schedule",
-            "opt.csv",
-            "--duration",
-            &duration,
-            "--output-interval",
-            "1",
-            "--no-initial-row",
-            "--noise",
-            "2e-3,0.02,0.01",
-            "--noise-columns",
-            "theta,z,speed",
-            "--seed",
-            "11",
-            "--out",
-            "sim.csv",
-        ],
-        &["sim.csv"],
-    );
-    write_log(&s.path("sim.csv"), &s.path("log.csv"));
-    // A second flight of the same input with other noise: the second experiment of the joint fit.
-    s.run(
-        "real-simulate-log-2",
-        &[
-            "simulate",
-            "--schedule",
-            "opt.csv",
-            "--duration",
-            &duration,
-            "--output-interval",
-            "1",
-            "--no-initial-row",
-            "--noise",
-            "2e-3,0.02,0.01",
-            "--noise-columns",
-            "theta,z,speed",
-            "--seed",
-            "12",
-            "--out",
-            "sim2.csv",
-        ],
-        &["sim2.csv"],
-    );
-    write_log(&s.path("sim2.csv"), &s.path("log2.csv"));
+    // Two flights of the input with their own noise: the log, and the second experiment of the
+    // joint fit.
+    for (case, seed, sim, log) in
+        [("real-simulate-log", "11", "sim.csv", "log.csv"), ("real-simulate-log-2", "12", "sim2.csv", "log2.csv")]
+    {
+        let noise = ["--noise", "2e-3,0.02,0.01", "--noise-columns", "theta,z,speed", "--seed", seed];
+        let simulate = ["simulate", "--schedule", "opt.csv", "--duration", &duration, "--output-interval", "1"];
+        let args = [&simulate[..], &["--no-initial-row"], &noise[..], &["--out", sim]].concat();
+        s.run(case, &args, &[sim]);
+        write_log(&s.path(sim), &s.path(log));
+    }
     let identify = [
         &[
             "identify",

@@ -78,7 +78,7 @@ pub enum LogError {
         source: SeawaterError,
     },
     /// An option out of range.
-    #[error("{name} = {} is outside {range}", shown(*.value))]
+    #[error("{name} = {} is outside {range}", ballast_actuator::show_number(*.value))]
     Option {
         /// The option.
         name: &'static str,
@@ -178,12 +178,6 @@ impl FlightLogTable {
         }
         s
     }
-}
-
-/// `v` as a person writes it: plain between 1e-4 and 1e15, in exponent form outside (`1e308`,
-/// not 309 digits).
-fn shown(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() || (1e-4..1e15).contains(&v.abs()) { format!("{v}") } else { format!("{v:e}") }
 }
 
 /// The flight computer's clock: its cycles say when the flight sensors were read.

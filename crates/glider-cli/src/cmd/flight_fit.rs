@@ -263,11 +263,6 @@ pub fn report_json(r: &LogReport) -> Value {
     })
 }
 
-/// One line per repair, for the table output.
-pub fn report_lines(r: &LogReport) -> Vec<String> {
-    r.notes()
-}
-
 /// Applies `name=value,...` to `p`. `--set` names constants that are not fitted; `--initial`
 /// gives starting values (and, for constants not fitted, their values, as the documented
 /// `--initial mg=70,vg=0.0697,cd0=0.15` with `--fit cd0,mg` does). A name given twice, or a
@@ -478,7 +473,7 @@ fn fit_json(
 
 fn print_table(name: &str, a: &Args, result: &FlightFit, k: &KForm, report: &LogReport) -> Result<()> {
     outln!("flight-fit of {name} ({} samples in {}..{} m)", result.samples_used, a.min_depth, a.max_depth)?;
-    for line in report_lines(report) {
+    for line in report.notes() {
         outln!("  log: {line}")?;
     }
     for ((q, v), s) in result.names.iter().zip(&result.values).zip(&result.std_error) {

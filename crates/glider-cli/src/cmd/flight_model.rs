@@ -1,7 +1,7 @@
 //! `glider flight-model`: applies an earlier calibration (the `[flight_model]` section that
 //! `flight-fit --toml-out` writes) to another log: the flight along the whole mission, the
 //! vertical water velocity, and how well the calibration explains the new log.
-use super::flight_fit::{ColumnsArg, read_log, report_json, report_lines};
+use super::flight_fit::{ColumnsArg, read_log, report_json};
 use crate::common::{Outputs, print_json};
 use crate::plot::{Format, flight_figure};
 use anyhow::{Context, Result};
@@ -83,7 +83,7 @@ pub fn run(a: Args) -> Result<()> {
         c.min_depth,
         c.max_depth
     )?;
-    for line in report_lines(&report) {
+    for line in report.notes() {
         outln!("  log: {line}")?;
     }
     match rms {
